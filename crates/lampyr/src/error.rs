@@ -29,6 +29,9 @@ pub enum Error {
     /// A parameter given to the engine is out of its domain.
     #[error("{0}")]
     InvalidParameter(String),
+    /// The caller asked a long computation to stop.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 impl Error {

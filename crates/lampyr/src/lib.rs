@@ -13,6 +13,7 @@ pub mod formfactor;
 pub mod geometry;
 pub mod io;
 pub mod lamp;
+pub mod lighting;
 pub mod mesh;
 pub mod patch;
 pub mod photometry;

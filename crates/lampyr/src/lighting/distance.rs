@@ -1,0 +1,90 @@
+//! Near field against far field: where a lamp starts to act as a point source.
+//!
+//! Along a ray from the centre c of the emitters' bounding sphere in direction ω, a receiver at
+//! distance d facing the lamp gets E_near(d) from the full lamp (self-occlusion included) and, by the
+//! inverse-square law with the lamp's own far-field intensity, E_far(d) = I(ω) / d². The photometric
+//! distance is the distance beyond which |E_far / E_near − 1| stays within a tolerance (1%), taken
+//! over the sampled distances and the worst of the directions.
+
+use super::illuminance::{illuminance, IlluminanceParams};
+use super::intensity::ParallelView;
+use super::sources::LightScene;
+use super::Silent;
+use crate::geometry::{DMat3, DVec3};
+use crate::photometry::direction;
+use crate::Result;
+
+/// Near and far field along one direction.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct DistanceCurve {
+    /// Direction in the photometric frame, degrees.
+    pub c_deg: f64,
+    pub gamma_deg: f64,
+    /// Far-field intensity towards the direction, cd.
+    pub intensity_cd: f64,
+    /// Distances from the centre of the emitters, m.
+    pub distance_m: Vec<f64>,
+    /// Illuminance from the full lamp on a receiver facing it, lx.
+    pub near_field_lx: Vec<f64>,
+    /// I / d², lx.
+    pub far_field_lx: Vec<f64>,
+    /// Smallest sampled distance beyond which |far / near − 1| ≤ tolerance, m (`None`: not reached).
+    pub photometric_distance_m: Option<f64>,
+}
+
+/// The photometric distance study.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PhotometricDistance {
+    pub tolerance: f64,
+    pub curves: Vec<DistanceCurve>,
+    /// The largest of the directions' distances, m (`None` if one was not reached).
+    pub photometric_distance_m: Option<f64>,
+}
+
+/// Samples near and far field at `samples` distances spaced geometrically from 1.5 R to 200 R
+/// (R the radius of the emitters' bounding sphere) along each direction `(C, γ)` of the
+/// photometric frame (taken into the world by `orientation`).
+pub fn photometric_distance(
+    scene: &LightScene,
+    directions: &[(f64, f64)],
+    orientation: Option<DMat3>,
+    samples: usize,
+    tolerance: f64,
+    params: &IlluminanceParams,
+) -> Result<PhotometricDistance> {
+    let (centre, radius) = scene.emitter_bounds();
+    let samples = samples.max(2);
+    let (first, last) = (1.5 * radius, 200.0 * radius);
+    let distances: Vec<f64> =
+        (0..samples).map(|k| first * (last / first).powf(k as f64 / (samples - 1) as f64)).collect();
+    let rotation = orientation.unwrap_or(DMat3::IDENTITY);
+    let mut view = ParallelView::new(params.resolution.max(256));
+    let mut curves = Vec::new();
+    for &(c, gamma) in directions {
+        let omega: DVec3 = rotation * direction(c, gamma);
+        let intensity = view.intensity(scene, omega);
+        let points: Vec<(DVec3, DVec3)> = distances.iter().map(|&d| (centre + omega * d, -omega)).collect();
+        let near = illuminance(scene, &points, params, &Silent)?;
+        let far: Vec<f64> = distances.iter().map(|d| intensity / (d * d)).collect();
+        // The first distance from which every farther sample agrees.
+        let mut reached = None;
+        for k in (0..samples).rev() {
+            let ok = near[k] > 0.0 && (far[k] / near[k] - 1.0).abs() <= tolerance;
+            if !ok {
+                break;
+            }
+            reached = Some(distances[k]);
+        }
+        curves.push(DistanceCurve {
+            c_deg: c,
+            gamma_deg: gamma,
+            intensity_cd: intensity,
+            distance_m: distances.clone(),
+            near_field_lx: near,
+            far_field_lx: far,
+            photometric_distance_m: reached,
+        });
+    }
+    let photometric_distance_m = curves.iter().try_fold(0.0f64, |m, c| c.photometric_distance_m.map(|d| m.max(d)));
+    Ok(PhotometricDistance { tolerance, curves, photometric_distance_m })
+}

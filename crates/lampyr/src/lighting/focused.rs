@@ -1,0 +1,335 @@
+//! Point form factors to the visible parts of the emitting triangles, from one view aimed at them.
+//!
+//! From a receiver point x with unit normal n, the emitters lie inside a sphere (centre c, radius R)
+//! and so inside the cone from x of half-angle α = asin(R / |c − x|). One perspective image over
+//! that cone, n × n pixels, renders every source triangle and every occluder that may meet the cone
+//! into an item buffer. Each emitting triangle t seen from the front then gets
+//!
+//!   F_t = F_Lambert(t) × (pixels t wins) / (pixel centres t covers),
+//!
+//! the exact point-to-triangle form factor (Lambert's formula above the tangent plane, or
+//! A cosθ cosθ_t / (π r²) at the centroid where r exceeds 50 times the triangle's longest edge, an
+//! error below (1/50)² of the triangle's share) times its visible fraction measured in the image.
+//! A triangle in full view wins every pixel it covers, so its factor is exact whatever the
+//! resolution; only triangles cut by an occlusion boundary carry a pixel error, of about half a pixel
+//! along the boundary. A triangle that covers no pixel centre is visible when nothing stands more
+//! than two of its sizes in front of its centroid.
+//!
+//! Points too close for one view (|c − x| < R / sin 60°) use the five faces of a hemicube about n
+//! instead, with the same counting. The illuminance is E(x) = Σ_t M_t F_t, lx, with M_t the exitance
+//! of triangle t (lm/m²).
+
+use super::raster::{Raster, ScreenPoint, EMPTY, OCCLUDER};
+use super::sources::LightScene;
+use crate::formfactor::analytic::{clip_polygon, lambert_polygon};
+use crate::geometry::{orthonormal_basis, DVec3};
+
+/// Beyond this many longest edges the centroid formula replaces Lambert's.
+const FAR_RATIO: f64 = 50.0;
+
+/// One planar face of the view: a frame (u, v, w), its window on the plane w = 1 and its pixels.
+struct ViewFace {
+    frame: [DVec3; 3],
+    raster: Raster,
+}
+
+/// Per-thread buffers of the focused view.
+pub struct FocusedView {
+    resolution: usize,
+    focused: ViewFace,
+    cube: Vec<ViewFace>,
+    camera: Vec<DVec3>,
+    covered: Vec<f64>,
+    visible: Vec<f64>,
+    clipped: Vec<DVec3>,
+    candidates: Vec<u32>,
+}
+
+impl FocusedView {
+    /// Buffers for images of `resolution` × `resolution` pixels (at least 8).
+    pub fn new(resolution: usize) -> FocusedView {
+        let n = resolution.max(8);
+        let face =
+            |columns, rows| ViewFace { frame: [DVec3::X, DVec3::Y, DVec3::Z], raster: Raster::new(columns, rows) };
+        FocusedView {
+            resolution: n,
+            focused: face(n, n),
+            cube: vec![face(n, n), face(n, n / 2), face(n, n / 2), face(n, n / 2), face(n, n / 2)],
+            camera: Vec::new(),
+            covered: Vec::new(),
+            visible: Vec::new(),
+            clipped: Vec::new(),
+            candidates: Vec::new(),
+        }
+    }
+
+    pub fn resolution(&self) -> usize {
+        self.resolution
+    }
+
+    /// Illuminance at `x` (unit normal `n`) from the surface emitters of `scene`, lx: Σ_t M_t F_t.
+    pub fn illuminance(&mut self, scene: &LightScene, x: DVec3, n: DVec3) -> f64 {
+        let exitance = &scene.source.exitance;
+        let mut e = 0.0;
+        self.factors(scene, x, n, |t, f| e += exitance[t] * f);
+        e
+    }
+
+    /// Calls `sink(source triangle, F)` for every emitting source triangle with a visible part,
+    /// F the point form factor from (x, n) to that part (dimensionless).
+    pub fn factors(&mut self, scene: &LightScene, x: DVec3, n: DVec3, mut sink: impl FnMut(usize, f64)) {
+        let g = &scene.source;
+        let n = n.normalize_or_zero();
+        if g.emitting.is_empty() || n == DVec3::ZERO || !x.is_finite() {
+            return;
+        }
+        let to_centre = g.centre - x;
+        let d = to_centre.length();
+        if n.dot(to_centre) < -g.radius {
+            return; // every emitter lies below the tangent plane
+        }
+        let source_len = g.triangles.len();
+        self.covered.clear();
+        self.covered.resize(source_len, 0.0);
+        self.visible.clear();
+        self.visible.resize(source_len, 0.0);
+
+        let cube = d * (60f64).to_radians().sin() <= g.radius;
+        if cube {
+            self.render_cube(scene, x, n);
+        } else if !self.render_focused(scene, x, n, to_centre / d, d) {
+            return;
+        }
+
+        // Visible pixels per triangle.
+        let faces: &[ViewFace] = if cube { &self.cube } else { std::slice::from_ref(&self.focused) };
+        for face in faces {
+            for (p, &item) in face.raster.items.iter().enumerate() {
+                if item < OCCLUDER {
+                    self.visible[item as usize] += face.raster.pixel_weight(p);
+                }
+            }
+        }
+
+        // Each emitting triangle seen from the front: its exact factor times its visible share.
+        for &t in &g.emitting {
+            let t = t as usize;
+            let [a, b, c] = g.triangles[t].map(|v| g.vertices[v as usize]);
+            if g.normals[t].dot(x - a) <= 0.0 {
+                continue;
+            }
+            let share = if self.covered[t] > 0.0 {
+                (self.visible[t] / self.covered[t]).min(1.0)
+            } else if centroid_visible(faces, x, g.centroids[t], g.sizes[t]) {
+                1.0
+            } else {
+                0.0
+            };
+            if share == 0.0 {
+                continue;
+            }
+            let heights = [n.dot(a - x), n.dot(b - x), n.dot(c - x)];
+            if heights.iter().all(|&h| h <= 0.0) {
+                continue;
+            }
+            let r = g.centroids[t] - x;
+            let r2 = r.length_squared();
+            let f = if heights.iter().all(|&h| h >= 0.0) && r2 > (FAR_RATIO * g.sizes[t]).powi(2) {
+                g.areas[t] * n.dot(r) * (-g.normals[t].dot(r)) / (std::f64::consts::PI * r2 * r2)
+            } else if heights.iter().all(|&h| h >= 0.0) {
+                lambert_polygon(x, n, &[a, b, c])
+            } else {
+                clip_polygon(&[a, b, c], x, n, &mut self.clipped);
+                if self.clipped.len() < 3 {
+                    continue;
+                }
+                lambert_polygon(x, n, &self.clipped)
+            };
+            if f > 0.0 {
+                sink(t, f * share);
+            }
+        }
+    }
+
+    /// One view over the emitters' cone. Returns false when nothing of it lies above the tangent plane.
+    fn render_focused(&mut self, scene: &LightScene, x: DVec3, n: DVec3, w: DVec3, d: f64) -> bool {
+        let g = &scene.source;
+        let (u, v) = orthonormal_basis(w);
+        let half = g.radius / (d * d - g.radius * g.radius).sqrt() * (1.0 + 1e-9);
+        // Tangent plane on the screen: n · (u s + v t + w) ≥ 0.
+        let h = [n.dot(u), n.dot(v), n.dot(w)];
+        let reach = half * (h[0].abs() + h[1].abs());
+        if h[2] + reach < 0.0 {
+            return false;
+        }
+        let pixel = 2.0 * half / self.resolution as f64;
+        self.focused.frame = [u, v, w];
+        self.focused.raster.reset(-half, -half, pixel, Some(h));
+        let frame = self.focused.frame;
+        let near = 1e-9 * d;
+        draw_sources(scene, x, frame, near, &mut self.focused.raster, &mut self.camera, &mut self.covered);
+
+        // Occluders beyond the sources that may meet the cone, nearer than its far end.
+        let (sin_a, cos_a) = (g.radius / d, (1.0 - (g.radius / d).powi(2)).max(0.0).sqrt());
+        let far = d + g.radius;
+        self.candidates.clear();
+        let source_len = g.triangles.len() as u32;
+        let candidates = &mut self.candidates;
+        scene.scene.bvh.visit_overlapping(
+            |bounds| {
+                let centre = (bounds.min + bounds.max) * 0.5;
+                let rho = (bounds.max - bounds.min).length() * 0.5;
+                let r = centre - x;
+                let along = r.dot(w);
+                let dist = r.length();
+                if along < -rho || dist - rho > far {
+                    return false;
+                }
+                let perp = (dist * dist - along * along).max(0.0).sqrt();
+                perp * cos_a - along * sin_a <= rho
+            },
+            |t| {
+                if t >= source_len {
+                    candidates.push(t);
+                }
+            },
+        );
+        for &t in &self.candidates {
+            let tri = scene.scene.triangles[t as usize];
+            draw_occluder(&tri, x, n, frame, near, &mut self.focused.raster, &mut self.clipped);
+        }
+        true
+    }
+
+    /// The five faces of a hemicube about n, for points close to the emitters.
+    fn render_cube(&mut self, scene: &LightScene, x: DVec3, n: DVec3) {
+        let (t1, t2) = orthonormal_basis(n);
+        let frames = [[t1, t2, n], [t2, n, t1], [-t2, n, -t1], [-t1, n, t2], [t1, n, -t2]];
+        let extent = scene.scene.bvh.bounds();
+        let near = 1e-9 * (extent.max - extent.min).length().max((scene.source.centre - x).length());
+        for (k, face) in self.cube.iter_mut().enumerate() {
+            face.frame = frames[k];
+            let cell = 2.0 / self.resolution as f64;
+            let t_min = if k == 0 { -1.0 } else { 0.0 };
+            let h = if k == 0 { [0.0, 0.0, 1.0] } else { [0.0, 1.0, 0.0] };
+            face.raster.reset(-1.0, t_min, cell, Some(h));
+            draw_sources(scene, x, face.frame, near, &mut face.raster, &mut self.camera, &mut self.covered);
+            let source_len = scene.source.triangles.len();
+            for t in source_len..scene.scene.len() {
+                let tri = scene.scene.triangles[t];
+                draw_occluder(&tri, x, n, face.frame, near, &mut face.raster, &mut self.clipped);
+            }
+        }
+    }
+}
+
+/// Camera coordinates of p in frame (u, v, w) from x.
+#[inline]
+fn to_camera(frame: &[DVec3; 3], x: DVec3, p: DVec3) -> DVec3 {
+    let r = p - x;
+    DVec3::new(frame[0].dot(r), frame[1].dot(r), frame[2].dot(r))
+}
+
+#[inline]
+fn project(q: DVec3) -> ScreenPoint {
+    let inv = 1.0 / q.z;
+    ScreenPoint { s: q.x * inv, t: q.y * inv, depth: inv }
+}
+
+/// Renders every source triangle into `raster`, counting covered pixels of the emitting front ones.
+fn draw_sources(
+    scene: &LightScene,
+    x: DVec3,
+    frame: [DVec3; 3],
+    near: f64,
+    raster: &mut Raster,
+    camera: &mut Vec<DVec3>,
+    covered: &mut [f64],
+) {
+    let g = &scene.source;
+    camera.clear();
+    camera.extend(g.vertices.iter().map(|&p| to_camera(&frame, x, p)));
+    let mut clipped = Vec::new();
+    for (t, tri) in g.triangles.iter().enumerate() {
+        let a = g.vertices[tri[0] as usize];
+        let front = g.normals[t].dot(x - a) > 0.0;
+        if !front && g.closed[t] {
+            continue; // the back of a closed surface is hidden by its front
+        }
+        let q = tri.map(|v| camera[v as usize]);
+        if q.iter().all(|p| p.z <= near) {
+            continue;
+        }
+        let counted = front && g.exitance[t] > 0.0;
+        let item = if counted { t as u32 } else { OCCLUDER };
+        if q.iter().all(|p| p.z > near) {
+            let c = raster.draw(&q.map(project), item);
+            if counted {
+                covered[t] += c;
+            }
+        } else {
+            let c = draw_clipped(&q, near, raster, item, &mut clipped);
+            if counted {
+                covered[t] += c;
+            }
+        }
+    }
+}
+
+/// Renders an occluding triangle (world corners), unless it lies on or below the tangent plane.
+fn draw_occluder(
+    tri: &[DVec3; 3],
+    x: DVec3,
+    n: DVec3,
+    frame: [DVec3; 3],
+    near: f64,
+    raster: &mut Raster,
+    clipped: &mut Vec<DVec3>,
+) {
+    let size = (tri[1] - tri[0]).abs().max_element().max((tri[2] - tri[0]).abs().max_element());
+    let tolerance = 1e-9 * (size + (tri[0] - x).abs().max_element());
+    if tri.iter().all(|p| n.dot(*p - x) <= tolerance) {
+        return;
+    }
+    let q = tri.map(|p| to_camera(&frame, x, p));
+    if q.iter().all(|p| p.z <= near) {
+        return;
+    }
+    if q.iter().all(|p| p.z > near) {
+        raster.draw(&q.map(project), OCCLUDER);
+    } else {
+        draw_clipped(&q, near, raster, OCCLUDER, clipped);
+    }
+}
+
+/// Clips a camera-space triangle to z ≥ near and draws the fan; returns the covered pixels.
+fn draw_clipped(q: &[DVec3; 3], near: f64, raster: &mut Raster, item: u32, clipped: &mut Vec<DVec3>) -> f64 {
+    clip_polygon(q, DVec3::new(0.0, 0.0, near), DVec3::Z, clipped);
+    let mut covered = 0.0;
+    for k in 1..clipped.len().saturating_sub(1) {
+        let tri = [clipped[0], clipped[k], clipped[k + 1]];
+        if tri.iter().all(|p| p.z > 0.0) {
+            covered += raster.draw(&tri.map(project), item);
+        }
+    }
+    covered
+}
+
+/// Whether a triangle too small to cover a pixel centre is seen: nothing in its centroid's pixel
+/// lies more than two of its sizes nearer.
+fn centroid_visible(faces: &[ViewFace], x: DVec3, centroid: DVec3, size: f64) -> bool {
+    for face in faces {
+        let q = to_camera(&face.frame, x, centroid);
+        if q.z <= 0.0 {
+            continue;
+        }
+        let p = project(q);
+        let Some(pixel) = face.raster.pixel_at(p.s, p.t) else { continue };
+        if face.raster.items[pixel] == EMPTY {
+            return true;
+        }
+        let nearest = 1.0 / face.raster.depth[pixel];
+        return nearest >= q.z - 2.0 * size;
+    }
+    true
+}

@@ -1,0 +1,268 @@
+//! Illuminance at receiver points: E(x) = Σ_t M_t F_{x→t} + Σ_s I_s(ω) cos θ / d² V(x, s), lx.
+//!
+//! The surface term uses the point form factors F_{x→t} to the visible part of each emitting
+//! triangle t of exitance M_t (Lambertian: the luminance L_t = M_t / π), by the focused view
+//! ([`FocusedView`], the default), by exact beam clipping (`analytic`: slow, the reference), or by a
+//! sampling method of [`crate::formfactor`] (hemicube, cubic tetrahedron, hemisphere). The point
+//! sources' term is eq. 1 of the paper with a shadow ray.
+
+use rayon::prelude::*;
+
+use super::focused::FocusedView;
+use super::sources::LightScene;
+use super::Progress;
+use crate::bvh::{offset_ray_origin, Ray};
+use crate::formfactor::analytic::VisibleRegion;
+use crate::formfactor::area::visible_factor;
+use crate::formfactor::occlusion::Occluders;
+use crate::formfactor::{point_method, Method, PointMethodParams};
+use crate::geometry::DVec3;
+use crate::photometry::illuminance_from_point_source;
+use crate::{Error, Result};
+
+/// How the surface emitters' form factors are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IlluminanceMethod {
+    /// One view aimed at the emitters; exact for triangles in full view ([`FocusedView`]).
+    Focused,
+    /// A method of [`crate::formfactor`]: `Analytic` (exact, slow) or a sampling method.
+    FormFactor(Method),
+}
+
+impl IlluminanceMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            IlluminanceMethod::Focused => "focused",
+            IlluminanceMethod::FormFactor(m) => m.name(),
+        }
+    }
+}
+
+impl std::str::FromStr for IlluminanceMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        if s == "focused" {
+            return Ok(IlluminanceMethod::Focused);
+        }
+        match s.parse::<Method>() {
+            Ok(Method::PixelCount) | Err(_) => Err(Error::InvalidParameter(format!(
+                "unknown illuminance method {s:?} (expected focused, analytic, hemicube, cubic-tetrahedron or hemisphere)"
+            ))),
+            Ok(m) => Ok(IlluminanceMethod::FormFactor(m)),
+        }
+    }
+}
+
+/// Parameters of an illuminance computation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IlluminanceParams {
+    pub method: IlluminanceMethod,
+    /// Pixels across the focused view, or the hemicube / cubic-tetrahedron resolution.
+    pub resolution: usize,
+    /// Rays per point of the hemisphere method.
+    pub samples: usize,
+    pub seed: u64,
+}
+
+impl Default for IlluminanceParams {
+    fn default() -> Self {
+        IlluminanceParams { method: IlluminanceMethod::Focused, resolution: 192, samples: 16384, seed: 0 }
+    }
+}
+
+/// Points per unit of progress (and between checks for cancellation).
+const CHUNK: usize = 64;
+
+/// Illuminance, lx, at each `(position, unit normal)` of `points` from every emitter of `scene`,
+/// in parallel. The normal gives the side the light is measured on.
+pub fn illuminance(
+    scene: &LightScene,
+    points: &[(DVec3, DVec3)],
+    params: &IlluminanceParams,
+    progress: &dyn Progress,
+) -> Result<Vec<f64>> {
+    if params.resolution == 0 || params.resolution > 8192 {
+        return Err(Error::InvalidParameter(format!(
+            "illuminance resolution must be between 1 and 8192, got {}",
+            params.resolution
+        )));
+    }
+    if let Some((k, p)) = points.iter().enumerate().find(|(_, p)| !p.0.is_finite() || !p.1.is_finite()) {
+        return Err(Error::InvalidParameter(format!("receiver point {k} is not finite: {:?} {:?}", p.0, p.1)));
+    }
+    let mut out = vec![0.0; points.len()];
+    let exitance = &scene.source.exitance;
+    let emitting = !scene.source.emitting.is_empty();
+    let run = |chunk: &mut [f64], pts: &[(DVec3, DVec3)], surface: &mut dyn FnMut(DVec3, DVec3) -> f64| {
+        if progress.cancelled() {
+            return Err(Error::Cancelled);
+        }
+        for (e, &(x, n)) in chunk.iter_mut().zip(pts) {
+            let n = n.normalize_or_zero();
+            *e = if emitting { surface(x, n) } else { 0.0 } + point_sources(scene, x, n);
+        }
+        progress.advance(pts.len() as u64);
+        Ok(())
+    };
+    let chunks = out.par_chunks_mut(CHUNK).zip(points.par_chunks(CHUNK));
+    match params.method {
+        IlluminanceMethod::Focused => chunks.try_for_each_init(
+            || FocusedView::new(params.resolution),
+            |view, (chunk, pts)| run(chunk, pts, &mut |x, n| view.illuminance(scene, x, n)),
+        ),
+        IlluminanceMethod::FormFactor(Method::Analytic) => {
+            let viewpoints = crate::geometry::Aabb::from_points(points.iter().map(|p| p.0));
+            let occluders = Occluders::with_viewpoints(&scene.scene, Some(viewpoints));
+            chunks.try_for_each_init(VisibleRegion::default, |region, (chunk, pts)| {
+                run(chunk, pts, &mut |x, n| {
+                    let mut e = 0.0;
+                    for &t in &scene.source.emitting {
+                        let t = t as usize;
+                        let tri = &scene.scene.triangles[t];
+                        let f = visible_factor(&occluders, region, x, n, tri, scene.scene.normals[t], t as u32);
+                        e += exitance[t] * f;
+                    }
+                    e
+                })
+            })
+        }
+        IlluminanceMethod::FormFactor(method) => {
+            let point = PointMethodParams { resolution: params.resolution, samples: params.samples, seed: params.seed };
+            let source_len = scene.source_len();
+            chunks.try_for_each_init(
+                || point_method(method, &point).expect("a sampling method"),
+                |m, (chunk, pts)| {
+                    run(chunk, pts, &mut |x, n| {
+                        let mut e = 0.0;
+                        m.point_factors(&scene.scene, x, n, &mut |t, f| {
+                            if (t as usize) < source_len {
+                                e += exitance[t as usize] * f;
+                            }
+                        });
+                        e
+                    })
+                },
+            )
+        }
+    }?;
+    Ok(out)
+}
+
+/// Σ over point sources of E = I cos θ / d² where the segment to the source is clear, lx.
+fn point_sources(scene: &LightScene, x: DVec3, n: DVec3) -> f64 {
+    let mut e = 0.0;
+    for s in &scene.point_sources {
+        let value = illuminance_from_point_source(s.position, &s.distribution, s.orientation, x, n);
+        if value <= 0.0 {
+            continue;
+        }
+        let origin = offset_ray_origin(x, n);
+        let ray = Ray { origin, dir: s.position - origin };
+        // The segment up to (not including) the source.
+        if !scene.scene.bvh.any_hit(&ray, 1.0 - 1e-9) {
+            e += value;
+        }
+    }
+    e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lighting::{Silent, SurfaceSource};
+    use crate::photometry::IntensityDistribution;
+    use crate::primitives;
+    use crate::Mesh;
+    use glam::DMat4;
+
+    /// A 1 m × 1 m emitter of 1,000 lm at z = 1 facing down.
+    fn square_emitter(cells: usize) -> Mesh {
+        let mut m = primitives::rectangle(1.0, 1.0, cells, cells).unwrap();
+        m.flip();
+        m.transform(DMat4::from_translation(DVec3::new(0.0, 0.0, 1.0)));
+        m
+    }
+
+    fn lux(scene: &LightScene, method: IlluminanceMethod, points: &[(DVec3, DVec3)]) -> Vec<f64> {
+        let params = IlluminanceParams { method, ..Default::default() };
+        illuminance(scene, points, &params, &Silent).unwrap()
+    }
+
+    #[test]
+    fn a_square_emitter_gives_the_closed_form_values() {
+        // Issue values: 239.456 lx under the centre, 180.369 lx at (0.5, 0), 39.583 lx at (1, 1).
+        for cells in [1, 4] {
+            let mesh = square_emitter(cells);
+            let exitance = vec![1000.0; mesh.len()];
+            let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
+            assert!((scene.emitted_flux() - 1000.0).abs() < 1e-9);
+            let up = DVec3::Z;
+            let points = [(DVec3::ZERO, up), (DVec3::new(0.5, 0.0, 0.0), up), (DVec3::new(1.0, 1.0, 0.0), up)];
+            let exact: Vec<f64> = points
+                .iter()
+                .map(|&(x, _)| {
+                    let c = [(-0.5, -0.5), (-0.5, 0.5), (0.5, 0.5), (0.5, -0.5)].map(|(a, b)| DVec3::new(a, b, 1.0));
+                    1000.0 * crate::formfactor::closed_form::polygon(x, up, &c)
+                })
+                .collect();
+            for (e, want) in exact.iter().zip([239.456, 180.369, 39.583]) {
+                assert!((e - want).abs() < 5e-4, "closed form {e} against the issue's {want}");
+            }
+            for method in [IlluminanceMethod::Focused, IlluminanceMethod::FormFactor(Method::Analytic)] {
+                let got = lux(&scene, method, &points);
+                for (g, e) in got.iter().zip(&exact) {
+                    assert!((g / e - 1.0).abs() < 1e-9, "{method:?} {cells}: {g} against {e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_blocker_casts_the_shadow_the_analytic_method_finds() {
+        // A plate half-way, covering part of the emitter's view from some points.
+        let mesh = square_emitter(2);
+        let mut plate = primitives::rectangle(0.4, 0.4, 1, 1).unwrap();
+        plate.transform(DMat4::from_translation(DVec3::new(0.25, 0.1, 0.5)));
+        let exitance = vec![1000.0; mesh.len()];
+        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[&plate], vec![]).unwrap();
+        let points: Vec<(DVec3, DVec3)> =
+            (0..9).map(|k| (DVec3::new(-0.4 + 0.15 * k as f64, 0.05 * k as f64, 0.0), DVec3::Z)).collect();
+        let exact = lux(&scene, IlluminanceMethod::FormFactor(Method::Analytic), &points);
+        let focused = lux(&scene, IlluminanceMethod::Focused, &points);
+        let unblocked = {
+            let s = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
+            lux(&s, IlluminanceMethod::Focused, &points)
+        };
+        assert!(exact.iter().zip(&unblocked).any(|(e, u)| e < &(0.9 * u)), "some point is shaded");
+        for ((f, e), u) in focused.iter().zip(&exact).zip(&unblocked) {
+            // Big triangles cut by the shadow: the error is about half a pixel along its edge.
+            assert!((f - e).abs() < 2e-3 * u, "focused {f} against exact {e} (unblocked {u})");
+        }
+    }
+
+    #[test]
+    fn a_point_source_follows_the_inverse_square_law_and_is_shadowed() {
+        let source = crate::lighting::PointSource {
+            name: "p".into(),
+            position: DVec3::new(0.0, 0.0, 2.0),
+            distribution: IntensityDistribution::uniform(100.0).unwrap(),
+            orientation: None,
+        };
+        let mut plate = primitives::rectangle(0.2, 0.2, 1, 1).unwrap();
+        plate.transform(DMat4::from_translation(DVec3::new(1.0, 0.0, 1.0)));
+        let scene = LightScene::new(&[], &[&plate], vec![source]).unwrap();
+        let points = [(DVec3::ZERO, DVec3::Z), (DVec3::new(2.0, 0.0, 0.0), DVec3::Z)];
+        let e = lux(&scene, IlluminanceMethod::Focused, &points);
+        assert!((e[0] - 100.0 / 4.0).abs() < 1e-12, "{}", e[0]);
+        assert_eq!(e[1], 0.0, "behind the plate");
+    }
+
+    #[test]
+    fn bad_points_and_methods_are_refused() {
+        let scene = LightScene::new(&[], &[], vec![]).unwrap();
+        let err = illuminance(&scene, &[(DVec3::NAN, DVec3::Z)], &IlluminanceParams::default(), &Silent);
+        assert!(err.unwrap_err().to_string().contains("point 0"));
+        assert!("pixel-count".parse::<IlluminanceMethod>().is_err());
+        assert_eq!("focused".parse::<IlluminanceMethod>().unwrap(), IlluminanceMethod::Focused);
+    }
+}

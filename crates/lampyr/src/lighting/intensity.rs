@@ -1,0 +1,189 @@
+//! The far-field luminous intensity distribution of surface emitters, self-occlusion included.
+//!
+//! Seen from far away in direction ω, a Lambertian triangle t of luminance L_t = M_t / π sends
+//! I_t(ω) = L_t A_t (n_t · ω) times the share of it that nothing hides, so
+//!
+//!   I(ω) = Σ_t (M_t / π) A_t max(n_t · ω, 0) v_t(ω),  cd,
+//!
+//! with v_t the visible share measured on a parallel projection along −ω, n × n pixels over the
+//! emitters' bounding sphere, counted as in [`super::focused`]: a triangle in full view gets its
+//! exact projected area. ∮ I dω is the flux that escapes the lamp.
+
+use rayon::prelude::*;
+
+use super::raster::{Raster, ScreenPoint, EMPTY, OCCLUDER};
+use super::sources::LightScene;
+use super::Progress;
+use crate::geometry::{orthonormal_basis, DMat3, DVec3};
+use crate::photometry::{direction, IntensityDistribution, Symmetry};
+use crate::{Error, Result};
+
+/// Buffers of a parallel view (one per thread).
+pub struct ParallelView {
+    raster: Raster,
+    resolution: usize,
+    screen: Vec<ScreenPoint>,
+    covered: Vec<f64>,
+    visible: Vec<f64>,
+}
+
+impl ParallelView {
+    pub fn new(resolution: usize) -> ParallelView {
+        let n = resolution.max(8);
+        ParallelView {
+            raster: Raster::new(n, n),
+            resolution: n,
+            screen: Vec::new(),
+            covered: Vec::new(),
+            visible: Vec::new(),
+        }
+    }
+
+    /// Luminous intensity of the source meshes of `scene` towards unit world direction `omega`, cd.
+    pub fn intensity(&mut self, scene: &LightScene, omega: DVec3) -> f64 {
+        let mut i = 0.0;
+        let g = &scene.source;
+        self.visible_areas(scene, omega, |t, area| i += g.exitance[t] / std::f64::consts::PI * area);
+        i
+    }
+
+    /// Calls `sink(t, A_t (n_t · ω) v_t)`, m², for every emitting source triangle seen from direction ω.
+    pub fn visible_areas(&mut self, scene: &LightScene, omega: DVec3, mut sink: impl FnMut(usize, f64)) {
+        let g = &scene.source;
+        let omega = omega.normalize_or_zero();
+        if g.emitting.is_empty() || omega == DVec3::ZERO {
+            return;
+        }
+        let (u, v) = orthonormal_basis(omega);
+        let r = g.radius;
+        let n = self.resolution;
+        self.raster.reset(-r, -r, 2.0 * r / n as f64, None);
+        self.screen.clear();
+        self.screen.extend(g.vertices.iter().map(|&p| {
+            let q = p - g.centre;
+            ScreenPoint { s: u.dot(q), t: v.dot(q), depth: omega.dot(q) }
+        }));
+        self.covered.clear();
+        self.covered.resize(g.triangles.len(), 0.0);
+        self.visible.clear();
+        self.visible.resize(g.triangles.len(), 0.0);
+        for (t, tri) in g.triangles.iter().enumerate() {
+            let facing = g.normals[t].dot(omega);
+            let front = facing > 0.0;
+            if !front && g.closed[t] {
+                continue;
+            }
+            let counted = front && g.exitance[t] > 0.0;
+            let item = if counted { t as u32 } else { OCCLUDER };
+            let c = self.raster.draw(&tri.map(|k| self.screen[k as usize]), item);
+            if counted {
+                self.covered[t] += c;
+            }
+        }
+        for &item in &self.raster.items {
+            if item < OCCLUDER {
+                self.visible[item as usize] += 1.0;
+            }
+        }
+        for &t in &g.emitting {
+            let t = t as usize;
+            let facing = g.normals[t].dot(omega);
+            if facing <= 0.0 {
+                continue;
+            }
+            let share = if self.covered[t] > 0.0 {
+                (self.visible[t] / self.covered[t]).min(1.0)
+            } else {
+                // Too small to cover a pixel centre: seen when nothing stands two sizes nearer.
+                let q = g.centroids[t] - g.centre;
+                let (s, tt, depth) = (u.dot(q), v.dot(q), omega.dot(q));
+                match self.raster.pixel_at(s, tt) {
+                    Some(p) if self.raster.items[p] != EMPTY && self.raster.depth[p] > depth + 2.0 * g.sizes[t] => 0.0,
+                    _ => 1.0,
+                }
+            };
+            if share > 0.0 {
+                sink(t, g.areas[t] * facing * share);
+            }
+        }
+    }
+}
+
+/// The intensity distribution I(C, γ), cd, of the source meshes of `scene` with no symmetry, C from
+/// 0° to 360° − `c_step` and γ from 0° to 180°, steps in degrees. `orientation` takes the
+/// photometric frame (γ = 0 along −z, C = 0 along +x) into the world (`None`: they coincide).
+pub fn intensity_distribution(
+    scene: &LightScene,
+    c_step: f64,
+    gamma_step: f64,
+    orientation: Option<DMat3>,
+    resolution: usize,
+    progress: &dyn Progress,
+) -> Result<IntensityDistribution> {
+    let count = |range: f64, step: f64, what: &str| -> Result<usize> {
+        let k = range / step;
+        if !(step > 0.0) || !k.is_finite() || (k - k.round()).abs() > 1e-9 || k.round() > 3600.0 {
+            return Err(Error::InvalidParameter(format!("the {what} step {step}° must divide {range}°")));
+        }
+        Ok(k.round() as usize)
+    };
+    let nc = count(360.0, c_step, "C")?;
+    let ng = count(180.0, gamma_step, "γ")? + 1;
+    let c_angles: Vec<f64> = (0..nc).map(|i| i as f64 * c_step).collect();
+    let gamma_angles: Vec<f64> = (0..ng).map(|j| (j as f64 * gamma_step).min(180.0)).collect();
+    let rotation = orientation.unwrap_or(DMat3::IDENTITY);
+    let mut values = vec![0.0; nc * ng];
+    values.par_chunks_mut(ng).enumerate().try_for_each_init(
+        || ParallelView::new(resolution),
+        |view, (i, plane)| {
+            if progress.cancelled() {
+                return Err(Error::Cancelled);
+            }
+            for (j, value) in plane.iter_mut().enumerate() {
+                *value = view.intensity(scene, rotation * direction(c_angles[i], gamma_angles[j]));
+            }
+            progress.advance(1);
+            Ok(())
+        },
+    )?;
+    IntensityDistribution::new(Symmetry::None, c_angles, gamma_angles, values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lamp::{GlobeLamp, Resolution};
+    use crate::lighting::{Silent, SurfaceSource};
+    use crate::primitives;
+
+    #[test]
+    fn a_flat_emitter_has_a_cosine_distribution() {
+        // A 1 m² square facing down, M = 1000 lm/m²: I(γ) = (1000 / π) cos γ below, 0 above.
+        let mut m = primitives::rectangle(1.0, 1.0, 3, 3).unwrap();
+        m.flip();
+        let exitance = vec![1000.0; m.len()];
+        let scene = LightScene::new(&[SurfaceSource { mesh: &m, exitance: &exitance }], &[], vec![]).unwrap();
+        let d = intensity_distribution(&scene, 30.0, 10.0, None, 64, &Silent).unwrap();
+        for &g in d.gamma_angles() {
+            let want = if g < 90.0 { 1000.0 / std::f64::consts::PI * g.to_radians().cos() } else { 0.0 };
+            let got = d.intensity_at(30.0, g);
+            assert!((got - want).abs() < 1e-9 * 1000.0, "γ {g}: {got} against {want}");
+        }
+        // ∮ I dω is the emitted flux.
+        assert!((d.total_flux() / 1000.0 - 1.0).abs() < 5e-3, "{}", d.total_flux());
+    }
+
+    #[test]
+    fn a_globe_shines_evenly() {
+        let globe = GlobeLamp { resolution: Resolution::around(48), base: None, ..Default::default() };
+        let mesh = globe.mesh().unwrap();
+        let area = mesh.area();
+        let exitance = vec![1000.0 / area; mesh.len()];
+        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
+        let d = intensity_distribution(&scene, 15.0, 15.0, None, 128, &Silent).unwrap();
+        let want = 1000.0 / (4.0 * std::f64::consts::PI);
+        for v in d.values() {
+            assert!((v / want - 1.0).abs() < 5e-3, "{v} against {want}");
+        }
+    }
+}

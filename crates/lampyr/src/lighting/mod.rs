@@ -1,0 +1,62 @@
+//! Light from lamps onto receivers: illuminance with the lamp's self-occlusion, the lamp's
+//! self-interception and escape efficiency, its far-field intensity distribution, and the distance
+//! beyond which it acts as a point source.
+//!
+//! - [`sources`]: surface emitters (exitance per triangle), point sources, occluders.
+//! - [`focused`]: point form factors to the visible parts of the emitters from one view aimed at
+//!   them (exact for triangles in full view).
+//! - [`illuminance`]: E = Σ_t M_t F_t + Σ_s I_s cos θ / d², lx, at many points in parallel.
+//! - [`interception`]: the share of emitted flux that lands on the lamp itself, and what escapes
+//!   when the tube reflects and transmits.
+//! - [`intensity`]: I(C, γ) = Σ_t L_t A_t,visible,projected(ω), cd.
+//! - [`distance`]: near field against far field, the photometric distance.
+//!
+//! Units: lengths m, areas m², exitance lm/m², luminance cd/m², intensity cd, illuminance lx,
+//! flux lm (or W, W/m², W/sr and W/m² throughout for radiometric work).
+
+pub mod distance;
+pub mod focused;
+pub mod illuminance;
+pub mod intensity;
+pub mod interception;
+mod raster;
+pub mod sources;
+
+pub use focused::FocusedView;
+pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
+pub use sources::{LightScene, PointSource, SurfaceSource};
+
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// Progress of a long computation, reported from worker threads, and a way to cancel it.
+pub trait Progress: Sync {
+    /// `done` more units of work are finished.
+    fn advance(&self, done: u64);
+    /// Whether the caller wants the computation to stop (checked between units of work).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// No progress reporting, never cancelled.
+pub struct Silent;
+
+impl Progress for Silent {
+    fn advance(&self, _done: u64) {}
+}
+
+/// A counter and a cancel flag, for callers that poll.
+#[derive(Default)]
+pub struct Counter {
+    pub done: AtomicU64,
+    pub cancel: AtomicBool,
+}
+
+impl Progress for Counter {
+    fn advance(&self, done: u64) {
+        self.done.fetch_add(done, Ordering::Relaxed);
+    }
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}

@@ -1,0 +1,168 @@
+//! What emits and what shades: surface emitters (triangles with the exitance leaving their front
+//! sides), point sources with intensity distributions, and every occluding triangle.
+
+use glam::DMat3;
+
+use crate::geometry::{Aabb, DVec3};
+use crate::photometry::IntensityDistribution;
+use crate::{Error, Mesh, Result, Scene};
+
+/// A point source: E = I(ω) cos θ / d² (eq. 1 of the paper) where nothing blocks the segment.
+#[derive(Clone, Debug)]
+pub struct PointSource {
+    pub name: String,
+    /// Position, m.
+    pub position: DVec3,
+    /// Luminous intensity, cd, in the source's own photometric frame.
+    pub distribution: IntensityDistribution,
+    /// The rotation taking the photometric frame (γ = 0 along −z, C = 0 along +x) into the world;
+    /// `None`: they coincide.
+    pub orientation: Option<DMat3>,
+}
+
+/// A surface emitter: a mesh and the exitance M, lm/m² (W/m² in radiometric work), leaving the
+/// front side of each of its triangles; M = π L for a Lambertian surface of luminance L.
+pub struct SurfaceSource<'a> {
+    pub mesh: &'a Mesh,
+    /// Exitance per triangle (0 where it does not emit), lm/m².
+    pub exitance: &'a [f64],
+}
+
+/// The indexed geometry of the source meshes, for projecting every vertex once per view.
+pub(crate) struct SourceGeometry {
+    pub vertices: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub normals: Vec<DVec3>,
+    pub areas: Vec<f64>,
+    pub centroids: Vec<DVec3>,
+    /// Longest edge of each triangle, m.
+    pub sizes: Vec<f64>,
+    /// Exitance leaving the front side of each triangle, lm/m².
+    pub exitance: Vec<f64>,
+    /// Whether the triangle belongs to a closed surface (its back side is never seen from outside).
+    pub closed: Vec<bool>,
+    /// Triangles with exitance > 0.
+    pub emitting: Vec<u32>,
+    /// A sphere around every emitting triangle.
+    pub centre: DVec3,
+    pub radius: f64,
+}
+
+impl SourceGeometry {
+    /// Recomputes the emitting triangles and the sphere around them.
+    fn refresh(&mut self) {
+        let g = self;
+        g.emitting = (0..g.triangles.len() as u32).filter(|&t| g.exitance[t as usize] > 0.0).collect();
+        let corners = || g.emitting.iter().flat_map(|&t| g.triangles[t as usize]).map(|v| g.vertices[v as usize]);
+        let bounds = Aabb::from_points(corners());
+        if g.emitting.is_empty() {
+            (g.centre, g.radius) = (DVec3::ZERO, 0.0);
+            return;
+        }
+        let centre = (bounds.min + bounds.max) * 0.5;
+        let r2 = corners().map(|v| (v - centre).length_squared()).fold(0.0, f64::max);
+        // A hair larger, so that rounding never puts an emitting corner outside.
+        g.centre = centre;
+        g.radius = r2.sqrt() * (1.0 + 1e-9) + 1e-12 * (1.0 + centre.abs().max_element());
+    }
+}
+
+/// Emitters and occluders, ready for illuminance and intensity queries.
+pub struct LightScene {
+    /// Every occluding triangle: the source meshes' triangles first (in order), then the blockers'.
+    pub scene: Scene,
+    pub(crate) source: SourceGeometry,
+    pub point_sources: Vec<PointSource>,
+}
+
+impl LightScene {
+    /// A scene of surface emitters `sources` (which also shade, themselves included), opaque
+    /// `blockers` and `point_sources`.
+    pub fn new(sources: &[SurfaceSource<'_>], blockers: &[&Mesh], point_sources: Vec<PointSource>) -> Result<Self> {
+        let mut g = SourceGeometry {
+            vertices: Vec::new(),
+            triangles: Vec::new(),
+            normals: Vec::new(),
+            areas: Vec::new(),
+            centroids: Vec::new(),
+            sizes: Vec::new(),
+            exitance: Vec::new(),
+            closed: Vec::new(),
+            emitting: Vec::new(),
+            centre: DVec3::ZERO,
+            radius: 0.0,
+        };
+        for source in sources {
+            let mesh = source.mesh;
+            if source.exitance.len() != mesh.len() {
+                return Err(Error::InvalidParameter(format!(
+                    "emitter {}: {} exitance values for {} triangles",
+                    mesh.name,
+                    source.exitance.len(),
+                    mesh.len()
+                )));
+            }
+            if let Some((t, m)) = source.exitance.iter().enumerate().find(|(_, m)| !m.is_finite() || **m < 0.0) {
+                return Err(Error::InvalidParameter(format!(
+                    "emitter {}: triangle {t} has exitance {m}; it must be finite and not negative",
+                    mesh.name
+                )));
+            }
+            let closed = crate::lamp::check::closed_surface(mesh).is_ok();
+            let first = g.vertices.len() as u32;
+            g.vertices.extend(&mesh.vertices);
+            for (t, tri) in mesh.triangles.iter().enumerate() {
+                let [a, b, c] = mesh.triangle(t);
+                let cross = (b - a).cross(c - a);
+                g.triangles.push([tri[0] + first, tri[1] + first, tri[2] + first]);
+                g.normals.push(cross.normalize_or_zero());
+                g.areas.push(0.5 * cross.length());
+                g.centroids.push((a + b + c) / 3.0);
+                g.sizes.push((b - a).length().max((c - b).length()).max((a - c).length()));
+                g.exitance.push(source.exitance[t]);
+                g.closed.push(closed);
+            }
+        }
+        g.refresh();
+        let meshes: Vec<&Mesh> = sources.iter().map(|s| s.mesh).chain(blockers.iter().copied()).collect();
+        let scene = Scene::new(&meshes);
+        Ok(LightScene { scene, source: g, point_sources })
+    }
+
+    /// Number of source triangles (the first triangles of [`LightScene::scene`]).
+    pub fn source_len(&self) -> usize {
+        self.source.triangles.len()
+    }
+
+    /// Total flux leaving the front sides of the emitting triangles, Σ M_t A_t, lm.
+    pub fn emitted_flux(&self) -> f64 {
+        self.source.emitting.iter().map(|&t| self.source.exitance[t as usize] * self.source.areas[t as usize]).sum()
+    }
+
+    /// Sphere around every emitting triangle: centre and radius, m.
+    pub fn emitter_bounds(&self) -> (DVec3, f64) {
+        (self.source.centre, self.source.radius)
+    }
+
+    /// Replaces the exitance of the source triangles (after a radiosity solve), lm/m².
+    pub fn set_exitance(&mut self, exitance: &[f64]) -> Result<()> {
+        if exitance.len() != self.source.exitance.len() {
+            return Err(Error::InvalidParameter(format!(
+                "{} exitance values for {} source triangles",
+                exitance.len(),
+                self.source.exitance.len()
+            )));
+        }
+        if let Some((t, m)) = exitance.iter().enumerate().find(|(_, m)| !m.is_finite() || **m < 0.0) {
+            return Err(Error::InvalidParameter(format!("source triangle {t} has exitance {m}")));
+        }
+        self.source.exitance.copy_from_slice(exitance);
+        self.source.refresh();
+        Ok(())
+    }
+
+    /// Exitance of each source triangle, lm/m².
+    pub fn exitance(&self) -> &[f64] {
+        &self.source.exitance
+    }
+}
