@@ -26,6 +26,8 @@ use crate::geometry::{orthonormal_basis, DVec3};
 
 /// Beyond this many longest edges the centroid formula replaces Lambert's.
 const FAR_RATIO: f64 = 50.0;
+/// Covered weight of a triangle whose cluster was found hidden.
+const HIDDEN: f64 = -1.0;
 
 /// One planar face of the view: a frame (u, v, w), its window on the plane w = 1 and its pixels.
 struct ViewFace {
@@ -41,8 +43,11 @@ pub struct FocusedView {
     camera: Vec<DVec3>,
     covered: Vec<f64>,
     visible: Vec<f64>,
+    /// Whether each source triangle's pixels are weighed (else counted).
+    weighted: Vec<bool>,
     clipped: Vec<DVec3>,
     candidates: Vec<u32>,
+    order: Vec<(f64, u32)>,
 }
 
 impl FocusedView {
@@ -58,8 +63,10 @@ impl FocusedView {
             camera: Vec::new(),
             covered: Vec::new(),
             visible: Vec::new(),
+            weighted: Vec::new(),
             clipped: Vec::new(),
             candidates: Vec::new(),
+            order: Vec::new(),
         }
     }
 
@@ -93,6 +100,8 @@ impl FocusedView {
         self.covered.resize(source_len, 0.0);
         self.visible.clear();
         self.visible.resize(source_len, 0.0);
+        self.weighted.clear();
+        self.weighted.resize(source_len, false);
 
         let cube = d * (60f64).to_radians().sin() <= g.radius;
         if cube {
@@ -106,7 +115,8 @@ impl FocusedView {
         for face in faces {
             for (p, &item) in face.raster.items.iter().enumerate() {
                 if item < OCCLUDER {
-                    self.visible[item as usize] += face.raster.pixel_weight(p);
+                    let t = item as usize;
+                    self.visible[t] += if self.weighted[t] { face.raster.pixel_weight(p) } else { 1.0 };
                 }
             }
         }
@@ -120,6 +130,8 @@ impl FocusedView {
             }
             let share = if self.covered[t] > 0.0 {
                 (self.visible[t] / self.covered[t]).min(1.0)
+            } else if self.covered[t] == HIDDEN {
+                0.0
             } else if centroid_visible(faces, x, g.centroids[t], g.sizes[t]) {
                 1.0
             } else {
@@ -167,37 +179,36 @@ impl FocusedView {
         self.focused.raster.reset(-half, -half, pixel, Some(h));
         let frame = self.focused.frame;
         let near = 1e-9 * d;
-        draw_sources(scene, x, frame, near, &mut self.focused.raster, &mut self.camera, &mut self.covered);
-
         // Occluders beyond the sources that may meet the cone, nearer than its far end.
         let (sin_a, cos_a) = (g.radius / d, (1.0 - (g.radius / d).powi(2)).max(0.0).sqrt());
         let far = d + g.radius;
         self.candidates.clear();
         let source_len = g.triangles.len() as u32;
         let candidates = &mut self.candidates;
-        scene.scene.bvh.visit_overlapping(
-            |bounds| {
-                let centre = (bounds.min + bounds.max) * 0.5;
-                let rho = (bounds.max - bounds.min).length() * 0.5;
-                let r = centre - x;
-                let along = r.dot(w);
-                let dist = r.length();
-                if along < -rho || dist - rho > far {
-                    return false;
-                }
-                let perp = (dist * dist - along * along).max(0.0).sqrt();
-                perp * cos_a - along * sin_a <= rho
-            },
-            |t| {
-                if t >= source_len {
-                    candidates.push(t);
-                }
-            },
-        );
+        if let Some(blockers) = &scene.blockers {
+            blockers.visit_overlapping(
+                |bounds| {
+                    let centre = (bounds.min + bounds.max) * 0.5;
+                    let rho = (bounds.max - bounds.min).length() * 0.5;
+                    let r = centre - x;
+                    let along = r.dot(w);
+                    let dist = r.length();
+                    if along < -rho || dist - rho > far {
+                        return false;
+                    }
+                    let perp = (dist * dist - along * along).max(0.0).sqrt();
+                    perp * cos_a - along * sin_a <= rho
+                },
+                |t| candidates.push(source_len + t),
+            );
+        }
         for &t in &self.candidates {
             let tri = scene.scene.triangles[t as usize];
             draw_occluder(&tri, x, n, frame, near, &mut self.focused.raster, &mut self.clipped);
         }
+        let raster = &mut self.focused.raster;
+        let (covered, weighted) = (&mut self.covered, &mut self.weighted);
+        draw_sources(scene, x, frame, near, raster, &mut self.camera, covered, weighted, &mut self.order, true);
         true
     }
 
@@ -213,7 +224,9 @@ impl FocusedView {
             let t_min = if k == 0 { -1.0 } else { 0.0 };
             let h = if k == 0 { [0.0, 0.0, 1.0] } else { [0.0, 1.0, 0.0] };
             face.raster.reset(-1.0, t_min, cell, Some(h));
-            draw_sources(scene, x, face.frame, near, &mut face.raster, &mut self.camera, &mut self.covered);
+            let raster = &mut face.raster;
+            let (covered, weighted) = (&mut self.covered, &mut self.weighted);
+            draw_sources(scene, x, face.frame, near, raster, &mut self.camera, covered, weighted, &mut self.order, false);
             let source_len = scene.source.triangles.len();
             for t in source_len..scene.scene.len() {
                 let tri = scene.scene.triangles[t];
@@ -237,6 +250,7 @@ fn project(q: DVec3) -> ScreenPoint {
 }
 
 /// Renders every source triangle into `raster`, counting covered pixels of the emitting front ones.
+#[allow(clippy::too_many_arguments)]
 fn draw_sources(
     scene: &LightScene,
     x: DVec3,
@@ -245,30 +259,53 @@ fn draw_sources(
     raster: &mut Raster,
     camera: &mut Vec<DVec3>,
     covered: &mut [f64],
+    weighted: &mut [bool],
+    order: &mut Vec<(f64, u32)>,
+    cull: bool,
 ) {
     let g = &scene.source;
     camera.clear();
     camera.extend(g.vertices.iter().map(|&p| to_camera(&frame, x, p)));
+    // Clusters nearest first, so that those hidden behind them are found and skipped.
+    order.clear();
+    order.extend(g.clusters.iter().enumerate().map(|(k, c)| ((c.centre - x).length_squared(), k as u32)));
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut clipped = Vec::new();
-    for (t, tri) in g.triangles.iter().enumerate() {
-        let a = g.vertices[tri[0] as usize];
-        let front = g.normals[t].dot(x - a) > 0.0;
-        if !front && g.closed[t] {
-            continue; // the back of a closed surface is hidden by its front
-        }
-        let q = tri.map(|v| camera[v as usize]);
-        if q.iter().all(|p| p.z <= near) {
+    for &(_, k) in order.iter() {
+        let cluster = &g.clusters[k as usize];
+        let members = &g.order[cluster.members.clone()];
+        if cull && raster.sphere_hidden(to_camera(&frame, x, cluster.centre), cluster.radius) {
+            for &t in members {
+                covered[t as usize] = HIDDEN;
+            }
             continue;
         }
-        let counted = front && g.exitance[t] > 0.0;
-        let item = if counted { t as u32 } else { OCCLUDER };
-        if q.iter().all(|p| p.z > near) {
-            let c = raster.draw(&q.map(project), item);
-            if counted {
-                covered[t] += c;
+        for &t in members {
+            let t = t as usize;
+            let tri = &g.triangles[t];
+            let a = g.vertices[tri[0] as usize];
+            let front = g.normals[t].dot(x - a) > 0.0;
+            if !front && g.closed[t] {
+                continue; // the back of a closed surface is hidden by its front
             }
-        } else {
-            let c = draw_clipped(&q, near, raster, item, &mut clipped);
+            let q = tri.map(|v| camera[v as usize]);
+            if q.iter().all(|p| p.z <= near) {
+                continue;
+            }
+            let counted = front && g.exitance[t] > 0.0;
+            let item = if counted { t as u32 } else { OCCLUDER };
+            // Clipped triangles and the hemicube's faces (no culling) always weigh their pixels.
+            let c = if q.iter().all(|p| p.z > near) {
+                let v = q.map(project);
+                let width = v[0].s.max(v[1].s).max(v[2].s) - v[0].s.min(v[1].s).min(v[2].s);
+                let height = v[0].t.max(v[1].t).max(v[2].t) - v[0].t.min(v[1].t).min(v[2].t);
+                let weigh = counted && (!cull || raster.worth_weighing(width, height));
+                weighted[t] |= weigh;
+                raster.draw(&v, item, weigh)
+            } else {
+                weighted[t] |= counted;
+                draw_clipped(&q, near, raster, item, &mut clipped)
+            };
             if counted {
                 covered[t] += c;
             }
@@ -296,7 +333,7 @@ fn draw_occluder(
         return;
     }
     if q.iter().all(|p| p.z > near) {
-        raster.draw(&q.map(project), OCCLUDER);
+        raster.draw(&q.map(project), OCCLUDER, false);
     } else {
         draw_clipped(&q, near, raster, OCCLUDER, clipped);
     }
@@ -309,7 +346,7 @@ fn draw_clipped(q: &[DVec3; 3], near: f64, raster: &mut Raster, item: u32, clipp
     for k in 1..clipped.len().saturating_sub(1) {
         let tri = [clipped[0], clipped[k], clipped[k + 1]];
         if tri.iter().all(|p| p.z > 0.0) {
-            covered += raster.draw(&tri.map(project), item);
+            covered += raster.draw(&tri.map(project), item, true);
         }
     }
     covered

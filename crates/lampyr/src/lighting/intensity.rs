@@ -75,7 +75,7 @@ impl ParallelView {
             }
             let counted = front && g.exitance[t] > 0.0;
             let item = if counted { t as u32 } else { OCCLUDER };
-            let c = self.raster.draw(&tri.map(|k| self.screen[k as usize]), item);
+            let c = self.raster.draw(&tri.map(|k| self.screen[k as usize]), item, false);
             if counted {
                 self.covered[t] += c;
             }

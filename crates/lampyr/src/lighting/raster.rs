@@ -40,7 +40,11 @@ pub(crate) struct Raster {
     pub weight_plane: Option<[f64; 3]>,
     pub depth: Vec<f64>,
     pub items: Vec<u32>,
+    inverse_pixel: f64,
 }
+
+/// A triangle narrower than this many pixels both ways counts its pixels.
+const SMALL: f64 = 6.0;
 
 impl Raster {
     pub fn new(columns: usize, rows: usize) -> Raster {
@@ -53,6 +57,7 @@ impl Raster {
             weight_plane: None,
             depth: vec![f64::NEG_INFINITY; columns * rows],
             items: vec![EMPTY; columns * rows],
+            inverse_pixel: columns.max(1) as f64 / 2.0,
         }
     }
 
@@ -61,6 +66,7 @@ impl Raster {
         self.s_min = s_min;
         self.t_min = t_min;
         self.pixel = pixel;
+        self.inverse_pixel = 1.0 / pixel;
         self.weight_plane = weight_plane;
         self.depth.fill(f64::NEG_INFINITY);
         self.items.fill(EMPTY);
@@ -107,9 +113,60 @@ impl Raster {
         self.weight(self.s_centre(i), self.t_centre(j))
     }
 
-    /// Scan-converts a triangle; returns the summed weight of the pixel centres it covers (before the
-    /// depth test). Each covered pixel whose stored depth is smaller takes `item` and the depth.
-    pub fn draw(&mut self, v: &[ScreenPoint; 3], item: u32) -> f64 {
+    /// Whether a sphere (camera-space centre `q`, radius `r`, perspective) is hidden: every pixel
+    /// centre of its conservative screen box already holds a surface nearer than its nearest point.
+    /// A box holding no pixel centre is not hidden.
+    pub fn sphere_hidden(&self, q: glam::DVec3, r: f64) -> bool {
+        let (z0, z1) = (q.z - r, q.z + r);
+        if z0 <= 0.0 {
+            return false;
+        }
+        let (s_lo, s_hi) = (((q.x - r) / z0).min((q.x - r) / z1), ((q.x + r) / z0).max((q.x + r) / z1));
+        let (t_lo, t_hi) = (((q.y - r) / z0).min((q.y - r) / z1), ((q.y + r) / z0).max((q.y + r) / z1));
+        let inv = 1.0 / self.pixel;
+        let Some((i0, i1)) =
+            index_range((s_lo - self.s_min) * inv - 0.5, (s_hi - self.s_min) * inv - 0.5, self.columns)
+        else {
+            return false;
+        };
+        let Some((j0, j1)) = index_range((t_lo - self.t_min) * inv - 0.5, (t_hi - self.t_min) * inv - 0.5, self.rows)
+        else {
+            return false;
+        };
+        let nearest = 1.0 / z0;
+        for j in j0..=j1 {
+            let row = &self.depth[j * self.columns + i0..=j * self.columns + i1];
+            if row.iter().any(|&d| !(d > nearest)) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Whether a triangle spanning `width` × `height` screen units is worth weighing pixel by pixel
+    /// (else its pixels are counted: over a few pixels the weight hardly changes, and the visible
+    /// share is a ratio).
+    #[inline]
+    pub fn worth_weighing(&self, width: f64, height: f64) -> bool {
+        self.weight_plane.is_some() && width.max(height) * self.inverse_pixel >= SMALL
+    }
+
+    /// Scan-converts a triangle; returns the summed weight of the pixel centres it covers (with
+    /// `weigh`; else their number) before the depth test. Pixels below the tangent plane are
+    /// skipped; each covered pixel whose stored depth is smaller takes `item` and the depth.
+    pub fn draw(&mut self, v: &[ScreenPoint; 3], item: u32, weigh: bool) -> f64 {
+        // Pixel bounds of the screen box.
+        let s_lo = v[0].s.min(v[1].s).min(v[2].s);
+        let s_hi = v[0].s.max(v[1].s).max(v[2].s);
+        let t_lo = v[0].t.min(v[1].t).min(v[2].t);
+        let t_hi = v[0].t.max(v[1].t).max(v[2].t);
+        // Padded by a hair: the exact edge tests decide.
+        let (inv, pad) = (self.inverse_pixel, 1e-7);
+        let s_range = ((s_lo - self.s_min) * inv - 0.5 - pad, (s_hi - self.s_min) * inv - 0.5 + pad);
+        let t_range = ((t_lo - self.t_min) * inv - 0.5 - pad, (t_hi - self.t_min) * inv - 0.5 + pad);
+        let Some((i0, i1)) = index_range(s_range.0, s_range.1, self.columns) else { return 0.0 };
+        let Some((j0, j1)) = index_range(t_range.0, t_range.1, self.rows) else { return 0.0 };
+
         // Orientation: counter-clockwise on screen (a flip negates every coefficient exactly).
         let edge = |a: &ScreenPoint, b: &ScreenPoint| [a.t - b.t, b.s - a.s, a.s * b.t - b.s * a.t];
         let mut e = [edge(&v[1], &v[2]), edge(&v[2], &v[0]), edge(&v[0], &v[1])];
@@ -134,40 +191,30 @@ impl Raster {
         };
         let d0 = v[0].depth - ds * v[0].s - dt * v[0].t;
 
-        // Pixel bounds of the screen box.
-        let s_lo = v[0].s.min(v[1].s).min(v[2].s);
-        let s_hi = v[0].s.max(v[1].s).max(v[2].s);
-        let t_lo = v[0].t.min(v[1].t).min(v[2].t);
-        let t_hi = v[0].t.max(v[1].t).max(v[2].t);
-        // Padded by a hair: the exact edge tests decide.
-        let (inv, pad) = (1.0 / self.pixel, 1e-7);
-        let s_range = ((s_lo - self.s_min) * inv - 0.5 - pad, (s_hi - self.s_min) * inv - 0.5 + pad);
-        let t_range = ((t_lo - self.t_min) * inv - 0.5 - pad, (t_hi - self.t_min) * inv - 0.5 + pad);
-        let Some((i0, i1)) = index_range(s_range.0, s_range.1, self.columns) else { return 0.0 };
-        let Some((j0, j1)) = index_range(t_range.0, t_range.1, self.rows) else { return 0.0 };
-
-        let h = self.weight_plane;
+        let h = self.weight_plane.filter(|_| weigh);
+        let tl = tl.map(u8::from);
         let mut covered = 0.0;
         for j in j0..=j1 {
             let t = self.t_centre(j);
             let row = [e[0][1] * t + e[0][2], e[1][1] * t + e[1][2], e[2][1] * t + e[2][2]];
             let depth_row = dt * t + d0;
             let base = j * self.columns;
+            let t2 = 1.0 + t * t;
             for i in i0..=i1 {
                 let s = self.s_centre(i);
                 let e0 = e[0][0] * s + row[0];
                 let e1 = e[1][0] * s + row[1];
                 let e2 = e[2][0] * s + row[2];
-                let inside = (e0 > 0.0 || (e0 == 0.0 && tl[0]))
-                    && (e1 > 0.0 || (e1 == 0.0 && tl[1]))
-                    && (e2 > 0.0 || (e2 == 0.0 && tl[2]));
-                if !inside {
+                let inside = (u8::from(e0 > 0.0) | (u8::from(e0 == 0.0) & tl[0]))
+                    & (u8::from(e1 > 0.0) | (u8::from(e1 == 0.0) & tl[1]))
+                    & (u8::from(e2 > 0.0) | (u8::from(e2 == 0.0) & tl[2]));
+                if inside == 0 {
                     continue;
                 }
                 let w = match h {
                     None => 1.0,
                     Some(h) => {
-                        let q = 1.0 + s * s + t * t;
+                        let q = t2 + s * s;
                         let w = (h[0] * s + h[1] * t + h[2]) / (q * q);
                         if w < 0.0 {
                             continue;
@@ -175,13 +222,18 @@ impl Raster {
                         w
                     }
                 };
+                if let Some(plane) = self.weight_plane {
+                    // Below the tangent plane (small triangles test the sign alone).
+                    if h.is_none() && plane[0] * s + plane[1] * t + plane[2] < 0.0 {
+                        continue;
+                    }
+                }
                 covered += w;
                 let d = ds * s + depth_row;
                 let p = base + i;
-                if d > self.depth[p] {
-                    self.depth[p] = d;
-                    self.items[p] = item;
-                }
+                let nearer = d > self.depth[p];
+                self.depth[p] = if nearer { d } else { self.depth[p] };
+                self.items[p] = if nearer { item } else { self.items[p] };
             }
         }
         covered
@@ -195,8 +247,10 @@ fn index_range(first: f64, last: f64, count: usize) -> Option<(usize, usize)> {
     if first.is_nan() || last.is_nan() || last < 0.0 || first > top {
         return None;
     }
-    let lo = first.max(0.0).ceil() as usize;
-    let hi = last.min(top).floor() as usize;
+    let (first, last) = (first.max(0.0), last.min(top));
+    // Both are non-negative here: truncation is floor, and ceil is one more unless exact.
+    let lo = first as usize + usize::from((first as usize as f64) < first);
+    let hi = last as usize;
     (lo <= hi).then_some((lo, hi))
 }
 
@@ -213,8 +267,8 @@ mod tests {
         // The square [-0.6, 0.6]² cut along a diagonal, on a 64² grid over [-1, 1]².
         let mut r = Raster::new(64, 64);
         r.reset(-1.0, -1.0, 2.0 / 64.0, None);
-        let a = r.draw(&[p(-0.6, -0.6), p(0.6, -0.6), p(0.6, 0.6)], 0);
-        let b = r.draw(&[p(-0.6, -0.6), p(0.6, 0.6), p(-0.6, 0.6)], 1);
+        let a = r.draw(&[p(-0.6, -0.6), p(0.6, -0.6), p(0.6, 0.6)], 0, false);
+        let b = r.draw(&[p(-0.6, -0.6), p(0.6, 0.6), p(-0.6, 0.6)], 1, false);
         // Pixel centres inside [-0.6, 0.6]: 0.6 / (1/32) = 19.2 → 38 columns.
         assert_eq!(a + b, 38.0 * 38.0);
         let owned = r.items.iter().filter(|&&i| i != EMPTY).count() as f64;
@@ -231,8 +285,8 @@ mod tests {
             ScreenPoint { s: 3.0, t: -1.0, depth: 2.0 },
             ScreenPoint { s: -1.0, t: 3.0, depth: 2.0 },
         ];
-        assert_eq!(r.draw(&far, 0), 32.0 * 32.0);
-        assert_eq!(r.draw(&near, 1), 32.0 * 32.0);
+        assert_eq!(r.draw(&far, 0, false), 32.0 * 32.0);
+        assert_eq!(r.draw(&near, 1, false), 32.0 * 32.0);
         assert!(r.items.iter().all(|&i| i == 1));
         // Only s ≥ 0 counts, with the perspective weight.
         r.reset(-1.0, -1.0, 2.0 / 32.0, Some([1.0, 0.0, 0.0]));
@@ -242,7 +296,7 @@ mod tests {
                 want += r.weight(r.s_centre(i), r.t_centre(j));
             }
         }
-        assert!((r.draw(&far, 0) - want).abs() < 1e-12 * want);
+        assert!((r.draw(&far, 0, true) - want).abs() < 1e-12 * want);
         assert_eq!(r.items.iter().filter(|&&i| i == 0).count(), 16 * 32);
     }
 }

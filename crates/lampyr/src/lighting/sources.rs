@@ -46,9 +46,63 @@ pub(crate) struct SourceGeometry {
     /// A sphere around every emitting triangle.
     pub centre: DVec3,
     pub radius: f64,
+    /// Source triangles in Morton order of their centroids, cut into clusters of nearby triangles.
+    pub order: Vec<u32>,
+    pub clusters: Vec<Cluster>,
+}
+
+/// Consecutive triangles of [`SourceGeometry::order`] and a sphere around them.
+pub(crate) struct Cluster {
+    pub centre: DVec3,
+    pub radius: f64,
+    pub members: std::ops::Range<usize>,
+}
+
+/// Triangles per cluster.
+const CLUSTER_SIZE: usize = 32;
+
+/// Spreads the low 21 bits of `v` to every third bit.
+fn spread_bits(v: u64) -> u64 {
+    let mut x = v & 0x1f_ffff;
+    x = (x | x << 32) & 0x1f00000000ffff;
+    x = (x | x << 16) & 0x1f0000ff0000ff;
+    x = (x | x << 8) & 0x100f00f00f00f00f;
+    x = (x | x << 4) & 0x10c30c30c30c30c3;
+    (x | x << 2) & 0x1249249249249249
 }
 
 impl SourceGeometry {
+    /// Orders the triangles along a Morton curve and cuts the order into clusters.
+    fn build_clusters(&mut self) {
+        let bounds = Aabb::from_points(self.centroids.iter().copied());
+        let extent = (bounds.max - bounds.min).max_element().max(f64::MIN_POSITIVE);
+        let scale = ((1u64 << 21) - 1) as f64 / extent;
+        let code = |c: DVec3| {
+            let q = (c - bounds.min) * scale;
+            spread_bits(q.x as u64) | spread_bits(q.y as u64) << 1 | spread_bits(q.z as u64) << 2
+        };
+        let mut keyed: Vec<(u64, u32)> =
+            self.centroids.iter().enumerate().map(|(t, &c)| (code(c), t as u32)).collect();
+        keyed.sort_unstable();
+        self.order = keyed.into_iter().map(|k| k.1).collect();
+        self.clusters = (0..self.order.len())
+            .step_by(CLUSTER_SIZE)
+            .map(|start| {
+                let members = start..(start + CLUSTER_SIZE).min(self.order.len());
+                let corners = || {
+                    self.order[members.clone()]
+                        .iter()
+                        .flat_map(|&t| self.triangles[t as usize])
+                        .map(|v| self.vertices[v as usize])
+                };
+                let b = Aabb::from_points(corners());
+                let centre = (b.min + b.max) * 0.5;
+                let radius = corners().map(|v| (v - centre).length()).fold(0.0, f64::max) * (1.0 + 1e-9);
+                Cluster { centre, radius, members }
+            })
+            .collect();
+    }
+
     /// Recomputes the emitting triangles and the sphere around them.
     fn refresh(&mut self) {
         let g = self;
@@ -72,6 +126,8 @@ pub struct LightScene {
     /// Every occluding triangle: the source meshes' triangles first (in order), then the blockers'.
     pub scene: Scene,
     pub(crate) source: SourceGeometry,
+    /// A BVH over the blockers' triangles alone (index k is scene triangle source_len + k).
+    pub(crate) blockers: Option<crate::bvh::Bvh>,
     pub point_sources: Vec<PointSource>,
 }
 
@@ -91,6 +147,8 @@ impl LightScene {
             emitting: Vec::new(),
             centre: DVec3::ZERO,
             radius: 0.0,
+            order: Vec::new(),
+            clusters: Vec::new(),
         };
         for source in sources {
             let mesh = source.mesh;
@@ -124,9 +182,12 @@ impl LightScene {
             }
         }
         g.refresh();
+        g.build_clusters();
         let meshes: Vec<&Mesh> = sources.iter().map(|s| s.mesh).chain(blockers.iter().copied()).collect();
         let scene = Scene::new(&meshes);
-        Ok(LightScene { scene, source: g, point_sources })
+        let first = g.triangles.len();
+        let blockers = (scene.len() > first).then(|| crate::bvh::Bvh::build(&scene.triangles[first..]));
+        Ok(LightScene { scene, source: g, blockers, point_sources })
     }
 
     /// Number of source triangles (the first triangles of [`LightScene::scene`]).
