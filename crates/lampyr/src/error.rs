@@ -29,6 +29,19 @@ pub enum Error {
     /// A parameter given to the engine is out of its domain.
     #[error("{0}")]
     InvalidParameter(String),
+    /// A scene file is malformed, or names something that cannot be built. `line` is the 1-based
+    /// line of the element at fault (`None` when only the file is known); `key` its path in the
+    /// file (`surface[1].emit.flux_lm`; empty for the whole file):
+    /// `scene.toml:14: surface[1].emit.flux_lm: must be positive, got -3`.
+    #[error("{}", scene_message(path, *line, key, message))]
+    Scene { path: PathBuf, line: Option<usize>, key: String, message: String },
+}
+
+/// `path:line: key: message`, leaving out the line and key where they are unknown.
+fn scene_message(path: &std::path::Path, line: Option<usize>, key: &str, message: &str) -> String {
+    let line = line.map(|l| format!(":{l}")).unwrap_or_default();
+    let key = if key.is_empty() { String::new() } else { format!(" {key}:") };
+    format!("{}{line}:{key} {message}", path.display())
 }
 
 impl Error {
@@ -55,5 +68,28 @@ impl Error {
     /// An I/O error on a file.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { path: path.into(), error: source }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scene_errors_name_the_file_line_and_key() {
+        let at = |line, key: &str| {
+            Error::Scene {
+                path: "scene.toml".into(),
+                line,
+                key: key.into(),
+                message: "must be positive, got -3".into(),
+            }
+            .to_string()
+        };
+        assert_eq!(
+            at(Some(14), "surface[1].emit.flux_lm"),
+            "scene.toml:14: surface[1].emit.flux_lm: must be positive, got -3"
+        );
+        assert_eq!(at(None, ""), "scene.toml: must be positive, got -3");
     }
 }

@@ -20,6 +20,7 @@ pub mod primitives;
 pub mod rng;
 pub mod sampling;
 pub mod scene;
+pub mod scene_file;
 pub mod validation;
 
 pub use error::{Error, Result};

@@ -21,4 +21,9 @@ class PhotometryError(LampyrError, ValueError):
     """An IES or EULUMDAT file is malformed; the message names the file and the line."""
 
 
-__all__ = ["LampyrError", "MeshError", "FileError", "ParameterError", "PhotometryError"]
+class SceneError(LampyrError, ValueError):
+    """A scene file is malformed or names something that cannot be built; the message names the
+    file, the line and the key."""
+
+
+__all__ = ["LampyrError", "MeshError", "FileError", "ParameterError", "PhotometryError", "SceneError"]

@@ -1,0 +1,89 @@
+//! The built-in default scene: a 23 W spiral lamp hung base-up 1 m above a work-plane.
+
+use super::receiver::grid_receiver;
+use super::setup::{AnalysisOptions, Emission, GridShape, OutputOptions, SceneSetup, SurfaceSetup};
+use super::surface::{of_object, rotation};
+use crate::geometry::{DMat4, DVec3};
+use crate::lamp::{Lamp, SpiralCfl, BASE_OBJECT, TUBE_OBJECT};
+
+/// The default scene as a scene file: the same scene as [`SceneSetup::default_scene`]. The lamp is
+/// turned 180° about x (base up, tube down) and raised so that the middle of the tube's height lies
+/// 1 m above the work-plane.
+pub const DEFAULT_SCENE_TOML: &str = r#"# The default scene: a 23 W spiral lamp (1,500 lm) hung base-up, the middle of its tube
+# 1 m above a 2 m x 2 m work-plane measured in 0.04 m cells.
+
+[[surface]]
+name = "lamp"
+generator = { kind = "spiral", preset = "23W" }
+# Tube down; 1.05319876574 m = 1 m plus half the tube's height (0.10639753148 m).
+transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 1.05319876574] }
+emit = { flux_lm = 1500 }
+
+[[surface.part]]
+object = "base"
+reflectance = 0.2
+
+[[receiver]]
+name = "work-plane"
+kind = "grid"
+centre_m = [0, 0, 0]
+normal = [0, 0, 1]
+size_m = [2, 2]
+spacing_m = 0.04
+"#;
+
+/// Height of the work-plane below the middle of the lamp's tube, m.
+const MOUNTING_HEIGHT_M: f64 = 1.0;
+/// Flux of the default lamp, lm.
+const DEFAULT_FLUX_LM: f64 = 1500.0;
+/// Reflectance of the lamp's base.
+const BASE_REFLECTANCE: f64 = 0.2;
+
+impl SceneSetup {
+    /// The built-in default scene ([`DEFAULT_SCENE_TOML`]): the 23 W spiral preset with its base,
+    /// emitting 1,500 lm from its tube (reflectance 0; the base 0.2), hung base-up with the middle
+    /// of the tube 1 m above a 2 m × 2 m horizontal work-plane centred below it at z = 0, measured
+    /// upward in 50 × 50 cells of 0.04 m.
+    pub fn default_scene() -> SceneSetup {
+        let spiral = SpiralCfl::preset("23W").expect("the 23W spiral preset exists");
+        let lamp = Lamp::Spiral(spiral);
+        let mut mesh = lamp.mesh().expect("the 23W spiral preset meshes");
+        mesh.name = "lamp".into();
+
+        // Hang it: turn the tube down, then raise the middle of its height to the mounting height.
+        let tube = of_object(&mesh, TUBE_OBJECT);
+        let (low, high) = (0..mesh.len())
+            .filter(|&t| tube[t])
+            .flat_map(|t| mesh.triangle(t))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), p| (low.min(p.z), high.max(p.z)));
+        let lift = MOUNTING_HEIGHT_M + 0.5 * (low + high);
+        mesh.transform(
+            DMat4::from_translation(DVec3::new(0.0, 0.0, lift)) * DMat4::from_mat3(rotation([180.0, 0.0, 0.0])),
+        );
+
+        let base = of_object(&mesh, BASE_OBJECT);
+        let reflectance = base.iter().map(|&b| if b { BASE_REFLECTANCE } else { 0.0 }).collect();
+        let surface = SurfaceSetup {
+            name: "lamp".into(),
+            transmittance: vec![0.0; mesh.len()],
+            mesh,
+            lamp: Some(lamp),
+            emission: Some(Emission::Flux(DEFAULT_FLUX_LM)),
+            emitting: tube,
+            reflectance,
+            patch_size_m: None,
+        };
+        let grid =
+            GridShape { nx: 50, ny: 50, centre: DVec3::ZERO, u_axis: DVec3::X, v_axis: DVec3::Y, size_m: [2.0; 2] };
+        SceneSetup {
+            source: None,
+            seed: 0,
+            radiometric: false,
+            surfaces: vec![surface],
+            point_sources: Vec::new(),
+            receivers: vec![grid_receiver("work-plane", grid, false)],
+            analysis: AnalysisOptions::default(),
+            output: OutputOptions::default(),
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! A scene as built from its file: plain typed data, lengths in metres, every mesh loaded, generated,
+//! placed and checked.
+
+use std::path::PathBuf;
+
+use serde::Deserialize;
+
+use crate::geometry::{DMat3, DVec3};
+use crate::lamp::Lamp;
+use crate::photometry::IntensityDistribution;
+use crate::Mesh;
+
+/// Everything a run needs, in metres.
+#[derive(Clone, Debug)]
+pub struct SceneSetup {
+    /// The scene file it was built from (`None` for the built-in default scene).
+    pub source: Option<PathBuf>,
+    /// Seed for anything sampled.
+    pub seed: u64,
+    /// Whether emission is radiometric (W, W/m², W/(m² sr)) rather than photometric (lm, lm/m²,
+    /// cd/m²); a scene is one or the other.
+    pub radiometric: bool,
+    pub surfaces: Vec<SurfaceSetup>,
+    pub point_sources: Vec<PointSourceSetup>,
+    pub receivers: Vec<ReceiverSetup>,
+    pub analysis: AnalysisOptions,
+    pub output: OutputOptions,
+}
+
+/// A surface: a placed mesh with its emission and per-triangle materials.
+#[derive(Clone, Debug)]
+pub struct SurfaceSetup {
+    pub name: String,
+    /// The mesh, placed in the scene (unit, transform and flip applied), m.
+    pub mesh: Mesh,
+    /// The lamp model it was generated from, in the lamp's own frame (before the transform).
+    pub lamp: Option<Lamp>,
+    /// What the emitting triangles give off, if anything.
+    pub emission: Option<Emission>,
+    /// For each triangle, whether it emits (all `false` without emission).
+    pub emitting: Vec<bool>,
+    /// For each triangle, its diffuse reflectance ρ in [0, 1] (after part overrides).
+    pub reflectance: Vec<f64>,
+    /// For each triangle, its diffuse transmittance τ in [0, 1], ρ + τ ≤ 1 (after part overrides).
+    pub transmittance: Vec<f64>,
+    /// Largest patch edge for radiosity, m; `None`: one patch per face.
+    pub patch_size_m: Option<f64>,
+}
+
+impl SurfaceSetup {
+    /// Area of the emitting triangles, m².
+    pub fn emitting_area_m2(&self) -> f64 {
+        (0..self.mesh.len())
+            .filter(|&t| self.emitting[t])
+            .map(|t| {
+                let [a, b, c] = self.mesh.triangle(t);
+                crate::geometry::triangle_area(a, b, c)
+            })
+            .sum()
+    }
+}
+
+/// How much a surface emits, uniformly and diffusely (Lambertian) over its emitting triangles, in
+/// the scene's units: photometric (lm, lm/m², cd/m²) or, when [`SceneSetup::radiometric`],
+/// radiometric (W, W/m², W/(m² sr)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Emission {
+    /// Total flux Φ of the emitting triangles, lm (W).
+    Flux(f64),
+    /// Exitance M, lm/m² (W/m²).
+    Exitance(f64),
+    /// Luminance L, cd/m² (radiance, W/(m² sr)).
+    Luminance(f64),
+}
+
+impl Emission {
+    /// Exitance M of emitting triangles of total area `emitting_area_m2` (m²), lm/m² (W/m²):
+    /// M = Φ / A for a flux, M for an exitance, M = π L for a Lambertian luminance L.
+    pub fn exitance(&self, emitting_area_m2: f64) -> f64 {
+        match *self {
+            Emission::Flux(flux) => flux / emitting_area_m2,
+            Emission::Exitance(exitance) => exitance,
+            Emission::Luminance(luminance) => std::f64::consts::PI * luminance,
+        }
+    }
+}
+
+/// A point source with a luminous intensity distribution.
+#[derive(Clone, Debug)]
+pub struct PointSourceSetup {
+    pub name: String,
+    /// Position, m.
+    pub position: DVec3,
+    /// Luminous intensity I(C, γ), cd, in the distribution's photometric frame (γ = 0 along −z,
+    /// C = 0° along +x), rescaled to the flux asked for.
+    pub distribution: IntensityDistribution,
+    /// Rotation R taking the photometric frame into the world: R = R_z R_y R_x of `rotate_deg`.
+    pub rotation: DMat3,
+}
+
+/// What kind of receiver.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ReceiverKind {
+    /// A rectangle of cells, measured at the cell centres.
+    Grid,
+    /// A mesh, measured at its triangles' centroids on their front sides.
+    Mesh,
+    /// A geodesic sphere facing inward, measured at its triangles' centroids.
+    Sphere,
+}
+
+/// Where light is measured: points with their normals and the area each stands for.
+#[derive(Clone, Debug)]
+pub struct ReceiverSetup {
+    pub name: String,
+    pub kind: ReceiverKind,
+    /// Measuring points, m.
+    pub points: Vec<DVec3>,
+    /// Unit normals of the measured side, one a point.
+    pub normals: Vec<DVec3>,
+    /// Area each point stands for, m²; their sum is the receiver's area.
+    pub areas: Vec<f64>,
+    /// The grid's shape (grids only).
+    pub grid: Option<GridShape>,
+    /// The mesh (mesh and sphere receivers): the points are its triangles' centroids with their
+    /// face normals, in triangle order.
+    pub mesh: Option<Mesh>,
+    /// Whether the receiver also blocks light.
+    pub occludes: bool,
+}
+
+impl ReceiverSetup {
+    /// The receiver's area, m²: Σ areas.
+    pub fn area_m2(&self) -> f64 {
+        self.areas.iter().sum()
+    }
+}
+
+/// A rectangular grid of `nx` × `ny` cells: point `i + nx j` is the centre of cell (i, j),
+/// centre + ((i + ½)/nx − ½) size_m[0] u_axis + ((j + ½)/ny − ½) size_m[1] v_axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridShape {
+    pub nx: usize,
+    pub ny: usize,
+    /// Centre of the rectangle, m.
+    pub centre: DVec3,
+    /// Unit direction of size_m[0] (and of i).
+    pub u_axis: DVec3,
+    /// Unit direction of size_m[1] (and of j): normal × u_axis.
+    pub v_axis: DVec3,
+    /// Side lengths along u_axis and v_axis, m.
+    pub size_m: [f64; 2],
+}
+
+impl GridShape {
+    /// The unit normal of the measured side: u_axis × v_axis.
+    pub fn normal(&self) -> DVec3 {
+        self.u_axis.cross(self.v_axis)
+    }
+    /// Side of one cell along u and v, m.
+    pub fn cell_size_m(&self) -> [f64; 2] {
+        [self.size_m[0] / self.nx as f64, self.size_m[1] / self.ny as f64]
+    }
+}
+
+/// How illuminance on receivers is computed.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum IlluminanceMethod {
+    /// From each receiving point, one image framed on the lamp, `resolution` pixels across.
+    #[default]
+    Focused,
+    /// Lambert's contour formula on the visible part of each triangle (Lambert 1760; Baum,
+    /// Rushmeier & Winget 1989).
+    Analytic,
+    /// Hemicube (Cohen & Greenberg 1985), `resolution` pixels along a face.
+    Hemicube,
+    /// Cubic tetrahedron (Beran-Koh & Spencer 1993), `resolution` pixels along a face.
+    CubicTetrahedron,
+    /// Stratified cosine-weighted rays on the hemisphere (the Nusselt analog).
+    Hemisphere,
+}
+
+/// Largest image or hemicube resolution, pixels.
+pub const MAX_RESOLUTION: usize = 2048;
+/// Most rays a patch for self-interception sampling.
+pub const MAX_RAYS_PER_PATCH: usize = 1 << 24;
+
+/// `[analysis]`: what is computed, and how finely.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnalysisOptions {
+    /// Compute how much of the lamp's light it intercepts itself (default true).
+    pub self_interception: bool,
+    /// Compute the luminous intensity distribution (default true).
+    pub intensity: bool,
+    /// Step between C planes, degrees; divides 360 (default 5).
+    pub c_step_deg: f64,
+    /// Step between γ angles, degrees; divides 180 (default 5).
+    pub gamma_step_deg: f64,
+    /// Report the photometric distance, beyond which the lamp acts as a point source within a
+    /// tolerance (default true).
+    pub photometric_distance: bool,
+    /// How illuminance on the receivers is computed (default focused).
+    pub illuminance_method: IlluminanceMethod,
+    /// Pixels across the lamp's image (focused) or along a hemicube face (default 256), 1 to
+    /// [`MAX_RESOLUTION`].
+    pub resolution: usize,
+    /// Rays a patch for self-interception (default 4096), 1 to [`MAX_RAYS_PER_PATCH`].
+    pub rays_per_patch: usize,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        AnalysisOptions {
+            self_interception: true,
+            intensity: true,
+            c_step_deg: 5.0,
+            gamma_step_deg: 5.0,
+            photometric_distance: true,
+            illuminance_method: IlluminanceMethod::Focused,
+            resolution: 256,
+            rays_per_patch: 4096,
+        }
+    }
+}
+
+/// `[output]`: which files a run writes (all by default).
+#[derive(Clone, Debug, Deserialize, PartialEq, Eq)]
+#[serde(default, deny_unknown_fields)]
+pub struct OutputOptions {
+    /// A report of the results.
+    pub report: bool,
+    /// The intensity distribution as IES LM-63-2019.
+    pub ies: bool,
+    /// The intensity distribution as EULUMDAT.
+    pub ldt: bool,
+    /// Images of the receivers' illuminance.
+    pub png: bool,
+    /// The receivers' values as CSV.
+    pub csv: bool,
+    /// The receivers coloured by their values, as PLY.
+    pub ply: bool,
+}
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        OutputOptions { report: true, ies: true, ldt: true, png: true, csv: true, ply: true }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn emission_gives_exitance() {
+        assert!((Emission::Flux(1500.0).exitance(0.03) - 50_000.0).abs() < 1e-9);
+        assert_eq!(Emission::Exitance(200.0).exitance(5.0), 200.0);
+        assert!((Emission::Luminance(1000.0).exitance(5.0) - 1000.0 * PI).abs() < 1e-9);
+    }
+
+    #[test]
+    fn grid_shape_normal_and_cells() {
+        let g = GridShape { nx: 4, ny: 2, centre: DVec3::ZERO, u_axis: DVec3::X, v_axis: DVec3::Y, size_m: [2.0, 1.0] };
+        assert_eq!(g.normal(), DVec3::Z);
+        assert_eq!(g.cell_size_m(), [0.5, 0.5]);
+    }
+}

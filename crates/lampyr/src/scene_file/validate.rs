@@ -1,0 +1,521 @@
+//! Checks of a parsed scene that need no file: ranges, keys that exclude or need each other, keys
+//! that do not apply, unique names, one kind of emission. Each error names the key and its line.
+
+use super::locate::Context;
+use super::raw::{GeneratorKind, RawGenerator, RawPointSource, RawReceiver, RawScene, RawSurface, RawTransform, Shape};
+use super::receiver::{grid_cells, grid_frame, MAX_RECEIVER_POINTS};
+use super::setup::{AnalysisOptions, ReceiverKind, MAX_RAYS_PER_PATCH, MAX_RESOLUTION};
+use crate::lamp::MAX_SEGMENTS_AROUND;
+use crate::Result;
+
+/// Most cells (quadrilaterals or triangles) one primitive generator may make.
+pub const MAX_GENERATED_CELLS: usize = 10_000_000;
+
+/// Checks everything that can be checked before any file is read or mesh made.
+pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
+    for (i, surface) in scene.surface.iter().enumerate() {
+        check_surface(surface, &format!("surface[{i}]"), cx)?;
+    }
+    unique_names(cx, "surface", scene.surface.iter().map(|s| s.name.as_str()))?;
+    for (i, source) in scene.point_source.iter().enumerate() {
+        check_point_source(source, &format!("point_source[{i}]"), cx)?;
+    }
+    unique_names(cx, "point_source", scene.point_source.iter().map(|s| s.name.as_str()))?;
+    for (i, receiver) in scene.receiver.iter().enumerate() {
+        check_receiver(receiver, &format!("receiver[{i}]"), cx)?;
+    }
+    unique_names(cx, "receiver", scene.receiver.iter().map(|s| s.name.as_str()))?;
+    check_emission_kind(scene, cx)?;
+    if scene.point_source.is_empty() && scene.surface.iter().all(|s| s.emit.is_none()) {
+        return Err(cx.file_error("nothing emits: give a surface an emit table, or add a point_source"));
+    }
+    check_analysis(&scene.analysis, cx)
+}
+
+/// `value` must be positive and finite.
+fn positive(cx: &Context, key: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(cx.error(key, format!("must be positive, got {value}")))
+    }
+}
+
+/// `value` must lie in [0, 1].
+fn fraction(cx: &Context, key: &str, value: f64) -> Result<()> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(cx.error(key, format!("must be between 0 and 1, got {value}")))
+    }
+}
+
+/// Every component must be finite.
+fn finite(cx: &Context, key: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(cx.error(&format!("{key}[{i}]"), format!("must be a finite number, got {}", values[i]))),
+        None => Ok(()),
+    }
+}
+
+/// A count must be at least `least`.
+fn at_least(cx: &Context, key: &str, value: usize, least: usize) -> Result<()> {
+    if value >= least {
+        Ok(())
+    } else {
+        Err(cx.error(key, format!("must be at least {least}, got {value}")))
+    }
+}
+
+fn not_empty(cx: &Context, key: &str, value: &str) -> Result<()> {
+    if value.trim().is_empty() {
+        Err(cx.error(key, "must not be empty"))
+    } else {
+        Ok(())
+    }
+}
+
+/// Names must be unique within a section.
+fn unique_names<'a>(cx: &Context, section: &str, names: impl Iterator<Item = &'a str>) -> Result<()> {
+    let names: Vec<&str> = names.collect();
+    for (i, name) in names.iter().enumerate() {
+        if let Some(first) = names[..i].iter().position(|n| n == name) {
+            return Err(cx.error(
+                &format!("{section}[{i}].name"),
+                format!(
+                    "{name:?} is already the name of {section}[{first}]{}",
+                    cx.line_note(&format!("{section}[{first}].name"))
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// ρ + τ ≤ 1 (to rounding).
+fn sum_at_most_one(cx: &Context, key: &str, reflectance: f64, transmittance: f64) -> Result<()> {
+    let sum = reflectance + transmittance;
+    if sum <= 1.0 + 1e-12 {
+        Ok(())
+    } else {
+        Err(cx.error(
+            key,
+            format!("reflectance + transmittance must be at most 1, got {reflectance} + {transmittance} = {sum}"),
+        ))
+    }
+}
+
+fn check_surface(surface: &RawSurface, key: &str, cx: &Context) -> Result<()> {
+    not_empty(cx, &format!("{key}.name"), &surface.name)?;
+    check_shape(surface.shape(), key, cx)?;
+    fraction(cx, &format!("{key}.reflectance"), surface.reflectance)?;
+    fraction(cx, &format!("{key}.transmittance"), surface.transmittance)?;
+    sum_at_most_one(cx, &format!("{key}.transmittance"), surface.reflectance, surface.transmittance)?;
+    if let Some(size) = surface.patch_size_m {
+        positive(cx, &format!("{key}.patch_size_m"), size)?;
+    }
+    if let Some(emit) = &surface.emit {
+        let given = emit.given();
+        match given.as_slice() {
+            [] => {
+                return Err(cx.error(
+                    &format!("{key}.emit"),
+                    "give one of flux_lm, exitance_lm_m2, luminance_cd_m2, flux_w, exitance_w_m2, radiance_w_m2_sr",
+                ))
+            }
+            [(name, value, _)] => positive(cx, &format!("{key}.emit.{name}"), *value)?,
+            [(first, ..), (second, ..), ..] => {
+                return Err(cx.error(
+                    &format!("{key}.emit.{second}"),
+                    format!("give one emission key, not both {first} and {second}"),
+                ))
+            }
+        }
+    }
+    if let Some(objects) = &surface.emit_objects {
+        let k = format!("{key}.emit_objects");
+        if surface.emit.is_none() {
+            return Err(cx.error(&k, "says which objects emit, but the surface has no emit table"));
+        }
+        if objects.is_empty() {
+            return Err(cx.error(&k, "must name at least one object"));
+        }
+        for (j, object) in objects.iter().enumerate() {
+            not_empty(cx, &format!("{k}[{j}]"), object)?;
+        }
+    }
+    for (j, part) in surface.part.iter().enumerate() {
+        let k = format!("{key}.part[{j}]");
+        not_empty(cx, &format!("{k}.object"), &part.object)?;
+        if let Some(first) = surface.part[..j].iter().position(|p| p.object == part.object) {
+            return Err(cx.error(
+                &format!("{k}.object"),
+                format!("object {:?} already has a part: {key}.part[{first}]", part.object),
+            ));
+        }
+        let reflectance = part.reflectance.unwrap_or(surface.reflectance);
+        let transmittance = part.transmittance.unwrap_or(surface.transmittance);
+        if let Some(r) = part.reflectance {
+            fraction(cx, &format!("{k}.reflectance"), r)?;
+        }
+        if let Some(t) = part.transmittance {
+            fraction(cx, &format!("{k}.transmittance"), t)?;
+        }
+        let at = if part.transmittance.is_some() { "transmittance" } else { "reflectance" };
+        sum_at_most_one(cx, &format!("{k}.{at}"), reflectance, transmittance)?;
+    }
+    Ok(())
+}
+
+/// A mesh file or a generator, exactly one, and a valid transform.
+fn check_shape(shape: Shape<'_>, key: &str, cx: &Context) -> Result<()> {
+    match (shape.mesh, shape.generator) {
+        (Some(_), Some(_)) => {
+            return Err(cx.error(
+                &format!("{key}.generator"),
+                format!("give either mesh or generator, not both (mesh{})", cx.line_note(&format!("{key}.mesh"))),
+            ))
+        }
+        (None, None) => return Err(cx.error(key, "give a mesh file (mesh = \"...\") or a generator")),
+        (Some(mesh), None) => not_empty(cx, &format!("{key}.mesh"), mesh)?,
+        (None, Some(generator)) => {
+            if shape.unit.is_some() {
+                return Err(cx.error(&format!("{key}.unit"), "applies only to a mesh file (generators make metres)"));
+            }
+            check_generator(generator, &format!("{key}.generator"), cx)?;
+        }
+    }
+    if let Some(transform) = shape.transform {
+        check_transform(transform, &format!("{key}.transform"), cx)?;
+    }
+    Ok(())
+}
+
+pub(crate) fn check_transform(transform: &RawTransform, key: &str, cx: &Context) -> Result<()> {
+    positive(cx, &format!("{key}.scale"), transform.scale)?;
+    finite(cx, &format!("{key}.rotate_deg"), &transform.rotate_deg)?;
+    finite(cx, &format!("{key}.translate_m"), &transform.translate_m)
+}
+
+fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
+    use GeneratorKind::*;
+    // Keys of other kinds.
+    for (name, given, kinds) in g.given() {
+        if given && !kinds.contains(&g.kind) {
+            let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+            return Err(cx.error(
+                &format!("{key}.{name}"),
+                format!("does not apply to a {} generator (only to {})", g.kind.name(), names.join(", ")),
+            ));
+        }
+    }
+    // Keys that exclude each other.
+    let conflicts = [
+        ("tube_diameter_mm", g.tube_diameter_mm.is_some(), "t_number", g.t_number.is_some()),
+        ("segments_along", g.segments_along.is_some(), "edge_length_mm", g.edge_length_mm.is_some()),
+        ("base", g.base == Some(false), "base_diameter_mm", g.base_diameter_mm.is_some()),
+        ("base", g.base == Some(false), "base_gap_mm", g.base_gap_mm.is_some()),
+    ];
+    for (first, a, second, b) in conflicts {
+        if a && b {
+            let what = if first == "base" { "base = false" } else { first };
+            return Err(cx.error(&format!("{key}.{second}"), format!("cannot be given with {what}")));
+        }
+    }
+    // Lengths and numbers.
+    for (name, value) in g.lengths_mm() {
+        if let Some(value) = value {
+            let k = format!("{key}.{name}");
+            match name {
+                // Zero or negative values of these are the lamp's to judge: its message names the limit.
+                "leg_length_mm" | "bend_radius_mm" | "bridge_height_mm" | "bridge_bend_radius_mm" => {
+                    finite(cx, &k, &[value])?
+                }
+                _ => positive(cx, &k, value)?,
+            }
+        }
+    }
+    if let Some(gap) = g.base_gap_mm {
+        positive(cx, &format!("{key}.base_gap_mm"), gap)?;
+    }
+    for (name, value) in [("t_number", g.t_number), ("turns", g.turns)] {
+        if let Some(value) = value {
+            positive(cx, &format!("{key}.{name}"), value)?;
+        }
+    }
+    if let Some(n) = g.segments_around {
+        if !(3..=MAX_SEGMENTS_AROUND).contains(&n) {
+            return Err(cx.error(
+                &format!("{key}.segments_around"),
+                format!("must be between 3 and {MAX_SEGMENTS_AROUND}, got {n}"),
+            ));
+        }
+    }
+    if let Some(n) = g.segments_along {
+        at_least(cx, &format!("{key}.segments_along"), n, 1)?;
+    }
+    // The primitives' sizes and counts.
+    let required: &[(&str, bool)] = match g.kind {
+        Rectangle => &[("width_m", g.width_m.is_some()), ("height_m", g.height_m.is_some())],
+        Disk | Sphere => &[("radius_m", g.radius_m.is_some())],
+        Box => &[("size_m", g.size_m.is_some())],
+        Cylinder => &[("radius_m", g.radius_m.is_some()), ("length_m", g.length_m.is_some())],
+        Spiral | UTube | Straight | Globe => &[],
+    };
+    if let Some((name, _)) = required.iter().find(|(_, given)| !given) {
+        return Err(cx.error(key, format!("a {} generator needs {name}", g.kind.name())));
+    }
+    for (name, value) in
+        [("width_m", g.width_m), ("height_m", g.height_m), ("radius_m", g.radius_m), ("length_m", g.length_m)]
+    {
+        if let Some(value) = value {
+            positive(cx, &format!("{key}.{name}"), value)?;
+        }
+    }
+    if let Some(size) = g.size_m {
+        for (i, s) in size.iter().enumerate() {
+            positive(cx, &format!("{key}.size_m[{i}]"), *s)?;
+        }
+    }
+    for (name, value, least) in [
+        ("nx", g.nx, 1),
+        ("ny", g.ny, 1),
+        ("rings", g.rings, 1),
+        ("segments", g.segments, 3),
+        ("subdivisions", g.subdivisions, 1),
+    ] {
+        if let Some(value) = value {
+            at_least(cx, &format!("{key}.{name}"), value, least)?;
+        }
+    }
+    if let Some(cells) = g.cells {
+        for (i, c) in cells.iter().enumerate() {
+            at_least(cx, &format!("{key}.cells[{i}]"), *c, 1)?;
+        }
+    }
+    let cells = match g.kind {
+        Rectangle => Some(g.nx.unwrap_or(1).checked_mul(g.ny.unwrap_or(1))),
+        Disk => Some(g.rings.unwrap_or(1).checked_mul(g.segments.unwrap_or(DEFAULT_SEGMENTS))),
+        Sphere => Some(g.subdivisions.unwrap_or(DEFAULT_SUBDIVISIONS).checked_pow(2).and_then(|n| n.checked_mul(20))),
+        Box => {
+            let [i, j, k] = g.cells.unwrap_or([1; 3]);
+            Some((|| i.checked_mul(j)?.checked_add(j.checked_mul(k)?)?.checked_add(k.checked_mul(i)?)?.checked_mul(2))())
+        }
+        Cylinder => Some(g.segments.unwrap_or(DEFAULT_SEGMENTS).checked_mul(g.rings.unwrap_or(1).saturating_add(2))),
+        Spiral | UTube | Straight | Globe => None,
+    };
+    match cells {
+        Some(Some(n)) if n > MAX_GENERATED_CELLS => {
+            Err(cx.error(key, format!("asks for {n} cells, more than the {MAX_GENERATED_CELLS} a generator may make")))
+        }
+        Some(None) => {
+            Err(cx.error(key, format!("asks for more cells than the {MAX_GENERATED_CELLS} a generator may make")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Segments around a disk or cylinder when not given.
+pub(crate) const DEFAULT_SEGMENTS: usize = 32;
+/// Subdivisions of a generated sphere's icosahedron edges when not given.
+pub(crate) const DEFAULT_SUBDIVISIONS: usize = 8;
+/// Subdivisions of a sphere receiver's icosahedron edges when not given.
+pub(crate) const DEFAULT_RECEIVER_SUBDIVISIONS: usize = 16;
+
+fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Result<()> {
+    not_empty(cx, &format!("{key}.name"), &source.name)?;
+    finite(cx, &format!("{key}.position_m"), &source.position_m)?;
+    finite(cx, &format!("{key}.rotate_deg"), &source.rotate_deg)?;
+    match (source.intensity_cd, &source.photometry) {
+        (Some(_), Some(_)) => {
+            return Err(cx.error(&format!("{key}.photometry"), "give either intensity_cd or photometry, not both"))
+        }
+        (None, None) => {
+            return Err(cx.error(key, "give intensity_cd (a uniform source) or photometry (an .ies or .ldt file)"))
+        }
+        (Some(intensity), None) => {
+            positive(cx, &format!("{key}.intensity_cd"), intensity)?;
+            if source.flux_lm.is_some() {
+                return Err(cx.error(
+                    &format!("{key}.flux_lm"),
+                    "rescales a photometry file; a uniform source of flux Φ has intensity_cd = Φ / (4π)",
+                ));
+            }
+        }
+        (None, Some(file)) => {
+            let k = format!("{key}.photometry");
+            not_empty(cx, &k, file)?;
+            if photometry_format(file).is_none() {
+                return Err(cx.error(&k, format!("expected an .ies or .ldt file, got {file:?}")));
+            }
+        }
+    }
+    if let Some(flux) = source.flux_lm {
+        positive(cx, &format!("{key}.flux_lm"), flux)?;
+    }
+    Ok(())
+}
+
+/// The format of a photometry file by its extension (case-insensitive): `Some(true)` for EULUMDAT
+/// (.ldt), `Some(false)` for IES (.ies).
+pub(crate) fn photometry_format(file: &str) -> Option<bool> {
+    let ext = std::path::Path::new(file).extension()?.to_str()?.to_ascii_lowercase();
+    match ext.as_str() {
+        "ies" => Some(false),
+        "ldt" => Some(true),
+        _ => None,
+    }
+}
+
+fn check_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<()> {
+    use ReceiverKind::*;
+    not_empty(cx, &format!("{key}.name"), &r.name)?;
+    let shape = r.shape();
+    let options: [(&str, bool, &[ReceiverKind]); 13] = [
+        ("centre_m", r.centre_m.is_some(), &[Grid, Sphere]),
+        ("normal", r.normal.is_some(), &[Grid]),
+        ("u_axis", r.u_axis.is_some(), &[Grid]),
+        ("size_m", r.size_m.is_some(), &[Grid]),
+        ("cells", r.cells.is_some(), &[Grid]),
+        ("spacing_m", r.spacing_m.is_some(), &[Grid]),
+        ("mesh", shape.mesh.is_some(), &[Mesh]),
+        ("generator", shape.generator.is_some(), &[Mesh]),
+        ("transform", shape.transform.is_some(), &[Mesh]),
+        ("unit", shape.unit.is_some(), &[Mesh]),
+        ("flip", r.flip.is_some(), &[Mesh]),
+        ("radius_m", r.radius_m.is_some(), &[Sphere]),
+        ("subdivisions", r.subdivisions.is_some(), &[Sphere]),
+    ];
+    let kind_name = |k: ReceiverKind| match k {
+        Grid => "grid",
+        Mesh => "mesh",
+        Sphere => "sphere",
+    };
+    for (name, given, kinds) in options {
+        if given && !kinds.contains(&r.kind) {
+            let names: Vec<&str> = kinds.iter().map(|&k| kind_name(k)).collect();
+            return Err(cx.error(
+                &format!("{key}.{name}"),
+                format!("does not apply to a {} receiver (only to {})", kind_name(r.kind), names.join(", ")),
+            ));
+        }
+    }
+    if let Some(centre) = r.centre_m {
+        finite(cx, &format!("{key}.centre_m"), &centre)?;
+    }
+    match r.kind {
+        Grid => {
+            let Some(size) = r.size_m else {
+                return Err(cx.error(key, "a grid receiver needs size_m = [width, height]"));
+            };
+            for (i, s) in size.iter().enumerate() {
+                positive(cx, &format!("{key}.size_m[{i}]"), *s)?;
+            }
+            if let Some(normal) = r.normal {
+                finite(cx, &format!("{key}.normal"), &normal)?;
+            }
+            if let Some(u) = r.u_axis {
+                finite(cx, &format!("{key}.u_axis"), &u)?;
+            }
+            if let Err(message) = grid_frame(r.normal, r.u_axis) {
+                let at = if r.u_axis.is_some() { "u_axis" } else { "normal" };
+                return Err(cx.error(&format!("{key}.{at}"), message));
+            }
+            if r.cells.is_some() && r.spacing_m.is_some() {
+                return Err(cx.error(&format!("{key}.spacing_m"), "cannot be given with cells"));
+            }
+            if let Some(cells) = r.cells {
+                for (i, c) in cells.iter().enumerate() {
+                    at_least(cx, &format!("{key}.cells[{i}]"), *c, 1)?;
+                }
+            }
+            if let Some(spacing) = r.spacing_m {
+                positive(cx, &format!("{key}.spacing_m"), spacing)?;
+            }
+            let [nx, ny] = grid_cells(size, r.cells, r.spacing_m);
+            if nx.saturating_mul(ny) > MAX_RECEIVER_POINTS {
+                let at = if r.cells.is_some() { "cells" } else { "spacing_m" };
+                return Err(cx.error(
+                    &format!("{key}.{at}"),
+                    format!("asks for {nx} × {ny} points, more than the {MAX_RECEIVER_POINTS} a receiver may have"),
+                ));
+            }
+        }
+        Mesh => check_shape(shape, key, cx)?,
+        Sphere => {
+            let Some(radius) = r.radius_m else {
+                return Err(cx.error(key, "a sphere receiver needs radius_m"));
+            };
+            positive(cx, &format!("{key}.radius_m"), radius)?;
+            let n = r.subdivisions.unwrap_or(DEFAULT_RECEIVER_SUBDIVISIONS);
+            at_least(cx, &format!("{key}.subdivisions"), n, 1)?;
+            if n.checked_pow(2).and_then(|n2| n2.checked_mul(20)).map_or(true, |t| t > MAX_RECEIVER_POINTS) {
+                return Err(cx.error(
+                    &format!("{key}.subdivisions"),
+                    format!("{n} gives more than the {MAX_RECEIVER_POINTS} points a receiver may have"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A scene's emission is all photometric or all radiometric; point sources are photometric.
+fn check_emission_kind(scene: &RawScene, cx: &Context) -> Result<()> {
+    let mut photometric = None;
+    let mut radiometric = None;
+    for (i, surface) in scene.surface.iter().enumerate() {
+        for (name, _, is_radiometric) in surface.emit.iter().flat_map(|e| e.given()) {
+            let slot = if is_radiometric { &mut radiometric } else { &mut photometric };
+            slot.get_or_insert(format!("surface[{i}].emit.{name}"));
+        }
+    }
+    if let Some(source) = scene.point_source.first() {
+        let name = if source.intensity_cd.is_some() { "intensity_cd" } else { "photometry" };
+        photometric.get_or_insert(format!("point_source[0].{name}"));
+    }
+    match (photometric, radiometric) {
+        (Some(photometric), Some(radiometric)) => Err(cx.error(
+            &radiometric,
+            format!(
+                "radiometric emission (W) mixed with photometric {photometric}{}: a scene is either \
+                 photometric or radiometric",
+                cx.line_note(&photometric)
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// A step (degrees) that divides `range` into a whole number of at most 10⁵ steps.
+fn divides(step: f64, range: f64) -> bool {
+    let n = range / step;
+    step > 0.0 && n.is_finite() && (n - n.round()).abs() <= 1e-9 * n.max(1.0) && n.round() <= 1e5
+}
+
+fn check_analysis(a: &AnalysisOptions, cx: &Context) -> Result<()> {
+    if !divides(a.c_step_deg, 360.0) {
+        return Err(cx.error(
+            "analysis.c_step_deg",
+            format!("must divide 360° (into at most 100000 steps), got {}", a.c_step_deg),
+        ));
+    }
+    if !divides(a.gamma_step_deg, 180.0) {
+        return Err(cx.error(
+            "analysis.gamma_step_deg",
+            format!("must divide 180° (into at most 100000 steps), got {}", a.gamma_step_deg),
+        ));
+    }
+    if !(1..=MAX_RESOLUTION).contains(&a.resolution) {
+        return Err(
+            cx.error("analysis.resolution", format!("must be between 1 and {MAX_RESOLUTION}, got {}", a.resolution))
+        );
+    }
+    if !(1..=MAX_RAYS_PER_PATCH).contains(&a.rays_per_patch) {
+        return Err(cx.error(
+            "analysis.rays_per_patch",
+            format!("must be between 1 and {MAX_RAYS_PER_PATCH}, got {}", a.rays_per_patch),
+        ));
+    }
+    Ok(())
+}
