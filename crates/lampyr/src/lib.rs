@@ -1,9 +1,9 @@
 //! lampyr: how light leaves a lamp of any shape and lands on the surfaces around it.
 //!
-//! The engine: triangle meshes in ([`io`]), patches ([`patch`]), visibility ([`bvh`]),
-//! and their IES and EULUMDAT files ([`photometry`]). It knows nothing of a terminal or of Python.
-//! form factors ([`formfactor`]); procedural meshes ([`primitives`]) and parametric lamps ([`lamp`]). It knows nothing of a terminal or of Python.
-//! form factors ([`formfactor`]); procedural meshes ([`primitives`]); lamps' intensity distributions
+//! The engine: triangle meshes in and out ([`io`]), patches ([`patch`]), visibility ([`bvh`]),
+//! form factors ([`formfactor`]); procedural meshes ([`primitives`]) and parametric lamps ([`lamp`]);
+//! lamps' intensity distributions and their IES and EULUMDAT files ([`photometry`]); scene files
+//! ([`scene_file`]). It knows nothing of a terminal or of Python.
 //!
 //! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm.
 

@@ -7,7 +7,7 @@ points, meshes and patches with every triangle occluding (``view_factor``,
 Form factors are dimensionless: F_ij = (1/A_i) ∫∫ cosθ_i cosθ_j V / (π r²) dA_j dA_i.
 """
 
-from .errors import FileError, LampyrError, MeshError, ParameterError, PhotometryError
+from .errors import FileError, LampyrError, MeshError, ParameterError, PhotometryError, SceneError
 from ._lampyr import (
     Mesh,
     __version__,
@@ -32,6 +32,7 @@ __all__ = [
     "MeshError",
     "ParameterError",
     "PhotometryError",
+    "SceneError",
     "__version__",
     "box_mesh",
     "cylinder",

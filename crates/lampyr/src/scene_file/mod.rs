@@ -272,8 +272,8 @@ mod tests {
         assert!(base_low > tube_high, "the base hangs above the tube");
         // Emitting triangles are exactly the tube's; the base reflects 0.2, the rest nothing.
         assert_eq!(lamp.emitting, surface::of_object(mesh, TUBE_OBJECT));
-        for t in 0..mesh.len() {
-            assert_eq!(lamp.reflectance[t], if base[t] { 0.2 } else { 0.0 });
+        for (reflectance, on_base) in lamp.reflectance.iter().zip(&base) {
+            assert_eq!(*reflectance, if *on_base { 0.2 } else { 0.0 });
         }
         assert_eq!(lamp.emission, Some(Emission::Flux(1500.0)));
         let exitance = lamp.emission.unwrap().exitance(lamp.emitting_area_m2());

@@ -56,7 +56,8 @@ pub(crate) fn grid_frame(
         Some(u) => {
             let u = DVec3::from_array(u);
             let in_plane = project(u);
-            if !(in_plane.length() > 1e-9 * u.length()) {
+            let in_plane_length = in_plane.length();
+            if in_plane_length.is_nan() || in_plane_length <= 1e-9 * u.length() {
                 return Err(format!("must not be zero or parallel to the normal, got {:?}", u.to_array()));
             }
             in_plane.normalize()
@@ -74,7 +75,7 @@ pub(crate) fn grid_frame(
 }
 
 /// A grid receiver: the centres of `shape`'s cells, point `i + nx j`, each standing for one cell's
-/// area size_m[0] size_m[1] / (nx ny), all with the grid's normal.
+/// area `size_m[0] size_m[1] / (nx ny)`, all with the grid's normal.
 pub(crate) fn grid_receiver(name: &str, shape: GridShape, occludes: bool) -> ReceiverSetup {
     let GridShape { nx, ny, centre, u_axis, v_axis, size_m } = shape;
     let mut points = Vec::with_capacity(nx * ny);

@@ -138,16 +138,16 @@ impl ReceiverSetup {
 }
 
 /// A rectangular grid of `nx` × `ny` cells: point `i + nx j` is the centre of cell (i, j),
-/// centre + ((i + ½)/nx − ½) size_m[0] u_axis + ((j + ½)/ny − ½) size_m[1] v_axis.
+/// `centre + ((i + ½)/nx − ½) size_m[0] u_axis + ((j + ½)/ny − ½) size_m[1] v_axis`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GridShape {
     pub nx: usize,
     pub ny: usize,
     /// Centre of the rectangle, m.
     pub centre: DVec3,
-    /// Unit direction of size_m[0] (and of i).
+    /// Unit direction of `size_m[0]` (and of i).
     pub u_axis: DVec3,
-    /// Unit direction of size_m[1] (and of j): normal × u_axis.
+    /// Unit direction of `size_m[1]` (and of j): normal × u_axis.
     pub v_axis: DVec3,
     /// Side lengths along u_axis and v_axis, m.
     pub size_m: [f64; 2],

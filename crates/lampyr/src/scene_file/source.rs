@@ -45,3 +45,53 @@ pub(crate) fn build_point_source(source: &RawPointSource, key: &str, cx: &Contex
         rotation: rotation(source.rotate_deg),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::photometry::{ies::REQUIRED_KEYWORDS, IesFile, IntensityDistribution, Symmetry};
+    use crate::scene_file::SceneFile;
+
+    #[test]
+    fn photometry_files_are_read_beside_the_scene_and_rescaled() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("ies")).unwrap();
+        // I = 100 (1 + cos γ) cd below the horizon and 0 above.
+        let downlight = IntensityDistribution::from_fn(Symmetry::Rotational, 0.0, 5.0, |_, g| {
+            if g <= 90.0 {
+                100.0 * (1.0 + g.to_radians().cos())
+            } else {
+                0.0
+            }
+        })
+        .unwrap();
+        let mut ies = IesFile::new(downlight.clone());
+        for keyword in REQUIRED_KEYWORDS {
+            ies.set_keyword(keyword, "test");
+        }
+        ies.write(dir.path().join("ies/down.ies")).unwrap();
+        let path = dir.path().join("scene.toml");
+        let text = "[[point_source]]\nname = \"a\"\nposition_m = [0, 0, 3]\nphotometry = \"ies/down.ies\"\n\
+                    [[point_source]]\nname = \"b\"\nposition_m = [1, 0, 3]\nphotometry = \"ies/down.ies\"\nflux_lm = 2000\nrotate_deg = [0, 90, 0]\n";
+        std::fs::write(&path, text).unwrap();
+        let scene = SceneFile::read(&path).unwrap().build().unwrap();
+        let (a, b) = (&scene.point_sources[0], &scene.point_sources[1]);
+        assert!((a.distribution.total_flux() - downlight.total_flux()).abs() < 1e-6 * downlight.total_flux());
+        assert!((b.distribution.total_flux() - 2000.0).abs() < 1e-9);
+        // 90° about y takes the nadir (−z) to −x.
+        assert!((b.rotation * glam::DVec3::NEG_Z - glam::DVec3::NEG_X).length() < 1e-12);
+        assert_eq!(b.position, glam::DVec3::new(1.0, 0.0, 3.0));
+
+        // A missing file names the scene's line and key, then the file.
+        let text = "[[point_source]]\nname = \"a\"\nposition_m = [0, 0, 3]\nphotometry = \"missing.ldt\"\n";
+        std::fs::write(&path, text).unwrap();
+        let err = SceneFile::read(&path).unwrap().build().unwrap_err().to_string();
+        assert!(
+            err.starts_with(&format!(
+                "{}:4: point_source[0].photometry: {}",
+                path.display(),
+                dir.path().join("missing.ldt").display()
+            )),
+            "{err}"
+        );
+    }
+}

@@ -146,3 +146,56 @@ mod tests {
         assert!((p - DVec3::new(1.0, 4.0, 3.0)).length() < 1e-12, "{p}");
     }
 }
+
+#[cfg(test)]
+mod build_error_tests {
+    use crate::scene_file::SceneFile;
+
+    /// The message of the error building `text` (from a scene file in `dir`) gives.
+    fn build_error(dir: &std::path::Path, text: &str) -> String {
+        let path = dir.join("scene.toml");
+        std::fs::write(&path, text).unwrap();
+        SceneFile::read(&path).unwrap().build().expect_err("the scene is refused").to_string()
+    }
+
+    #[test]
+    fn a_missing_or_malformed_mesh_file_names_the_scene_line_and_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("scene.toml");
+        let text = "[[surface]]\nname = \"s\"\nemit = { flux_lm = 1 }\nmesh = \"nothing.obj\"\n";
+        let err = build_error(dir.path(), text);
+        let prefix = format!("{}:4: surface[0].mesh: {}", scene.display(), dir.path().join("nothing.obj").display());
+        assert!(err.starts_with(&prefix), "{err}");
+        std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+        let text = "[[surface]]\nname = \"s\"\nemit = { flux_lm = 1 }\n\n\nmesh = \"bad.obj\"\nunit = \"mm\"\n";
+        let err = build_error(dir.path(), text);
+        let prefix = format!("{}:6: surface[0].mesh: {}:3:", scene.display(), dir.path().join("bad.obj").display());
+        assert!(err.starts_with(&prefix), "{err}");
+    }
+
+    #[test]
+    fn objects_named_must_be_in_the_mesh() {
+        let dir = tempfile::tempdir().unwrap();
+        let lamp = "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\", segments_around = 6 }\nemit = { flux_lm = 1 }\n";
+        let err = build_error(dir.path(), &format!("{lamp}emit_objects = [\"tube\", \"glass\"]\n"));
+        assert!(
+            err.ends_with(
+                ":5: surface[0].emit_objects[1]: no object \"glass\" in the mesh (its objects: tube, tube-ends, base)"
+            ),
+            "{err}"
+        );
+        let err = build_error(dir.path(), &format!("{lamp}[[surface.part]]\nobject = \"cap\"\nreflectance = 0.1\n"));
+        assert!(err.contains(":6: surface[0].part[0].object: no object \"cap\""), "{err}");
+        let err = build_error(
+            dir.path(),
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\", preset = \"99W\" }\nemit = { flux_lm = 1 }\n",
+        );
+        assert!(err.contains(":3: surface[0].generator.preset: unknown spiral preset \"99W\""), "{err}");
+        // The lamp's own checks name the parameter.
+        let err = build_error(
+            dir.path(),
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\", pitch_mm = 1 }\nemit = { flux_lm = 1 }\n",
+        );
+        assert!(err.contains(":3: surface[0].generator: ") && err.contains("pitch"), "{err}");
+    }
+}

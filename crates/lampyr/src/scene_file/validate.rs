@@ -519,3 +519,203 @@ fn check_analysis(a: &AnalysisOptions, cx: &Context) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scene_file::SceneFile;
+    use crate::Error;
+
+    /// Four lines: a surface that emits, for snippets that test something else.
+    const EMITTER: &str =
+        "[[surface]]\nname = \"e\"\ngenerator = { kind = \"disk\", radius_m = 1 }\nemit = { flux_lm = 1 }\n";
+
+    /// The error parsing `text` gives, as (line, key, message).
+    fn error(text: &str) -> (Option<usize>, String, String) {
+        match SceneFile::parse(text, "scene.toml").expect_err("the snippet is refused") {
+            Error::Scene { path, line, key, message } => {
+                assert_eq!(path, std::path::Path::new("scene.toml"));
+                (line, key, message)
+            }
+            other => panic!("not a scene error: {other}"),
+        }
+    }
+
+    #[test]
+    fn negative_flux_names_its_line_and_key() {
+        let text = format!("{EMITTER}\n[[surface]]\nname = \"b\"\ngenerator = {{ kind = \"disk\", radius_m = 1 }}\n[surface.emit]\nflux_lm = -3\n");
+        let err = SceneFile::parse(&text, "scene.toml").unwrap_err().to_string();
+        assert_eq!(err, "scene.toml:10: surface[1].emit.flux_lm: must be positive, got -3");
+    }
+
+    #[test]
+    fn reflectance_and_transmittance_may_not_sum_above_one() {
+        let text = format!("{EMITTER}reflectance = 0.7\ntransmittance = 0.5\n");
+        let (line, key, message) = error(&text);
+        assert_eq!((line, key.as_str()), (Some(6), "surface[0].transmittance"));
+        assert!(message.contains("0.7 + 0.5 = 1.2"), "{message}");
+        // In a part, the surface's value counts where the part gives none.
+        let text = format!("{EMITTER}reflectance = 0.7\n[[surface.part]]\nobject = \"disk\"\ntransmittance = 0.4\n");
+        assert_eq!(error(&text).0, Some(8));
+        assert_eq!(error(&text).1, "surface[0].part[0].transmittance");
+        let (line, key, message) = error(&format!("{EMITTER}reflectance = 1.5\n"));
+        assert_eq!(
+            (line, key.as_str(), message.as_str()),
+            (Some(5), "surface[0].reflectance", "must be between 0 and 1, got 1.5")
+        );
+    }
+
+    #[test]
+    fn unknown_and_misspelt_keys_are_refused_where_they_are() {
+        let (line, key, message) = error(&format!("{EMITTER}\n[analysis]\nintensity = true\nc_stepdeg = 5\n"));
+        assert_eq!((line, key.as_str()), (Some(8), "analysis.c_stepdeg"));
+        assert!(message.starts_with("unknown field `c_stepdeg`, expected one of"), "{message}");
+        let text =
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\", pich_mm = 25 }\nemit = { flux_lm = 1 }\n";
+        let (line, key, _) = error(text);
+        assert_eq!((line, key.as_str()), (Some(3), "surface[0].generator.pich_mm"));
+        let (line, key, _) = error(&format!("{EMITTER}emit_object = [\"disk\"]\n"));
+        assert_eq!((line, key.as_str()), (Some(5), "surface[0].emit_object"));
+        let (line, key, _) = error(&format!("{EMITTER}[[recever]]\nname = \"r\"\n"));
+        assert_eq!((line, key.as_str()), (Some(5), "recever"));
+    }
+
+    #[test]
+    fn wrong_types_missing_keys_and_bad_syntax_are_located() {
+        let (line, key, message) = error(&format!("{EMITTER}reflectance = \"high\"\n"));
+        assert_eq!((line, key.as_str()), (Some(5), "surface[0].reflectance"));
+        assert!(message.contains("expected f64"), "{message}");
+        let (line, key, message) = error(&format!("{EMITTER}\n[[receiver]]\nkind = \"grid\"\nsize_m = [1, 1]\n"));
+        assert_eq!((line, key.as_str(), message.as_str()), (Some(6), "receiver[0]", "missing field `name`"));
+        let (line, key, _) = error(&format!("{EMITTER}transform = {{ rotate_deg = [1, 2] }}\n"));
+        assert_eq!((line, key.as_str()), (Some(5), "surface[0].transform.rotate_deg"));
+        let (line, _, message) = error(&format!("{EMITTER}reflectance = = 0.5\n"));
+        assert_eq!(line, Some(5), "{message}");
+        let (line, key, message) = error(&format!("{EMITTER}\n[settings]\nseed = -1\n"));
+        assert_eq!((line, key.as_str()), (Some(7), "settings.seed"));
+        assert!(message.contains("u64"), "{message}");
+        let (line, key, _) = error(&format!("{EMITTER}unit = \"km\"\n"));
+        assert_eq!((line, key.as_str()), (Some(5), "surface[0].unit"));
+        let (line, key, _) = error(&format!("{EMITTER}\n[analysis]\nilluminance_method = \"radiosity\"\n"));
+        assert_eq!((line, key.as_str()), (Some(7), "analysis.illuminance_method"));
+    }
+
+    #[test]
+    fn a_shape_needs_exactly_one_of_mesh_and_generator() {
+        let text = "[[surface]]\nname = \"s\"\nmesh = \"a.obj\"\ngenerator = { kind = \"disk\", radius_m = 1 }\nemit = { flux_lm = 1 }\n";
+        let (line, key, message) = error(text);
+        assert_eq!((line, key.as_str()), (Some(4), "surface[0].generator"));
+        assert_eq!(message, "give either mesh or generator, not both (mesh (line 3))");
+        let text = format!("{EMITTER}\n[[surface]]\nname = \"s\"\nreflectance = 0.5\n");
+        let (line, key, _) = error(&text);
+        assert_eq!((line, key.as_str()), (Some(6), "surface[1]"));
+        let text = format!("{EMITTER}\n[[receiver]]\nname = \"r\"\nkind = \"mesh\"\n");
+        assert_eq!(error(&text).1, "receiver[0]");
+        let text = format!("{EMITTER}unit = \"mm\"\n");
+        assert_eq!(error(&text).1, "surface[0].unit");
+    }
+
+    #[test]
+    fn photometric_and_radiometric_emission_do_not_mix() {
+        let text = format!("{EMITTER}\n[[surface]]\nname = \"b\"\ngenerator = {{ kind = \"disk\", radius_m = 1 }}\nemit = {{ flux_w = 2 }}\n");
+        let err = SceneFile::parse(&text, "scene.toml").unwrap_err().to_string();
+        assert_eq!(
+            err,
+            "scene.toml:9: surface[1].emit.flux_w: radiometric emission (W) mixed with photometric \
+             surface[0].emit.flux_lm (line 4): a scene is either photometric or radiometric"
+        );
+        let text = "[[surface]]\nname = \"b\"\ngenerator = { kind = \"disk\", radius_m = 1 }\nemit = { radiance_w_m2_sr = 2 }\n\
+                    [[point_source]]\nname = \"p\"\nposition_m = [0, 0, 1]\nintensity_cd = 5\n";
+        let (line, key, message) = error(text);
+        assert_eq!((line, key.as_str()), (Some(4), "surface[0].emit.radiance_w_m2_sr"));
+        assert!(message.contains("point_source[0].intensity_cd (line 8)"), "{message}");
+    }
+
+    #[test]
+    fn emission_takes_exactly_one_key_and_something_must_emit() {
+        let text = "[[surface]]\nname = \"s\"\ngenerator = { kind = \"disk\", radius_m = 1 }\nemit = { flux_lm = 1, luminance_cd_m2 = 3 }\n";
+        let (line, key, message) = error(text);
+        assert_eq!((line, key.as_str()), (Some(4), "surface[0].emit.luminance_cd_m2"));
+        assert_eq!(message, "give one emission key, not both flux_lm and luminance_cd_m2");
+        assert_eq!(
+            error("[[surface]]\nname = \"s\"\ngenerator = { kind = \"disk\", radius_m = 1 }\nemit = {}\n").1,
+            "surface[0].emit"
+        );
+        let err = SceneFile::parse(
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"disk\", radius_m = 1 }\n",
+            "scene.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(err, "scene.toml: nothing emits: give a surface an emit table, or add a point_source");
+        let (_, key, _) = error(
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"disk\", radius_m = 1 }\nemit_objects = [\"disk\"]\n",
+        );
+        assert_eq!(key, "surface[0].emit_objects");
+    }
+
+    #[test]
+    fn keys_of_another_kind_are_refused() {
+        let text =
+            "[[surface]]\nname = \"g\"\ngenerator = { kind = \"globe\", pitch_mm = 25 }\nemit = { flux_lm = 1 }\n";
+        let (line, key, message) = error(text);
+        assert_eq!((line, key.as_str()), (Some(3), "surface[0].generator.pitch_mm"));
+        assert_eq!(message, "does not apply to a globe generator (only to spiral)");
+        let (_, key, message) =
+            error(&format!("{EMITTER}\n[[receiver]]\nname = \"r\"\nkind = \"grid\"\nsize_m = [1, 1]\nradius_m = 2\n"));
+        assert_eq!(key, "receiver[0].radius_m");
+        assert_eq!(message, "does not apply to a grid receiver (only to sphere)");
+        let text = "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\", tube_diameter_mm = 9, t_number = 3 }\nemit = { flux_lm = 1 }\n";
+        assert_eq!(error(text).1, "surface[0].generator.t_number");
+        let text =
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"rectangle\", width_m = 1 }\nemit = { flux_lm = 1 }\n";
+        let (_, key, message) = error(text);
+        assert_eq!((key.as_str(), message.as_str()), ("surface[0].generator", "a rectangle generator needs height_m"));
+        let text = "[[surface]]\nname = \"s\"\ngenerator = { kind = \"rectangle\", width_m = 1, height_m = 1, nx = 100000, ny = 1000 }\nemit = { flux_lm = 1 }\n";
+        assert!(error(text).2.contains("100000000 cells"));
+        let text =
+            "[[surface]]\nname = \"s\"\ngenerator = { kind = \"box\", size_m = [1, 0, 1] }\nemit = { flux_lm = 1 }\n";
+        assert_eq!(error(text).1, "surface[0].generator.size_m[1]");
+    }
+
+    #[test]
+    fn names_are_unique_and_receivers_checked() {
+        let text = format!("{EMITTER}\n[[surface]]\nname = \"e\"\nmesh = \"x.obj\"\n");
+        let (line, key, message) = error(&text);
+        assert_eq!((line, key.as_str()), (Some(7), "surface[1].name"));
+        assert_eq!(message, "\"e\" is already the name of surface[0] (line 2)");
+        let grid =
+            |extra: &str| format!("{EMITTER}\n[[receiver]]\nname = \"r\"\nkind = \"grid\"\nsize_m = [2, 1]\n{extra}");
+        assert_eq!(error(&grid("normal = [0, 0, 0]\n")).1, "receiver[0].normal");
+        assert_eq!(error(&grid("u_axis = [0, 0, 2]\n")).1, "receiver[0].u_axis");
+        assert_eq!(error(&grid("cells = [2, 2]\nspacing_m = 0.1\n")).1, "receiver[0].spacing_m");
+        assert_eq!(error(&grid("cells = [0, 2]\n")).1, "receiver[0].cells[0]");
+        let (line, key, _) = error(&grid("spacing_m = 0.00001\n"));
+        assert_eq!((line, key.as_str()), (Some(10), "receiver[0].spacing_m"));
+        let text = format!("{EMITTER}\n[[receiver]]\nname = \"s\"\nkind = \"sphere\"\n");
+        assert_eq!(error(&text).2, "a sphere receiver needs radius_m");
+        let text = format!("{EMITTER}\n[[point_source]]\nname = \"p\"\nposition_m = [0, 0, 1]\nintensity_cd = 5\nphotometry = \"a.ies\"\n");
+        assert_eq!(error(&text).1, "point_source[0].photometry");
+        let text =
+            format!("{EMITTER}\n[[point_source]]\nname = \"p\"\nposition_m = [0, 0, 1]\nphotometry = \"a.txt\"\n");
+        assert_eq!(error(&text).1, "point_source[0].photometry");
+        let text = format!(
+            "{EMITTER}\n[[point_source]]\nname = \"p\"\nposition_m = [0, 0, 1]\nintensity_cd = 5\nflux_lm = 3\n"
+        );
+        assert_eq!(error(&text).1, "point_source[0].flux_lm");
+    }
+
+    #[test]
+    fn analysis_steps_must_divide_their_ranges() {
+        let (line, key, message) = error(&format!("{EMITTER}\n[analysis]\nc_step_deg = 7\n"));
+        assert_eq!((line, key.as_str()), (Some(7), "analysis.c_step_deg"));
+        assert!(message.starts_with("must divide 360°"), "{message}");
+        assert_eq!(error(&format!("{EMITTER}\n[analysis]\ngamma_step_deg = 0\n")).1, "analysis.gamma_step_deg");
+        assert_eq!(error(&format!("{EMITTER}\n[analysis]\nresolution = 0\n")).1, "analysis.resolution");
+        assert_eq!(error(&format!("{EMITTER}\n[analysis]\nrays_per_patch = 0\n")).1, "analysis.rays_per_patch");
+        assert!(SceneFile::parse(
+            &format!("{EMITTER}\n[analysis]\nc_step_deg = 2.5\ngamma_step_deg = 0.5\n"),
+            "s.toml"
+        )
+        .is_ok());
+    }
+}
