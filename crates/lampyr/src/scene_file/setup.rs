@@ -13,7 +13,8 @@ use crate::Mesh;
 /// Everything a run needs, in metres.
 #[derive(Clone, Debug)]
 pub struct SceneSetup {
-    /// The scene file it was built from (`None` for the built-in default scene).
+    /// The scene file it was built from, as given to [`SceneFile::read`](super::SceneFile::read) or
+    /// [`SceneFile::parse`](super::SceneFile::parse) (`None` for [`SceneSetup::default_scene`]).
     pub source: Option<PathBuf>,
     /// Seed for anything sampled.
     pub seed: u64,
