@@ -26,6 +26,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The main job: a lamp's self-interception, escape efficiency, intensity distribution and the
+    /// illuminance on every receiver of a scene (or of the built-in default), into a folder.
+    Run(commands::run::Args),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     ViewFactor(commands::view_factor::Args),
     /// The view-factor matrix between all patches, or between surfaces, to CSV or NPY.
@@ -48,6 +51,7 @@ enum MeshCommand {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(args) => commands::run::run(args),
         Command::ViewFactor(args) => commands::view_factor::run(args),
         Command::ViewFactorMatrix(args) => commands::matrix::run(args),
         Command::Validate(args) => commands::validate::run(args),

@@ -22,6 +22,7 @@ pub mod rng;
 pub mod sampling;
 pub mod scene;
 pub mod scene_file;
+pub mod study;
 pub mod validation;
 
 pub use error::{Error, Result};

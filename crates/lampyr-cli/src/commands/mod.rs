@@ -3,6 +3,7 @@
 pub mod lamp;
 pub mod matrix;
 pub mod mesh_info;
+pub mod run;
 pub mod validate;
 pub mod view_factor;
 

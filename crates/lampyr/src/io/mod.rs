@@ -20,7 +20,7 @@ pub mod tds;
 mod text;
 pub mod write;
 
-pub use write::{save_mesh, write_ply_with_values};
+pub use write::{save_mesh, write_atomically, write_ply_with_values};
 
 /// Options for reading a mesh file.
 #[derive(Clone, Copy, Debug, Default)]

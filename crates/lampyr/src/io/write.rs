@@ -59,8 +59,9 @@ pub fn write_ply_with_values(path: &Path, mesh: &Mesh, vertex_values: &[(&str, &
     write_atomically(path, &ply_bytes(mesh, vertex_values))
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it to `path`.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+/// Writes `bytes` to a temporary file beside `path` and renames it over `path`, so that an interrupted
+/// write never leaves a half-written file.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     let name = path.file_name().ok_or_else(|| Error::InvalidParameter(format!("{}: no file name", path.display())))?;
     let temporary: PathBuf = path.with_file_name(format!(".{}.{}.partial", name.to_string_lossy(), std::process::id()));
     let written = (|| {

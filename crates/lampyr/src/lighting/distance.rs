@@ -69,7 +69,8 @@ pub fn photometric_distance(
         // The first distance from which every farther sample agrees.
         let mut reached = None;
         for k in (0..samples).rev() {
-            let ok = near[k] > 0.0 && (far[k] / near[k] - 1.0).abs() <= tolerance;
+            // Agreement within the tolerance, or darkness in both (towards a base that hides the tube).
+            let ok = (far[k] - near[k]).abs() <= tolerance * near[k].max(far[k]) || near[k].max(far[k]) == 0.0;
             if !ok {
                 break;
             }

@@ -226,7 +226,18 @@ impl FocusedView {
             face.raster.reset(-1.0, t_min, cell, Some(h));
             let raster = &mut face.raster;
             let (covered, weighted) = (&mut self.covered, &mut self.weighted);
-            draw_sources(scene, x, face.frame, near, raster, &mut self.camera, covered, weighted, &mut self.order, false);
+            draw_sources(
+                scene,
+                x,
+                face.frame,
+                near,
+                raster,
+                &mut self.camera,
+                covered,
+                weighted,
+                &mut self.order,
+                false,
+            );
             let source_len = scene.source.triangles.len();
             for t in source_len..scene.scene.len() {
                 let tri = scene.scene.triangles[t];

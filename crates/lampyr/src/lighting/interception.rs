@@ -34,7 +34,8 @@ use crate::{Error, Result};
 pub struct InterceptionParams {
     /// Rays from each patch.
     pub rays_per_patch: usize,
-    /// Edge of the grid cells that group triangles into patches, m; `None`: about 1,500 patches.
+    /// Edge of the grid cells that group triangles into patches, m; `None`: cells of 1/600 of the
+    /// lamp's area (about 1,500 patches on a tube lamp).
     pub patch_size: Option<f64>,
     pub seed: u64,
     /// Stop the radiosity iteration when the largest change of B is below this share of the largest B.
@@ -85,7 +86,8 @@ fn group_patches(
 ) -> (Vec<u32>, usize) {
     let g = &scene.source;
     let total: f64 = g.areas.iter().sum();
-    let cell = size.unwrap_or_else(|| (total / 1500.0).sqrt()).max(1e-9);
+    // Cells of a 600th of the area: with the split by normal, about 1,500 patches on a lamp.
+    let cell = size.unwrap_or_else(|| (total / 600.0).sqrt()).max(1e-9);
     let mut keys: FxHashMap<(i64, i64, i64, u8, u64, u64, u64), u32> = FxHashMap::default();
     let patch = (0..g.triangles.len())
         .map(|t| {

@@ -81,8 +81,7 @@ impl SourceGeometry {
             let q = (c - bounds.min) * scale;
             spread_bits(q.x as u64) | spread_bits(q.y as u64) << 1 | spread_bits(q.z as u64) << 2
         };
-        let mut keyed: Vec<(u64, u32)> =
-            self.centroids.iter().enumerate().map(|(t, &c)| (code(c), t as u32)).collect();
+        let mut keyed: Vec<(u64, u32)> = self.centroids.iter().enumerate().map(|(t, &c)| (code(c), t as u32)).collect();
         keyed.sort_unstable();
         self.order = keyed.into_iter().map(|k| k.1).collect();
         self.clusters = (0..self.order.len())

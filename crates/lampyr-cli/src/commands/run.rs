@@ -1,0 +1,149 @@
+//! `lampyr run [SCENE.toml] [--out DIR]`: the main job. Without a scene, the built-in default: a
+//! spiral lamp of 1,500 lm 1 m above a 2 m × 2 m work plane.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use lampyr::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
+use lampyr::study::{output::write_outputs, run as run_study, Observer};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The scene file (TOML, see docs/scene.md); without it, the built-in default scene.
+    pub scene: Option<PathBuf>,
+    /// Folder for report.json and the other files (created if missing).
+    #[arg(long, short = 'o', default_value = "lampyr-out")]
+    pub out: PathBuf,
+    /// Print the built-in default scene as TOML (a start for your own) and exit.
+    #[arg(long)]
+    pub print_default_scene: bool,
+}
+
+/// A progress bar a stage, on stderr (hidden when stderr is not a terminal).
+struct Bars {
+    bar: Mutex<Option<ProgressBar>>,
+}
+
+impl Bars {
+    fn finish(&self) {
+        if let Some(bar) = self.bar.lock().expect("progress lock").take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Observer for Bars {
+    fn stage(&self, name: &str, total: u64) {
+        self.finish();
+        let bar = if total > 0 {
+            let bar = ProgressBar::new(total);
+            bar.set_style(
+                ProgressStyle::with_template("{msg:28} [{bar:30}] {pos}/{len} {elapsed} (eta {eta})")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            bar
+        } else {
+            let bar = ProgressBar::new_spinner();
+            bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").expect("valid template"));
+            bar.enable_steady_tick(std::time::Duration::from_millis(120));
+            bar
+        };
+        bar.set_message(name.to_string());
+        *self.bar.lock().expect("progress lock") = Some(bar);
+    }
+    fn advance(&self, done: u64) {
+        if let Some(bar) = self.bar.lock().expect("progress lock").as_ref() {
+            bar.inc(done);
+        }
+    }
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if args.print_default_scene {
+        crate::outln!("{}", DEFAULT_SCENE_TOML.trim_end());
+        return Ok(());
+    }
+    let setup = match &args.scene {
+        Some(path) => SceneFile::read(path)?.build()?,
+        None => SceneSetup::default_scene(),
+    };
+    let title = args.scene.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string());
+    let bars = Bars { bar: Mutex::new(None) };
+    let study = run_study(setup, &bars);
+    bars.finish();
+    let study = study?;
+    let files = write_outputs(&study, &args.out).with_context(|| format!("writing into {}", args.out.display()))?;
+
+    // The summary.
+    let flux_unit = if study.setup.radiometric { "W" } else { "lm" };
+    let e_unit = if study.setup.radiometric { "W/m²" } else { "lx" };
+    let i_unit = if study.setup.radiometric { "W/sr" } else { "cd" };
+    crate::outln!("lampyr run: {title}");
+    if let Some(lamp) = &study.lamp {
+        crate::outln!(
+            "lamp {}: {:.1} {flux_unit} from {:.2} cm² ({} triangles)",
+            lamp.surfaces.join(" + "),
+            lamp.flux,
+            lamp.emitting_area * 1e4,
+            lamp.mesh.len()
+        );
+        if let Some(i) = &lamp.interception {
+            crate::outln!("  self-interception        {:8.3} %", 100.0 * i.self_interception);
+            crate::outln!(
+                "  escape efficiency        {:8.3} %   (black tube {:.3} %)",
+                100.0 * i.escape_efficiency,
+                100.0 * i.geometric_escape_efficiency
+            );
+            crate::outln!("  escaped flux             {:8.1} {flux_unit}", i.escaped_flux);
+        }
+        if let Some(i) = &study.intensity {
+            crate::outln!(
+                "  intensity                max {:.1} {i_unit}, nadir {:.1} {i_unit}; ∮ I dω = {:.1} {flux_unit}",
+                i.distribution.max_intensity(),
+                i.distribution.intensity_at(0.0, 0.0),
+                i.flux
+            );
+        }
+        if let Some(d) = &study.distance {
+            match d.photometric_distance_m {
+                Some(m) => crate::outln!(
+                    "  photometric distance     {m:8.3} m    (point-source law within {:.0} %)",
+                    100.0 * d.tolerance
+                ),
+                None => crate::outln!("  photometric distance     not reached within the distances sampled"),
+            }
+        }
+    }
+    if !study.receivers.is_empty() {
+        crate::outln!(
+            "{:<20} {:>8} {:>10} {:>10} {:>10} {:>7} {:>10} {:>8}",
+            "receiver",
+            "points",
+            format!("min {e_unit}"),
+            format!("mean {e_unit}"),
+            format!("max {e_unit}"),
+            "U0",
+            format!("flux {flux_unit}"),
+            "util."
+        );
+        for r in &study.receivers {
+            crate::outln!(
+                "{:<20} {:>8} {:>10.2} {:>10.2} {:>10.2} {:>7.3} {:>10.2} {:>8.4}",
+                r.name,
+                r.illuminance.len(),
+                r.min,
+                r.mean,
+                r.max,
+                r.uniformity,
+                r.flux,
+                r.utilisation
+            );
+        }
+    }
+    let seconds: f64 = study.timings.iter().map(|t| t.1).sum();
+    crate::outln!("{} files in {} ({seconds:.1} s): {}", files.len(), args.out.display(), files.join(", "));
+    Ok(())
+}

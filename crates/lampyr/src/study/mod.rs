@@ -1,0 +1,314 @@
+//! A whole study of a scene (the main job): the lamp's self-interception and escape efficiency, its
+//! intensity distribution and photometric distance, and the illuminance on every receiver, with the
+//! report and the files that carry them ([`output`]).
+//!
+//! Light here is the lamp's: the emitters' exitance after the interreflection within the lamp
+//! (tube reflectance and transmittance), and the point sources. Interreflection between the lamp and
+//! the other surfaces is not part of this study; every other surface only blocks.
+
+pub mod output;
+mod pictures;
+pub mod report;
+
+use std::time::Instant;
+
+use crate::lighting::distance::{photometric_distance, PhotometricDistance};
+use crate::lighting::intensity::intensity_distribution;
+use crate::lighting::interception::{interception, Interception, InterceptionParams};
+use crate::lighting::{
+    illuminance, IlluminanceMethod, IlluminanceParams, LightScene, PointSource, Progress, SurfaceSource,
+};
+use crate::photometry::IntensityDistribution;
+use crate::scene_file::{ReceiverKind, SceneSetup};
+use crate::{Error, Mesh, Result};
+
+/// What a long study reports while it runs, and how it is stopped.
+pub trait Observer: Sync {
+    /// A stage begins, with `total` units of work (0: unknown).
+    fn stage(&self, _name: &str, _total: u64) {}
+    /// `done` more units of the current stage are finished.
+    fn advance(&self, _done: u64) {}
+    /// Whether to stop (checked between units of work).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// No reports.
+pub struct Quiet;
+impl Observer for Quiet {}
+
+struct Forward<'a>(&'a dyn Observer);
+impl Progress for Forward<'_> {
+    fn advance(&self, done: u64) {
+        self.0.advance(done);
+    }
+    fn cancelled(&self) -> bool {
+        self.0.cancelled()
+    }
+}
+
+/// The lamp: the emitting surfaces taken together.
+#[derive(Clone, Debug)]
+pub struct LampResult {
+    /// Names of the emitting surfaces.
+    pub surfaces: Vec<String>,
+    /// Every source triangle (all triangles of the emitting surfaces), for pictures and PLY files.
+    pub mesh: Mesh,
+    /// Flux leaving the emitting triangles, Σ M A, lm.
+    pub flux: f64,
+    /// Area of the emitting triangles, m².
+    pub emitting_area: f64,
+    pub interception: Option<Interception>,
+    /// The exitance of each source triangle after interreflection within the lamp, lm/m².
+    pub exitance: Vec<f64>,
+}
+
+impl LampResult {
+    /// Flux leaving the lamp: with interception, what escapes it; else all of it, lm.
+    pub fn escaped_flux(&self) -> f64 {
+        self.interception.as_ref().map_or(self.flux, |i| i.escaped_flux)
+    }
+}
+
+/// Illuminance on one receiver and its figures.
+#[derive(Clone, Debug)]
+pub struct ReceiverResult {
+    pub name: String,
+    pub kind: ReceiverKind,
+    /// Illuminance at each point, lx.
+    pub illuminance: Vec<f64>,
+    /// Area each point stands for, m².
+    pub areas: Vec<f64>,
+    pub min: f64,
+    /// Area-weighted mean, lx.
+    pub mean: f64,
+    pub max: f64,
+    /// E_min / E_mean (0 when the mean is 0).
+    pub uniformity: f64,
+    /// Σ E A, lm.
+    pub flux: f64,
+    /// Flux received over the flux the lamp emits (surface emitters and point sources).
+    pub utilisation: f64,
+}
+
+/// Near field against far field, and the intensity distribution's own flux.
+#[derive(Clone, Debug)]
+pub struct IntensityResult {
+    pub distribution: IntensityDistribution,
+    /// ∮ I dω, lm.
+    pub flux: f64,
+}
+
+/// Everything a study found.
+pub struct Study {
+    pub setup: SceneSetup,
+    pub params: IlluminanceParams,
+    pub lamp: Option<LampResult>,
+    pub intensity: Option<IntensityResult>,
+    pub distance: Option<PhotometricDistance>,
+    pub receivers: Vec<ReceiverResult>,
+    /// Flux of the point sources, ∮ I dω, lm.
+    pub point_source_flux: f64,
+    /// Seconds each stage took.
+    pub timings: Vec<(String, f64)>,
+}
+
+/// Directions of the photometric-distance study: (C, γ), degrees.
+const DISTANCE_DIRECTIONS: [(f64, f64); 6] =
+    [(0.0, 0.0), (0.0, 45.0), (0.0, 90.0), (90.0, 90.0), (0.0, 135.0), (0.0, 180.0)];
+
+/// Runs the study of `setup`.
+pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
+    let progress = Forward(observer);
+    let mut timings = Vec::new();
+    let analysis = &setup.analysis;
+    let method = match analysis.illuminance_method {
+        crate::scene_file::IlluminanceMethod::Focused => IlluminanceMethod::Focused,
+        crate::scene_file::IlluminanceMethod::Analytic => {
+            IlluminanceMethod::FormFactor(crate::formfactor::Method::Analytic)
+        }
+        crate::scene_file::IlluminanceMethod::Hemicube => {
+            IlluminanceMethod::FormFactor(crate::formfactor::Method::Hemicube)
+        }
+        crate::scene_file::IlluminanceMethod::CubicTetrahedron => {
+            IlluminanceMethod::FormFactor(crate::formfactor::Method::CubicTetrahedron)
+        }
+        crate::scene_file::IlluminanceMethod::Hemisphere => {
+            IlluminanceMethod::FormFactor(crate::formfactor::Method::Hemisphere)
+        }
+    };
+    let params = IlluminanceParams { method, resolution: analysis.resolution, seed: setup.seed, ..Default::default() };
+
+    // Emitters, blockers and point sources.
+    let started = Instant::now();
+    observer.stage("scene", 0);
+    let exitances: Vec<Vec<f64>> = setup
+        .surfaces
+        .iter()
+        .map(|s| {
+            let m = s.emission.map_or(0.0, |e| e.exitance(s.emitting_area_m2()));
+            (0..s.mesh.len()).map(|t| if s.emitting[t] { m } else { 0.0 }).collect()
+        })
+        .collect();
+    let is_source: Vec<bool> = setup.surfaces.iter().map(|s| s.emission.is_some()).collect();
+    let sources: Vec<SurfaceSource> = setup
+        .surfaces
+        .iter()
+        .zip(&exitances)
+        .zip(&is_source)
+        .filter(|(_, &src)| src)
+        .map(|((s, e), _)| SurfaceSource { mesh: &s.mesh, exitance: e })
+        .collect();
+    let blockers: Vec<&Mesh> = setup
+        .surfaces
+        .iter()
+        .zip(&is_source)
+        .filter(|(_, &src)| !src)
+        .map(|(s, _)| &s.mesh)
+        .chain(setup.receivers.iter().filter(|r| r.occludes).filter_map(|r| r.mesh.as_ref()))
+        .collect();
+    let point_sources: Vec<PointSource> = setup
+        .point_sources
+        .iter()
+        .map(|p| PointSource {
+            name: p.name.clone(),
+            position: p.position,
+            distribution: p.distribution.clone(),
+            orientation: Some(p.rotation),
+        })
+        .collect();
+    let point_source_flux: f64 = setup.point_sources.iter().map(|p| p.distribution.total_flux()).sum();
+    let mut scene = LightScene::new(&sources, &blockers, point_sources)?;
+    timings.push(("scene".to_string(), started.elapsed().as_secs_f64()));
+
+    // The lamp: self-interception and interreflection within it.
+    let mut lamp = None;
+    if !sources.is_empty() && scene.emitted_flux() > 0.0 {
+        let mut mesh = Mesh::default();
+        let mut reflectance = Vec::new();
+        let mut transmittance = Vec::new();
+        let mut names = Vec::new();
+        for (s, _) in setup.surfaces.iter().zip(&is_source).filter(|(_, &src)| src) {
+            mesh.append(&s.mesh);
+            reflectance.extend(&s.reflectance);
+            transmittance.extend(&s.transmittance);
+            names.push(s.name.clone());
+        }
+        mesh.name = names.join("+");
+        let flux = scene.emitted_flux();
+        let emitting_area: f64 = scene
+            .exitance()
+            .iter()
+            .zip(0..)
+            .filter(|(m, _)| **m > 0.0)
+            .map(|(_, t)| {
+                let [a, b, c] = mesh.triangle(t);
+                crate::geometry::triangle_area(a, b, c)
+            })
+            .sum();
+        let mut result = LampResult {
+            surfaces: names,
+            mesh,
+            flux,
+            emitting_area,
+            interception: None,
+            exitance: scene.exitance().to_vec(),
+        };
+        if analysis.self_interception {
+            let started = Instant::now();
+            let patch_size = setup
+                .surfaces
+                .iter()
+                .zip(&is_source)
+                .filter(|(_, &src)| src)
+                .filter_map(|(s, _)| s.patch_size_m)
+                .reduce(f64::min);
+            let p = InterceptionParams {
+                rays_per_patch: analysis.rays_per_patch,
+                patch_size,
+                seed: setup.seed,
+                ..Default::default()
+            };
+            // Patches are found first; the stage's total is set when known.
+            observer.stage("self-interception", 0);
+            let found = interception(&scene, &reflectance, &transmittance, &p, &progress)?;
+            scene.set_exitance(&found.exitance)?;
+            result.exitance = found.exitance.clone();
+            result.interception = Some(found);
+            timings.push(("self_interception".to_string(), started.elapsed().as_secs_f64()));
+        }
+        lamp = Some(result);
+    }
+
+    // Far field, and where it starts.
+    let mut intensity = None;
+    let mut distance = None;
+    if lamp.is_some() && analysis.intensity {
+        let started = Instant::now();
+        let planes = (360.0 / analysis.c_step_deg).round() as u64;
+        observer.stage("intensity distribution", planes);
+        let d = intensity_distribution(
+            &scene,
+            analysis.c_step_deg,
+            analysis.gamma_step_deg,
+            None,
+            analysis.resolution,
+            &progress,
+        )?;
+        let flux = d.total_flux();
+        intensity = Some(IntensityResult { distribution: d, flux });
+        timings.push(("intensity".to_string(), started.elapsed().as_secs_f64()));
+        if analysis.photometric_distance {
+            let started = Instant::now();
+            observer.stage("photometric distance", 0);
+            distance = Some(photometric_distance(&scene, &DISTANCE_DIRECTIONS, None, 24, 0.01, &params)?);
+            timings.push(("photometric_distance".to_string(), started.elapsed().as_secs_f64()));
+        }
+    }
+
+    // Receivers.
+    let total_flux = lamp.as_ref().map_or(0.0, |l| l.flux) + point_source_flux;
+    let mut receivers = Vec::new();
+    for r in &setup.receivers {
+        let started = Instant::now();
+        observer.stage(&format!("illuminance on {}", r.name), r.points.len() as u64);
+        let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
+        let e = illuminance(&scene, &points, &params, &progress)?;
+        receivers.push(receiver_result(r.name.clone(), r.kind, e, r.areas.clone(), total_flux)?);
+        timings.push((format!("illuminance_{}", r.name), started.elapsed().as_secs_f64()));
+    }
+    if observer.cancelled() {
+        return Err(Error::Cancelled);
+    }
+    Ok(Study { setup, params, lamp, intensity, distance, receivers, point_source_flux, timings })
+}
+
+fn receiver_result(
+    name: String,
+    kind: ReceiverKind,
+    illuminance: Vec<f64>,
+    areas: Vec<f64>,
+    lamp_flux: f64,
+) -> Result<ReceiverResult> {
+    if illuminance.is_empty() {
+        return Err(Error::InvalidParameter(format!("receiver {name} has no points")));
+    }
+    let area: f64 = areas.iter().sum();
+    let flux: f64 = illuminance.iter().zip(&areas).map(|(e, a)| e * a).sum();
+    let mean = if area > 0.0 { flux / area } else { illuminance.iter().sum::<f64>() / illuminance.len() as f64 };
+    let min = illuminance.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = illuminance.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok(ReceiverResult {
+        name,
+        kind,
+        min,
+        mean,
+        max,
+        uniformity: if mean > 0.0 { min / mean } else { 0.0 },
+        flux,
+        utilisation: if lamp_flux > 0.0 { flux / lamp_flux } else { 0.0 },
+        illuminance,
+        areas,
+    })
+}

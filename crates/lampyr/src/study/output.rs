@@ -1,0 +1,196 @@
+//! The files of a study, in one folder; each is written to a temporary name and renamed, so an
+//! interrupted run leaves no half-written file:
+//!
+//! - `report.json` ([`super::report`]), written last;
+//! - `lamp.ies` (LM-63-2019) and `lamp.ldt` (EULUMDAT): the intensity distribution;
+//! - `illuminance_NAME.csv` for every receiver: its points and their illuminance;
+//! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (per-vertex
+//!   `self_interception` and `exitance_lm_m2`) for MeshLab or ParaView;
+//! - PNG pictures ([`crate::render`]).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::report::{report, Units};
+use super::{ReceiverResult, Study};
+use crate::geometry::DVec3;
+use crate::io::{write_atomically, write_ply_with_values};
+use crate::photometry::eulumdat::{LampSet, LdtFile};
+use crate::photometry::ies::{file_generation_type, IesFile, LuminousOpening};
+use crate::scene_file::{GridShape, ReceiverSetup};
+use crate::{Error, Mesh, MeshBuilder, Result};
+
+/// A receiver's name as a file-name part: letters, digits, '-' and '_' kept, the rest '_'.
+pub fn file_stem(name: &str) -> String {
+    let s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+    if s.is_empty() {
+        "receiver".into()
+    } else {
+        s
+    }
+}
+
+/// Writes every file the study's output options ask for into `folder` (created if missing) and
+/// returns their names, `report.json` last.
+pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
+    std::fs::create_dir_all(folder).map_err(|e| Error::io(folder, e))?;
+    let out = &study.setup.output;
+    let u = Units::of(study.setup.radiometric);
+    let mut files = Vec::new();
+
+    if let (Some(intensity), Some(lamp)) = (&study.intensity, &study.lamp) {
+        let d = &intensity.distribution;
+        let name = lamp.surfaces.join("+");
+        let bounds = lamp.mesh.bounds();
+        let size = bounds.max - bounds.min;
+        if out.ies {
+            let mut ies = IesFile::new(d.clone());
+            ies.set_keyword("TEST", "computed by lampyr (no measurement)");
+            ies.set_keyword("TESTLAB", "lampyr");
+            ies.set_keyword("ISSUEDATE", concat!("lampyr ", env!("CARGO_PKG_VERSION")));
+            ies.set_keyword("MANUFAC", "lampyr lamp model");
+            ies.set_keyword("LUMINAIRE", name.clone());
+            ies.set_keyword("LAMP", format!("{name}, {:.1} {}", lamp.flux, u.flux));
+            ies.file_generation_type = file_generation_type::COMPUTER_SIMULATION;
+            ies.opening = LuminousOpening::vertical_cylinder(size.x.max(size.y), size.z);
+            let path = folder.join("lamp.ies");
+            ies.write(&path)?;
+            files.push("lamp.ies".into());
+        }
+        if out.ldt {
+            let set = LampSet {
+                count: 1,
+                lamp_type: name.clone(),
+                total_flux: lamp.flux,
+                colour: String::new(),
+                colour_rendering: String::new(),
+                wattage: 0.0,
+            };
+            let mut ldt = LdtFile::new(d, set)?;
+            ldt.company = "lampyr".into();
+            ldt.luminaire_name = name.clone();
+            ldt.file_name = "lamp.ldt".into();
+            ldt.date_user = concat!("lampyr ", env!("CARGO_PKG_VERSION")).into();
+            ldt.write(folder.join("lamp.ldt"))?;
+            files.push("lamp.ldt".into());
+        }
+    }
+
+    for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
+        let stem = format!("{}_{}", u.illuminance_name(), file_stem(&r.name));
+        if out.csv {
+            let name = format!("{stem}.csv");
+            write_atomically(&folder.join(&name), receiver_csv(r, setup, &u).as_bytes())?;
+            files.push(name);
+        }
+        if out.ply {
+            if let Some((mesh, values)) = receiver_mesh(r, setup) {
+                let name = format!("{stem}.ply");
+                let key = format!("{}_{}", u.illuminance_name(), u.illuminance);
+                write_ply_with_values(&folder.join(&name), &mesh, &[(&key, &values)])?;
+                files.push(name);
+            }
+        }
+    }
+    if let (true, Some(lamp)) = (out.ply, &study.lamp) {
+        let per_triangle_si: Vec<f64> = match &lamp.interception {
+            Some(i) => i.patch_of_triangle.iter().map(|&p| i.patch_self_interception[p as usize]).collect(),
+            None => vec![0.0; lamp.mesh.len()],
+        };
+        let si = vertex_values(&lamp.mesh, &per_triangle_si);
+        let exitance = vertex_values(&lamp.mesh, &lamp.exitance);
+        let key = format!("exitance_{}", u.exitance);
+        write_ply_with_values(&folder.join("lamp.ply"), &lamp.mesh, &[("self_interception", &si), (&key, &exitance)])?;
+        files.push("lamp.ply".into());
+    }
+    if out.png {
+        files.extend(super::pictures::write_pictures(study, folder)?);
+    }
+    if out.report {
+        files.push("report.json".into());
+        let text = serde_json::to_string_pretty(&report(study, &files))
+            .map_err(|e| Error::InvalidParameter(format!("report: {e}")))?;
+        write_atomically(&folder.join("report.json"), (text + "\n").as_bytes())?;
+    }
+    Ok(files)
+}
+
+/// The receiver's points and values as CSV.
+fn receiver_csv(r: &ReceiverResult, setup: &ReceiverSetup, u: &Units) -> String {
+    let quantity = format!("{}_{}", u.illuminance_name(), u.illuminance);
+    let mut s = String::new();
+    match &setup.grid {
+        Some(g) => {
+            let _ = writeln!(s, "i,j,x_m,y_m,z_m,{quantity}");
+            for (k, (p, e)) in setup.points.iter().zip(&r.illuminance).enumerate() {
+                let _ = writeln!(s, "{},{},{},{},{},{}", k % g.nx, k / g.nx, p.x, p.y, p.z, e);
+            }
+        }
+        None => {
+            let _ = writeln!(s, "k,x_m,y_m,z_m,nx,ny,nz,{quantity}");
+            for (k, ((p, n), e)) in setup.points.iter().zip(&setup.normals).zip(&r.illuminance).enumerate() {
+                let _ = writeln!(s, "{k},{},{},{},{},{},{},{e}", p.x, p.y, p.z, n.x, n.y, n.z);
+            }
+        }
+    }
+    s
+}
+
+/// Area-weighted mean of the values of the triangles around each vertex, as f32.
+pub fn vertex_values(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f32> {
+    let mut sum = vec![0.0; mesh.vertices.len()];
+    let mut weight = vec![0.0; mesh.vertices.len()];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = mesh.triangle(t);
+        let area = crate::geometry::triangle_area(a, b, c).max(f64::MIN_POSITIVE);
+        for &v in tri {
+            sum[v as usize] += area * triangle_values[t];
+            weight[v as usize] += area;
+        }
+    }
+    sum.iter().zip(&weight).map(|(s, w)| if *w > 0.0 { (s / w) as f32 } else { 0.0 }).collect()
+}
+
+/// A mesh of the receiver with per-vertex values: the grid's cells as quadrilaterals (each vertex the
+/// mean of the cells around it), or the receiver's own mesh.
+fn receiver_mesh(r: &ReceiverResult, setup: &ReceiverSetup) -> Option<(Mesh, Vec<f32>)> {
+    if let Some(g) = &setup.grid {
+        return Some(grid_mesh(g, &r.illuminance));
+    }
+    let mesh = setup.mesh.as_ref()?;
+    (mesh.len() == r.illuminance.len()).then(|| (mesh.clone(), vertex_values(mesh, &r.illuminance)))
+}
+
+fn grid_mesh(g: &GridShape, values: &[f64]) -> (Mesh, Vec<f32>) {
+    let (nx, ny) = (g.nx, g.ny);
+    let [cu, cv] = g.cell_size_m();
+    let origin = g.centre - g.u_axis * (0.5 * g.size_m[0]) - g.v_axis * (0.5 * g.size_m[1]);
+    let mut b = MeshBuilder::new("grid");
+    b.begin_object("grid");
+    let mut vertex_value = Vec::with_capacity((nx + 1) * (ny + 1));
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let p: DVec3 = origin + g.u_axis * (i as f64 * cu) + g.v_axis * (j as f64 * cv);
+            b.add_vertex(p);
+            let mut sum = 0.0;
+            let mut count = 0.0;
+            for (ci, cj) in
+                [(i.wrapping_sub(1), j.wrapping_sub(1)), (i, j.wrapping_sub(1)), (i.wrapping_sub(1), j), (i, j)]
+            {
+                if ci < nx && cj < ny {
+                    sum += values[ci + nx * cj];
+                    count += 1.0;
+                }
+            }
+            vertex_value.push((sum / count) as f32);
+        }
+    }
+    for j in 0..ny {
+        for i in 0..nx {
+            let v = |i: usize, j: usize| (i + (nx + 1) * j) as u32;
+            let _ = b.add_polygon(&[v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)], crate::mesh::NO_MATERIAL);
+        }
+    }
+    (b.finish(), vertex_value)
+}

@@ -1,0 +1,214 @@
+//! `report.json`: every number of a study, with its unit in its key (`flux_lm`, `illuminance_lx`;
+//! `flux_w`, `irradiance_w_m2` in radiometric studies), the inputs echoed, the version, the method
+//! and the timings.
+
+use serde_json::{json, Map, Value};
+
+use super::Study;
+
+/// Unit suffixes of a study's keys.
+#[derive(Clone, Copy, Debug)]
+pub struct Units {
+    pub flux: &'static str,
+    pub illuminance: &'static str,
+    pub intensity: &'static str,
+    pub exitance: &'static str,
+    pub luminance: &'static str,
+}
+
+impl Units {
+    pub fn of(radiometric: bool) -> Units {
+        if radiometric {
+            Units { flux: "w", illuminance: "w_m2", intensity: "w_sr", exitance: "w_m2", luminance: "w_m2_sr" }
+        } else {
+            Units { flux: "lm", illuminance: "lx", intensity: "cd", exitance: "lm_m2", luminance: "cd_m2" }
+        }
+    }
+    /// The name of the illuminance quantity: "illuminance" or "irradiance".
+    pub fn illuminance_name(&self) -> &'static str {
+        if self.flux == "w" {
+            "irradiance"
+        } else {
+            "illuminance"
+        }
+    }
+}
+
+/// Finite numbers as numbers, others as null (JSON has no NaN).
+fn num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// The report of `study`; `files` are the names of the files written beside it.
+pub fn report(study: &Study, files: &[String]) -> Value {
+    let u = Units::of(study.setup.radiometric);
+    let k = |base: &str, unit: &str| format!("{base}_{unit}");
+    let mut root = Map::new();
+    root.insert("lampyr_version".into(), json!(env!("CARGO_PKG_VERSION")));
+    root.insert(
+        "scene".into(),
+        json!(study.setup.source.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string())),
+    );
+    root.insert("units".into(), json!(if study.setup.radiometric { "radiometric" } else { "photometric" }));
+    root.insert(
+        "method".into(),
+        json!({
+            "illuminance": study.params.method.name(),
+            "resolution": study.params.resolution,
+            "rays_per_patch": study.setup.analysis.rays_per_patch,
+            "seed": study.setup.seed,
+            "light": "direct light of the lamp (after interreflection within the lamp) and point sources; other surfaces block",
+        }),
+    );
+
+    // Inputs echoed.
+    let surfaces: Vec<Value> = study
+        .setup
+        .surfaces
+        .iter()
+        .map(|s| {
+            let mut m = Map::new();
+            m.insert("name".into(), json!(s.name));
+            m.insert("triangles".into(), json!(s.mesh.len()));
+            m.insert("area_m2".into(), num(s.mesh.area()));
+            m.insert("emitting_area_m2".into(), num(s.emitting_area_m2()));
+            if let Some(lamp) = &s.lamp {
+                m.insert("lamp_kind".into(), json!(lamp.kind()));
+            }
+            if let Some(e) = s.emission {
+                let (key, value) = match e {
+                    crate::scene_file::Emission::Flux(v) => (k("flux", u.flux), v),
+                    crate::scene_file::Emission::Exitance(v) => (k("exitance", u.exitance), v),
+                    crate::scene_file::Emission::Luminance(v) => (k("luminance", u.luminance), v),
+                };
+                m.insert("emit".into(), json!({ key: value }));
+            }
+            let mean = |v: &[f64]| if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 };
+            m.insert("reflectance_mean".into(), num(mean(&s.reflectance)));
+            m.insert("transmittance_mean".into(), num(mean(&s.transmittance)));
+            m.insert("patch_size_m".into(), s.patch_size_m.map_or(Value::Null, num));
+            Value::Object(m)
+        })
+        .collect();
+    let point_sources: Vec<Value> = study
+        .setup
+        .point_sources
+        .iter()
+        .map(|p| {
+            json!({
+                "name": p.name,
+                "position_m": [p.position.x, p.position.y, p.position.z],
+                k("flux", u.flux): num(p.distribution.total_flux()),
+                k("max_intensity", u.intensity): num(p.distribution.max_intensity()),
+            })
+        })
+        .collect();
+    root.insert("inputs".into(), json!({ "surfaces": surfaces, "point_sources": point_sources }));
+
+    // The lamp.
+    if let Some(lamp) = &study.lamp {
+        let mut m = Map::new();
+        m.insert("surfaces".into(), json!(lamp.surfaces));
+        m.insert("triangles".into(), json!(lamp.mesh.len()));
+        m.insert(k("flux", u.flux), num(lamp.flux));
+        m.insert("emitting_area_m2".into(), num(lamp.emitting_area));
+        if lamp.emitting_area > 0.0 {
+            let exitance = lamp.flux / lamp.emitting_area;
+            m.insert(k("mean_exitance", u.exitance), num(exitance));
+            m.insert(k("mean_luminance", u.luminance), num(exitance / std::f64::consts::PI));
+        }
+        match &lamp.interception {
+            Some(i) => {
+                m.insert("self_interception".into(), num(i.self_interception));
+                m.insert("geometric_escape_efficiency".into(), num(i.geometric_escape_efficiency));
+                m.insert("escape_efficiency".into(), num(i.escape_efficiency));
+                m.insert(k("escaped_flux", u.flux), num(i.escaped_flux));
+                m.insert(k("absorbed_flux", u.flux), num(i.emitted_flux - i.escaped_flux));
+                m.insert("patches".into(), json!(i.patch_area.len()));
+                m.insert("rays".into(), json!(i.rays));
+                m.insert("radiosity_iterations".into(), json!(i.iterations));
+                m.insert("radiosity_relative_change".into(), num(i.residual));
+            }
+            None => {
+                m.insert("self_interception".into(), Value::Null);
+                m.insert("escape_efficiency".into(), Value::Null);
+            }
+        }
+        root.insert("lamp".into(), Value::Object(m));
+    }
+
+    // The intensity distribution.
+    if let Some(i) = &study.intensity {
+        let d = &i.distribution;
+        let escaped = study.lamp.as_ref().map_or(0.0, |l| l.escaped_flux());
+        root.insert(
+            "intensity".into(),
+            json!({
+                "frame": "C = 0 along +x, C = 90 along +y, gamma = 0 along -z (down)",
+                "c_step_deg": study.setup.analysis.c_step_deg,
+                "gamma_step_deg": study.setup.analysis.gamma_step_deg,
+                k("max", u.intensity): num(d.max_intensity()),
+                k("nadir", u.intensity): num(d.intensity_at(0.0, 0.0)),
+                k("horizontal_c0", u.intensity): num(d.intensity_at(0.0, 90.0)),
+                k("zenith", u.intensity): num(d.intensity_at(0.0, 180.0)),
+                k("flux", u.flux): num(i.flux),
+                "flux_over_escaped_flux": num(if escaped > 0.0 { i.flux / escaped } else { f64::NAN }),
+                "downward_fraction": num(d.downward_fraction()),
+            }),
+        );
+    }
+
+    // Near field against far field.
+    if let Some(d) = &study.distance {
+        let curves: Vec<Value> = d
+            .curves
+            .iter()
+            .map(|c| {
+                json!({
+                    "c_deg": c.c_deg,
+                    "gamma_deg": c.gamma_deg,
+                    k("intensity", u.intensity): num(c.intensity_cd),
+                    "photometric_distance_m": c.photometric_distance_m.map_or(Value::Null, num),
+                    "distance_m": c.distance_m,
+                    k("near_field", u.illuminance): c.near_field_lx,
+                    k("far_field", u.illuminance): c.far_field_lx,
+                })
+            })
+            .collect();
+        root.insert(
+            "photometric_distance".into(),
+            json!({
+                "tolerance": d.tolerance,
+                "distance_m": d.photometric_distance_m.map_or(Value::Null, num),
+                "directions": curves,
+            }),
+        );
+    }
+
+    // Receivers.
+    let receivers: Vec<Value> = study
+        .receivers
+        .iter()
+        .map(|r| {
+            json!({
+                "name": r.name,
+                "kind": format!("{:?}", r.kind).to_lowercase(),
+                "points": r.illuminance.len(),
+                "area_m2": num(r.areas.iter().sum()),
+                k("flux", u.flux): num(r.flux),
+                k(u.illuminance_name(), u.illuminance): { "min": num(r.min), "mean": num(r.mean), "max": num(r.max) },
+                "uniformity": num(r.uniformity),
+                "utilisation": num(r.utilisation),
+            })
+        })
+        .collect();
+    root.insert("receivers".into(), Value::Array(receivers));
+    let timings: Map<String, Value> = study.timings.iter().map(|(n, s)| (n.clone(), num(*s))).collect();
+    root.insert("timings_s".into(), Value::Object(timings));
+    root.insert("files".into(), json!(files));
+    Value::Object(root)
+}
