@@ -29,6 +29,10 @@ enum Command {
     /// The main job: a lamp's self-interception, escape efficiency, intensity distribution and the
     /// illuminance on every receiver of a scene (or of the built-in default), into a folder.
     Run(commands::run::Args),
+    /// Illuminance at points from a lamp mesh of a given flux, its self-shadowing included.
+    Illuminance(commands::emitter::IlluminanceArgs),
+    /// The intensity distribution of a lamp mesh of a given flux, as IES LM-63-2019 or EULUMDAT.
+    Photometry(commands::emitter::PhotometryArgs),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     ViewFactor(commands::view_factor::Args),
     /// The view-factor matrix between all patches, or between surfaces, to CSV or NPY.
@@ -52,6 +56,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
+        Command::Illuminance(args) => commands::emitter::run_illuminance(args),
+        Command::Photometry(args) => commands::emitter::run_photometry(args),
         Command::ViewFactor(args) => commands::view_factor::run(args),
         Command::ViewFactorMatrix(args) => commands::matrix::run(args),
         Command::Validate(args) => commands::validate::run(args),

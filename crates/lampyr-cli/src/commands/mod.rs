@@ -1,5 +1,6 @@
 //! One module a subcommand; each parses its arguments into the engine's types and prints.
 
+pub mod emitter;
 pub mod lamp;
 pub mod matrix;
 pub mod mesh_info;

@@ -24,7 +24,7 @@ pub mod sources;
 
 pub use focused::FocusedView;
 pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
-pub use sources::{LightScene, PointSource, SurfaceSource};
+pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 

@@ -226,3 +226,53 @@ impl LightScene {
         &self.source.exitance
     }
 }
+
+/// Which triangles of `mesh` emit: those of the objects named in `objects`, or, when none are
+/// named, those of the lamp models' emitting objects ([`crate::lamp::TUBE_OBJECT`],
+/// [`crate::lamp::GLOBE_OBJECT`]) where the mesh has them, and otherwise every triangle.
+pub fn emitting_triangles(mesh: &Mesh, objects: &[String]) -> Result<Vec<bool>> {
+    let wanted: Vec<String> = if objects.is_empty() {
+        let lamp_objects: Vec<String> = [crate::lamp::TUBE_OBJECT, crate::lamp::GLOBE_OBJECT]
+            .iter()
+            .filter(|name| mesh.objects.iter().any(|o| o.name == **name))
+            .map(|s| s.to_string())
+            .collect();
+        if lamp_objects.is_empty() {
+            return Ok(vec![true; mesh.len()]);
+        }
+        lamp_objects
+    } else {
+        for name in objects {
+            if !mesh.objects.iter().any(|o| &o.name == name) {
+                let known: Vec<&str> = mesh.objects.iter().map(|o| o.name.as_str()).collect();
+                return Err(Error::InvalidParameter(format!(
+                    "{}: no object {name:?} (objects: {})",
+                    mesh.name,
+                    if known.is_empty() { "none".to_string() } else { known.join(", ") }
+                )));
+            }
+        }
+        objects.to_vec()
+    };
+    let chosen: Vec<bool> = mesh.objects.iter().map(|o| wanted.contains(&o.name)).collect();
+    Ok(mesh.triangle_object.iter().map(|&o| chosen.get(o as usize).copied().unwrap_or(false)).collect())
+}
+
+/// The exitance of each triangle when the `emitting` ones share `flux` (lm) evenly by area:
+/// M = Φ / A_emitting on them, 0 elsewhere, lm/m².
+pub fn uniform_exitance(mesh: &Mesh, emitting: &[bool], flux: f64) -> Result<Vec<f64>> {
+    if !(flux.is_finite() && flux > 0.0) {
+        return Err(Error::InvalidParameter(format!("the flux must be positive and finite, got {flux}")));
+    }
+    let area: f64 = (0..mesh.len())
+        .filter(|&t| emitting[t])
+        .map(|t| {
+            let [a, b, c] = mesh.triangle(t);
+            crate::geometry::triangle_area(a, b, c)
+        })
+        .sum();
+    if area <= 0.0 {
+        return Err(Error::InvalidParameter(format!("{}: the emitting triangles have no area", mesh.name)));
+    }
+    Ok(emitting.iter().map(|&e| if e { flux / area } else { 0.0 }).collect())
+}

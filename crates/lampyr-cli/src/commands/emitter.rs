@@ -1,0 +1,212 @@
+//! `lampyr illuminance` and `lampyr photometry`: a lamp mesh given a flux, its illuminance at points
+//! and its intensity distribution.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use lampyr::lighting::intensity::intensity_distribution;
+use lampyr::lighting::interception::{interception, InterceptionParams};
+use lampyr::lighting::{
+    emitting_triangles, illuminance, uniform_exitance, IlluminanceMethod, IlluminanceParams, LightScene, Silent,
+    SurfaceSource,
+};
+use lampyr::photometry::eulumdat::{LampSet, LdtFile};
+use lampyr::photometry::ies::{file_generation_type, IesFile};
+use lampyr::Mesh;
+
+use super::read_mesh;
+
+/// The emitter and its light, shared by both commands.
+#[derive(clap::Args)]
+pub struct EmitterArgs {
+    /// The lamp mesh (OBJ, STL, PLY, glTF, 3DS). Its tube or globe object emits where it has one
+    /// (meshes from `lampyr lamp`), else every triangle; every triangle blocks.
+    pub emitter: PathBuf,
+    /// Luminous flux leaving the emitting surface, lm.
+    #[arg(long)]
+    pub flux: f64,
+    /// Emit from these objects of the mesh only (repeat for several).
+    #[arg(long = "emit-object")]
+    pub emit_objects: Vec<String>,
+    /// Diffuse reflectance of the emitting surface: light the lamp intercepts partly leaves again.
+    #[arg(long, default_value_t = 0.0)]
+    pub reflectance: f64,
+    /// Diffuse transmittance of the emitting surface (a translucent tube).
+    #[arg(long, default_value_t = 0.0)]
+    pub transmittance: f64,
+    /// Unit of the mesh files' coordinates: mm, cm, m or in.
+    #[arg(long, default_value = "m")]
+    pub unit: String,
+    /// Pixels across the view of the lamp.
+    #[arg(long, default_value_t = IlluminanceParams::default().resolution)]
+    pub resolution: usize,
+}
+
+impl EmitterArgs {
+    /// The lamp mesh, its exitance (after interreflection within it when it reflects or transmits)
+    /// and the scene with `blockers`.
+    fn scene(&self, blockers: &[Mesh]) -> Result<(Mesh, LightScene)> {
+        anyhow::ensure!(
+            (8..=lampyr::scene_file::MAX_RESOLUTION).contains(&self.resolution),
+            "--resolution must be between 8 and {}, got {}",
+            lampyr::scene_file::MAX_RESOLUTION,
+            self.resolution
+        );
+        let mesh = read_mesh(&self.emitter, &self.unit)?;
+        let emitting = emitting_triangles(&mesh, &self.emit_objects)
+            .with_context(|| format!("choosing the emitter of {}", self.emitter.display()))?;
+        let exitance = uniform_exitance(&mesh, &emitting, self.flux).map_err(|e| anyhow::anyhow!("--flux: {e}"))?;
+        let blocker_refs: Vec<&Mesh> = blockers.iter().collect();
+        let mut scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &blocker_refs, vec![])?;
+        if self.reflectance != 0.0 || self.transmittance != 0.0 {
+            let rho: Vec<f64> = emitting.iter().map(|&e| if e { self.reflectance } else { 0.0 }).collect();
+            let tau: Vec<f64> = emitting.iter().map(|&e| if e { self.transmittance } else { 0.0 }).collect();
+            let spinner = crate::progress::spinner("interreflection within the lamp");
+            let found = interception(&scene, &rho, &tau, &InterceptionParams::default(), &Silent)?;
+            spinner.finish_and_clear();
+            scene.set_exitance(&found.exitance)?;
+        }
+        Ok((mesh, scene))
+    }
+}
+
+#[derive(clap::Args)]
+pub struct IlluminanceArgs {
+    #[command(flatten)]
+    pub emitter: EmitterArgs,
+    /// Receiver points, one a line: `x y z nx ny nz` (spaces or commas, as rtrace reads them), m.
+    #[arg(long)]
+    pub points: PathBuf,
+    /// Further meshes that block the light (both sides).
+    #[arg(long = "blocker", short = 'b')]
+    pub blockers: Vec<PathBuf>,
+    /// Method: focused (default), analytic (exact, slow), hemicube, cubic-tetrahedron, hemisphere.
+    #[arg(long, short = 'm', default_value = "focused")]
+    pub method: String,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Reads `x y z nx ny nz` lines; blank lines and lines starting with '#' are skipped.
+pub fn read_points(path: &Path) -> Result<Vec<(lampyr::Vec3, lampyr::Vec3)>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let mut points = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(|c: char| c == ',' || c.is_whitespace()).filter(|f| !f.is_empty()).collect();
+        if fields.len() != 6 {
+            bail!("{}:{}: expected 6 numbers (x y z nx ny nz), found {}", path.display(), k + 1, fields.len());
+        }
+        let mut v = [0.0; 6];
+        for (slot, f) in v.iter_mut().zip(&fields) {
+            *slot = f
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .with_context(|| format!("{}:{}: {f:?} is not a finite number", path.display(), k + 1))?;
+        }
+        let normal = lampyr::Vec3::new(v[3], v[4], v[5]);
+        if normal.length() == 0.0 {
+            bail!("{}:{}: the normal is zero", path.display(), k + 1);
+        }
+        points.push((lampyr::Vec3::new(v[0], v[1], v[2]), normal.normalize()));
+    }
+    if points.is_empty() {
+        bail!("{}: no points", path.display());
+    }
+    Ok(points)
+}
+
+pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
+    let method: IlluminanceMethod = args.method.parse()?;
+    let points = read_points(&args.points)?;
+    let blockers = args.blockers.iter().map(|b| read_mesh(b, &args.emitter.unit)).collect::<Result<Vec<_>>>()?;
+    let (_, scene) = args.emitter.scene(&blockers)?;
+    let params = IlluminanceParams { method, resolution: args.emitter.resolution, ..Default::default() };
+    let bar = crate::progress::bar("illuminance", points.len() as u64);
+    let progress = crate::progress::BarProgress(&bar);
+    let e = illuminance(&scene, &points, &params, &progress)?;
+    bar.finish_and_clear();
+    if args.json {
+        let out = serde_json::json!({
+            "emitter": args.emitter.emitter,
+            "flux_lm": args.emitter.flux,
+            "method": method.name(),
+            "resolution": params.resolution,
+            "points": args.points,
+            "illuminance_lx": e,
+        });
+        crate::outln!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        for v in e {
+            crate::outln!("{v}");
+        }
+    }
+    Ok(())
+}
+
+#[derive(clap::Args)]
+pub struct PhotometryArgs {
+    #[command(flatten)]
+    pub emitter: EmitterArgs,
+    /// The file to write: .ies (IES LM-63-2019) or .ldt (EULUMDAT).
+    #[arg(long, short = 'o')]
+    pub output: PathBuf,
+    /// Step between C planes, degrees (divides 360).
+    #[arg(long, default_value_t = 5.0)]
+    pub c_step: f64,
+    /// Step between γ angles, degrees (divides 180).
+    #[arg(long, default_value_t = 5.0)]
+    pub gamma_step: f64,
+}
+
+pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
+    let extension = args.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if !matches!(extension.as_deref(), Some("ies") | Some("ldt")) {
+        bail!("{}: the output must end in .ies or .ldt", args.output.display());
+    }
+    let (mesh, scene) = args.emitter.scene(&[])?;
+    let planes = (360.0 / args.c_step).round().max(1.0) as u64;
+    let bar = crate::progress::bar("intensity distribution", planes);
+    let progress = crate::progress::BarProgress(&bar);
+    let d = intensity_distribution(&scene, args.c_step, args.gamma_step, None, args.emitter.resolution, &progress)?;
+    bar.finish_and_clear();
+    let name = mesh.name.clone();
+    if extension.as_deref() == Some("ies") {
+        let mut ies = IesFile::new(d.clone());
+        ies.set_keyword("TEST", "computed by lampyr (no measurement)");
+        ies.set_keyword("TESTLAB", "lampyr");
+        ies.set_keyword("ISSUEDATE", concat!("lampyr ", env!("CARGO_PKG_VERSION")));
+        ies.set_keyword("MANUFAC", "lampyr lamp model");
+        ies.set_keyword("LUMINAIRE", name);
+        ies.file_generation_type = file_generation_type::COMPUTER_SIMULATION;
+        ies.write(&args.output)?;
+    } else {
+        let set = LampSet {
+            count: 1,
+            lamp_type: name.clone(),
+            total_flux: args.emitter.flux,
+            colour: String::new(),
+            colour_rendering: String::new(),
+            wattage: 0.0,
+        };
+        let mut ldt = LdtFile::new(&d, set)?;
+        ldt.company = "lampyr".into();
+        ldt.luminaire_name = name;
+        ldt.write(&args.output)?;
+    }
+    crate::outln!(
+        "{}: I max {:.2} cd, nadir {:.2} cd; ∮ I dω = {:.2} lm of {:.2} lm emitted ({:.2} %)",
+        args.output.display(),
+        d.max_intensity(),
+        d.intensity_at(0.0, 0.0),
+        d.total_flux(),
+        args.emitter.flux,
+        100.0 * d.total_flux() / args.emitter.flux
+    );
+    Ok(())
+}
