@@ -31,7 +31,7 @@ fn main() -> lampyr::Result<()> {
     let exitance: Vec<f64> =
         (0..mesh.len()).map(|t| if mesh.triangle_object[t] == tube { 1500.0 / tube_area } else { 0.0 }).collect();
     let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![])?;
-    let n = 100;
+    let n: usize = std::env::var("GRID").ok().and_then(|v| v.parse().ok()).unwrap_or(100);
     let points: Vec<(DVec3, DVec3)> = (0..n * n)
         .map(|k| {
             let (i, j) = (k % n, k / n);
@@ -42,7 +42,7 @@ fn main() -> lampyr::Result<()> {
         })
         .collect();
     let params = IlluminanceParams { resolution, ..Default::default() };
-    let _ = illuminance(&scene, &points[..500], &params, &Silent)?; // warm up
+    let _ = illuminance(&scene, &points[..points.len().min(500)], &params, &Silent)?; // warm up
     let start = Instant::now();
     let e = illuminance(&scene, &points, &params, &Silent)?;
     let seconds = start.elapsed().as_secs_f64();

@@ -19,13 +19,17 @@
 //! instead, with the same counting. The illuminance is E(x) = Σ_t M_t F_t, lx, with M_t the exitance
 //! of triangle t (lm/m²).
 
-use super::raster::{Raster, ScreenPoint, EMPTY, OCCLUDER};
+use super::positive;
+use super::raster::{Raster, ScreenPoint, EMPTY};
+use super::refine::{Clipper, Piece};
 use super::sources::LightScene;
 use crate::formfactor::analytic::{clip_polygon, lambert_polygon};
 use crate::geometry::{orthonormal_basis, DVec3};
 
 /// Beyond this many longest edges the centroid formula replaces Lambert's.
 const FAR_RATIO: f64 = 50.0;
+/// Most occluders one triangle's exact share is clipped against (beyond, the pixels decide).
+const MAX_OCCLUDERS: usize = 512;
 /// Covered weight of a triangle whose cluster was found hidden.
 const HIDDEN: f64 = -1.0;
 
@@ -45,6 +49,15 @@ pub struct FocusedView {
     visible: Vec<f64>,
     /// Whether each source triangle's pixels are weighed (else counted).
     weighted: Vec<bool>,
+    /// Whether each source triangle was drawn as an emitter seen from the front.
+    counted: Vec<bool>,
+    clipper: Clipper,
+    rejected: Vec<u32>,
+    boxes: Vec<[f64; 5]>,
+    stamps: Vec<u32>,
+    stamp: u32,
+    found: Vec<u32>,
+    front: Vec<DVec3>,
     clipped: Vec<DVec3>,
     candidates: Vec<u32>,
     order: Vec<(f64, u32)>,
@@ -64,6 +77,14 @@ impl FocusedView {
             covered: Vec::new(),
             visible: Vec::new(),
             weighted: Vec::new(),
+            counted: Vec::new(),
+            clipper: Clipper::default(),
+            rejected: Vec::new(),
+            boxes: Vec::new(),
+            stamps: Vec::new(),
+            stamp: 0,
+            found: Vec::new(),
+            front: Vec::new(),
             clipped: Vec::new(),
             candidates: Vec::new(),
             order: Vec::new(),
@@ -102,21 +123,64 @@ impl FocusedView {
         self.visible.resize(source_len, 0.0);
         self.weighted.clear();
         self.weighted.resize(source_len, false);
+        self.counted.clear();
+        self.counted.resize(source_len, false);
 
         let cube = d * (60f64).to_radians().sin() <= g.radius;
         if cube {
             self.render_cube(scene, x, n);
         } else if !self.render_focused(scene, x, n, to_centre / d, d) {
             return;
+        } else {
+            if self.stamps.len() != scene.scene.len() {
+                self.stamps = vec![0; scene.scene.len()];
+                self.stamp = 0;
+            }
+            // Screen boxes and nearest depths of the source triangles, for the exact shares.
+            let camera = &self.camera;
+            self.boxes.clear();
+            self.boxes.extend(g.triangles.iter().map(|tri| {
+                let q = tri.map(|v| camera[v as usize]);
+                if q.iter().any(|p| !positive(p.z)) {
+                    return [f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+                }
+                let s = q.map(|p| p.x / p.z);
+                let t = q.map(|p| p.y / p.z);
+                [
+                    s[0].min(s[1]).min(s[2]),
+                    s[0].max(s[1]).max(s[2]),
+                    t[0].min(t[1]).min(t[2]),
+                    t[0].max(t[1]).max(t[2]),
+                    q[0].z.min(q[1].z).min(q[2].z),
+                ]
+            }));
         }
 
         // Visible pixels per triangle.
-        let faces: &[ViewFace] = if cube { &self.cube } else { std::slice::from_ref(&self.focused) };
+        let FocusedView {
+            focused,
+            cube: cube_faces,
+            camera,
+            covered,
+            visible,
+            weighted,
+            counted,
+            clipper,
+            rejected,
+            boxes,
+            stamps,
+            stamp,
+            found,
+            clipped,
+            front,
+            ..
+        } = self;
+        let faces: &[ViewFace] = if cube { cube_faces } else { std::slice::from_ref(focused) };
         for face in faces {
             for (p, &item) in face.raster.items.iter().enumerate() {
-                if item < OCCLUDER {
-                    let t = item as usize;
-                    self.visible[t] += if self.weighted[t] { face.raster.pixel_weight(p) } else { 1.0 };
+                let t = item as usize;
+                if t < source_len && counted[t] {
+                    visible[t] += if weighted[t] { face.raster.pixel_weight(p) } else { 1.0 };
                 }
             }
         }
@@ -128,14 +192,27 @@ impl FocusedView {
             if g.normals[t].dot(x - a) <= 0.0 {
                 continue;
             }
-            let share = if self.covered[t] > 0.0 {
-                (self.visible[t] / self.covered[t]).min(1.0)
-            } else if self.covered[t] == HIDDEN {
+            let share = if covered[t] == HIDDEN {
                 0.0
-            } else if centroid_visible(faces, x, g.centroids[t], g.sizes[t]) {
-                1.0
+            } else if !cube {
+                let refine = Refine {
+                    scene,
+                    x,
+                    face: &faces[0],
+                    camera,
+                    clipper: &mut *clipper,
+                    rejected: &mut *rejected,
+                    boxes,
+                    stamps: &mut *stamps,
+                    stamp: &mut *stamp,
+                    found: &mut *found,
+                    front: &mut *front,
+                };
+                refine
+                    .exact_share(t, n, covered[t] > 0.0)
+                    .unwrap_or_else(|| pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]))
             } else {
-                0.0
+                pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t])
             };
             if share == 0.0 {
                 continue;
@@ -151,11 +228,11 @@ impl FocusedView {
             } else if heights.iter().all(|&h| h >= 0.0) {
                 lambert_polygon(x, n, &[a, b, c])
             } else {
-                clip_polygon(&[a, b, c], x, n, &mut self.clipped);
-                if self.clipped.len() < 3 {
+                clip_polygon(&[a, b, c], x, n, clipped);
+                if clipped.len() < 3 {
                     continue;
                 }
-                lambert_polygon(x, n, &self.clipped)
+                lambert_polygon(x, n, clipped)
             };
             if f > 0.0 {
                 sink(t, f * share);
@@ -176,6 +253,7 @@ impl FocusedView {
         }
         let pixel = 2.0 * half / self.resolution as f64;
         self.focused.frame = [u, v, w];
+        self.focused.raster.keep_tiles();
         self.focused.raster.reset(-half, -half, pixel, Some(h));
         let frame = self.focused.frame;
         let near = 1e-9 * d;
@@ -204,11 +282,23 @@ impl FocusedView {
         }
         for &t in &self.candidates {
             let tri = scene.scene.triangles[t as usize];
-            draw_occluder(&tri, x, n, frame, near, &mut self.focused.raster, &mut self.clipped);
+            draw_occluder(&tri, t, x, n, frame, near, &mut self.focused.raster, &mut self.clipped);
         }
         let raster = &mut self.focused.raster;
-        let (covered, weighted) = (&mut self.covered, &mut self.weighted);
-        draw_sources(scene, x, frame, near, raster, &mut self.camera, covered, weighted, &mut self.order, true);
+        let (covered, weighted, counted) = (&mut self.covered, &mut self.weighted, &mut self.counted);
+        draw_sources(
+            scene,
+            x,
+            frame,
+            near,
+            raster,
+            &mut self.camera,
+            covered,
+            weighted,
+            counted,
+            &mut self.order,
+            true,
+        );
         true
     }
 
@@ -225,7 +315,7 @@ impl FocusedView {
             let h = if k == 0 { [0.0, 0.0, 1.0] } else { [0.0, 1.0, 0.0] };
             face.raster.reset(-1.0, t_min, cell, Some(h));
             let raster = &mut face.raster;
-            let (covered, weighted) = (&mut self.covered, &mut self.weighted);
+            let (covered, weighted, counted) = (&mut self.covered, &mut self.weighted, &mut self.counted);
             draw_sources(
                 scene,
                 x,
@@ -235,13 +325,14 @@ impl FocusedView {
                 &mut self.camera,
                 covered,
                 weighted,
+                counted,
                 &mut self.order,
                 false,
             );
             let source_len = scene.source.triangles.len();
             for t in source_len..scene.scene.len() {
                 let tri = scene.scene.triangles[t];
-                draw_occluder(&tri, x, n, face.frame, near, &mut face.raster, &mut self.clipped);
+                draw_occluder(&tri, t as u32, x, n, face.frame, near, &mut face.raster, &mut self.clipped);
             }
         }
     }
@@ -271,6 +362,7 @@ fn draw_sources(
     camera: &mut Vec<DVec3>,
     covered: &mut [f64],
     weighted: &mut [bool],
+    counted_out: &mut [bool],
     order: &mut Vec<(f64, u32)>,
     cull: bool,
 ) {
@@ -304,7 +396,8 @@ fn draw_sources(
                 continue;
             }
             let counted = front && g.exitance[t] > 0.0;
-            let item = if counted { t as u32 } else { OCCLUDER };
+            counted_out[t] |= counted;
+            let item = t as u32;
             // Clipped triangles and the hemicube's faces (no culling) always weigh their pixels.
             let c = if q.iter().all(|p| p.z > near) {
                 let v = q.map(project);
@@ -325,8 +418,10 @@ fn draw_sources(
 }
 
 /// Renders an occluding triangle (world corners), unless it lies on or below the tangent plane.
+#[allow(clippy::too_many_arguments)]
 fn draw_occluder(
     tri: &[DVec3; 3],
+    id: u32,
     x: DVec3,
     n: DVec3,
     frame: [DVec3; 3],
@@ -344,9 +439,9 @@ fn draw_occluder(
         return;
     }
     if q.iter().all(|p| p.z > near) {
-        raster.draw(&q.map(project), OCCLUDER, false);
+        raster.draw(&q.map(project), id, false);
     } else {
-        draw_clipped(&q, near, raster, OCCLUDER, clipped);
+        draw_clipped(&q, near, raster, id, clipped);
     }
 }
 
@@ -361,6 +456,280 @@ fn draw_clipped(q: &[DVec3; 3], near: f64, raster: &mut Raster, item: u32, clipp
         }
     }
     covered
+}
+
+/// Lambert's form factor from (x, n) to the part of `polygon` above the tangent plane.
+fn lambert_above(x: DVec3, n: DVec3, polygon: &[DVec3], scratch: &mut Vec<DVec3>) -> f64 {
+    if polygon.iter().all(|p| n.dot(*p - x) >= 0.0) {
+        return lambert_polygon(x, n, polygon).max(0.0);
+    }
+    clip_polygon(polygon, x, n, scratch);
+    if scratch.len() < 3 {
+        return 0.0;
+    }
+    lambert_polygon(x, n, scratch).max(0.0)
+}
+
+/// The visible share from pixels alone: the weight of the pixels a triangle wins over the weight
+/// of those it covers, or the centroid test for a triangle that covers none.
+fn pixel_share(covered: f64, visible: f64, faces: &[ViewFace], x: DVec3, centroid: DVec3, size: f64) -> f64 {
+    if covered > 0.0 {
+        (visible / covered).min(1.0)
+    } else if centroid_visible(faces, x, centroid, size) {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// What the exact share of a triangle in the focused view needs.
+struct Refine<'a> {
+    scene: &'a LightScene,
+    x: DVec3,
+    face: &'a ViewFace,
+    camera: &'a [DVec3],
+    clipper: &'a mut Clipper,
+    found: &'a mut Vec<u32>,
+    rejected: &'a mut Vec<u32>,
+    /// Per source triangle: screen box and nearest depth [s_lo, s_hi, t_lo, t_hi, z_min].
+    boxes: &'a [[f64; 5]],
+    /// Per scene triangle: the stamp of the last target that looked at it.
+    stamps: &'a mut Vec<u32>,
+    stamp: &'a mut u32,
+    front: &'a mut Vec<DVec3>,
+}
+
+impl Refine<'_> {
+    /// Whether the image of scene triangle `id` meets the box [s_lo, s_hi, t_lo, t_hi] (true when it
+    /// reaches behind the eye).
+    fn box_meets(&self, id: u32, b: [f64; 4]) -> bool {
+        let g = &self.scene.source;
+        let q: [DVec3; 3] = if (id as usize) < g.triangles.len() {
+            g.triangles[id as usize].map(|v| self.camera[v as usize])
+        } else {
+            self.scene.scene.triangles[id as usize].map(|p| to_camera(&self.face.frame, self.x, p))
+        };
+        if q.iter().any(|p| !positive(p.z)) {
+            return true;
+        }
+        let s = q.map(|p| p.x / p.z);
+        let t = q.map(|p| p.y / p.z);
+        s[0].max(s[1]).max(s[2]) >= b[0]
+            && s[0].min(s[1]).min(s[2]) <= b[1]
+            && t[0].max(t[1]).max(t[2]) >= b[2]
+            && t[0].min(t[1]).min(t[2]) <= b[3]
+    }
+
+    /// The image-plane triangle of scene triangle `id` (source or blocker), if wholly in front.
+    fn image(&self, id: u32) -> Option<Piece> {
+        let g = &self.scene.source;
+        let q: [DVec3; 3] = if (id as usize) < g.triangles.len() {
+            g.triangles[id as usize].map(|v| self.camera[v as usize])
+        } else {
+            self.scene.scene.triangles[id as usize].map(|p| to_camera(&self.face.frame, self.x, p))
+        };
+        if q.iter().any(|p| !positive(p.z)) {
+            return None;
+        }
+        Piece::triangle(q.map(|p| [p.x / p.z, p.y / p.z]))
+    }
+
+    /// The visible share of emitting source triangle `t`: 1 when nothing nearer lies within a pixel
+    /// of its image, 0 when it covers pixel centres and something nearer holds every pixel there,
+    /// else its image minus the images of the parts in front of its plane of every triangle drawn
+    /// over its box. `None` when an occluder reaches behind the eye or there are too many (the
+    /// pixels decide then).
+    fn exact_share(self, t: usize, n: DVec3, covers_pixels: bool) -> Option<f64> {
+        let g = &self.scene.source;
+        let raster = &self.face.raster;
+        let target = self.image(t as u32)?;
+        let tri = g.triangles[t].map(|v| self.camera[v as usize]);
+        let (mut s_lo, mut s_hi, mut t_lo, mut t_hi) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for q in &tri {
+            let (s, tt) = (q.x / q.z, q.y / q.z);
+            s_lo = s_lo.min(s);
+            s_hi = s_hi.max(s);
+            t_lo = t_lo.min(tt);
+            t_hi = t_hi.max(tt);
+        }
+        // A triangle that covers pixel centres is judged on its own box; one too small to cover any,
+        // on its box and the pixels around.
+        let (i0, i1, j0, j1) = raster.pixel_window(s_lo, s_hi, t_lo, t_hi, 1)?;
+        // Depth of the target's plane under a pixel: 1/z is affine on the screen.
+        let v = tri.map(|q| [q.x / q.z, q.y / q.z, 1.0 / q.z]);
+        let area2 = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
+        if !positive(area2.abs()) {
+            return None;
+        }
+        let (e1, e2) = (
+            [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]],
+            [v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]],
+        );
+        let ds = (e1[2] * e2[1] - e2[2] * e1[1]) / area2;
+        let dt = (e2[2] * e1[0] - e1[2] * e2[0]) / area2;
+        let d0 = v[0][2] - ds * v[0][0] - dt * v[0][1];
+        let centre_z = to_camera(&self.face.frame, self.x, g.centroids[t]).z;
+        let own = g.neighbours[t];
+        let mine = |w: u32| w as usize == t || own.contains(&w);
+        // Whether what a pixel shows is a different surface in front: nearer than the target's
+        // plane by more than a fifth of the target's size (its own surface, curving, comes no
+        // nearer than that over a neighbour).
+        let decision_margin = (0.2 * g.sizes[t]).min(0.01 * centre_z);
+        let in_front = |z: f64, s: f64, tt: f64| {
+            let plane = ds * s + dt * tt + d0;
+            plane > 0.0 && z < 1.0 / plane - decision_margin
+        };
+        self.found.clear();
+        self.rejected.clear();
+        let mut all_nearer = true;
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let p = j * raster.columns + i;
+                let w = raster.items[p];
+                if w == EMPTY || mine(w) {
+                    all_nearer = false;
+                } else if in_front(1.0 / raster.depth[p], raster.s_centre(i), raster.t_centre(j)) {
+                    if !self.found.contains(&w) && !self.rejected.contains(&w) {
+                        // Only a winner whose image meets the target's box can hide part of it.
+                        if self.box_meets(w, [s_lo, s_hi, t_lo, t_hi]) {
+                            self.found.push(w);
+                        } else {
+                            self.rejected.push(w);
+                        }
+                    }
+                    all_nearer &= true;
+                } else {
+                    all_nearer = false;
+                }
+            }
+        }
+        if self.found.is_empty() {
+            return Some(1.0);
+        }
+        if all_nearer && covers_pixels {
+            return Some(0.0);
+        }
+        let source_len = g.triangles.len() as u32;
+        let plane_normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize_or_zero();
+        // The eye (the camera's origin) is on this side of the target's plane.
+        let side = -plane_normal.dot(tri[0]).signum();
+        let clearance = 1e-9 * centre_z;
+        let target_farthest = tri[0].z.max(tri[1].z).max(tri[2].z);
+        let frame = self.face.frame;
+        let x = self.x;
+        let camera = self.camera;
+        let scene = self.scene;
+        let front = &mut *self.front;
+        // The image of the part of triangle `o` in front of the target's plane, if any; `Err` when
+        // it reaches behind the eye.
+        let mut front_part = |o: u32| -> Result<Option<Piece>, ()> {
+            let q: [DVec3; 3] = if o < source_len {
+                g.triangles[o as usize].map(|v| camera[v as usize])
+            } else {
+                scene.scene.triangles[o as usize].map(|p| to_camera(&frame, x, p))
+            };
+            if q.iter().all(|p| p.z >= target_farthest) {
+                return Ok(None); // wholly beyond the target's farthest corner
+            }
+            let d: [f64; 3] = q.map(|p| side * plane_normal.dot(p - tri[0]));
+            if d.iter().all(|&v| v <= clearance) {
+                return Ok(None);
+            }
+            if q.iter().any(|p| !positive(p.z)) {
+                return Err(());
+            }
+            Ok(if d.iter().all(|&v| v > clearance) {
+                Piece::triangle(q.map(|p| [p.x / p.z, p.y / p.z]))
+            } else {
+                clip_polygon(&q, tri[0] + plane_normal * (side * clearance), plane_normal * side, front);
+                let corners: Vec<[f64; 2]> = front.iter().map(|p| [p.x / p.z, p.y / p.z]).collect();
+                Piece::polygon(&corners)
+            })
+        };
+        // First what wins the pixels (most of what hides), then every other triangle drawn over
+        // what is left (those between, hidden themselves, win no pixel).
+        self.clipper.begin(&target);
+        for k in 0..self.found.len() {
+            if let Some(piece) = front_part(self.found[k]).ok()? {
+                if !self.clipper.take_away(&piece) {
+                    return Some(0.0);
+                }
+            }
+        }
+        let [l0, l1, m0, m1] = self.clipper.left_bounds();
+        let (a0, a1, b0, b1) = raster.tile_window(l0, l1, m0, m1)?;
+        let direct = self.found.len();
+        // A fresh stamp for this target; the winners are marked as done.
+        *self.stamp = self.stamp.wrapping_add(1);
+        if *self.stamp == 0 {
+            self.stamps.fill(0);
+            *self.stamp = 1;
+        }
+        let stamp = *self.stamp;
+        for &w in self.found.iter() {
+            self.stamps[w as usize] = stamp;
+        }
+        for j in b0..=b1 {
+            for i in a0..=a1 {
+                for &o in raster.tile(i, j) {
+                    // Each candidate once per target (tiles list a triangle in every tile it meets).
+                    let slot = &mut self.stamps[o as usize];
+                    if o as usize == t || *slot == stamp {
+                        continue;
+                    }
+                    *slot = stamp;
+                    if self.found.len() >= direct + MAX_OCCLUDERS {
+                        return None;
+                    }
+                    self.found.push(o);
+                    if let Some(b) = self.boxes.get(o as usize) {
+                        // Its screen box and depths (source triangles, found as drawn).
+                        if b[0] > l1 || b[1] < l0 || b[2] > m1 || b[3] < m0 || b[4] >= target_farthest {
+                            continue;
+                        }
+                    }
+                    if let Some(piece) = front_part(o).ok()? {
+                        let p = piece.points();
+                        let overlaps = p.iter().any(|c| c[0] >= l0)
+                            && p.iter().any(|c| c[0] <= l1)
+                            && p.iter().any(|c| c[1] >= m0)
+                            && p.iter().any(|c| c[1] <= m1);
+                        if overlaps && !self.clipper.take_away(&piece) {
+                            return Some(0.0);
+                        }
+                    }
+                }
+            }
+        }
+        let to_world = |p: [f64; 2]| {
+            let d = DVec3::new(p[0], p[1], 1.0);
+            let q = d * (plane_normal.dot(tri[0]) / plane_normal.dot(d));
+            x + frame[0] * q.x + frame[1] * q.y + frame[2] * q.z
+        };
+        if self.clipper.overflowed() {
+            return None;
+        }
+        // Back onto the target's plane, in the world, for Lambert's formula above the tangent plane.
+        let corners = g.triangles[t].map(|v| g.vertices[v as usize]);
+        let mut scratch = Vec::new();
+        let whole = lambert_above(x, n, &corners, &mut scratch);
+        if !positive(whole) {
+            return Some(0.0);
+        }
+        let mut seen = 0.0;
+        let mut world = Vec::with_capacity(8);
+        for piece in self.clipper.left() {
+            world.clear();
+            world.extend(piece.points().iter().map(|&p| to_world(p)));
+            // The image may be mirrored: wind each piece as the triangle winds.
+            if crate::geometry::newell_normal(&world).dot(g.normals[t]) < 0.0 {
+                world.reverse();
+            }
+            seen += lambert_above(x, n, &world, &mut scratch);
+        }
+        Some((seen / whole).clamp(0.0, 1.0))
+    }
 }
 
 /// Whether a triangle too small to cover a pixel centre is seen: nothing in its centroid's pixel
@@ -380,4 +749,59 @@ fn centroid_visible(faces: &[ViewFace], x: DVec3, centroid: DVec3, size: f64) ->
         return nearest >= q.z - 2.0 * size;
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formfactor::analytic::VisibleRegion;
+    use crate::formfactor::area::visible_factor;
+    use crate::formfactor::occlusion::Occluders;
+    use crate::lamp::{Resolution, SpiralCfl};
+    use crate::lighting::{IlluminanceParams, SurfaceSource};
+
+    /// A spiral lamp shadowing itself: the focused view against exact beam clipping, per point and
+    /// in total, from above (down the coil, where the turns hide each other most), from the side
+    /// and from below past the base.
+    #[test]
+    fn a_self_shadowing_spiral_matches_exact_beam_clipping() {
+        let mut lamp = SpiralCfl::preset("23W").unwrap();
+        lamp.resolution = Resolution::around(8);
+        let mesh = lamp.mesh().unwrap();
+        let tube = mesh.objects.iter().position(|o| o.name == crate::lamp::TUBE_OBJECT).unwrap() as u32;
+        let e: Vec<f64> = mesh.triangle_object.iter().map(|&o| if o == tube { 1.0 } else { 0.0 }).collect();
+        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &e }], &[], vec![]).unwrap();
+        let occluders = Occluders::new(&scene.scene);
+        let mut region = VisibleRegion::default();
+        let points = [
+            (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -1.0)),
+            (DVec3::new(0.6, 0.2, 0.08), DVec3::new(-1.0, 0.0, 0.0)),
+            (DVec3::new(0.5, 0.0, -1.0), DVec3::Z),
+            (DVec3::new(0.12, 0.05, 0.3), DVec3::new(-0.3, 0.0, -1.0).normalize()),
+        ];
+        let mut view = FocusedView::new(IlluminanceParams::default().resolution);
+        for (x, n) in points {
+            let exact: f64 = g_emitting(&scene)
+                .map(|t| {
+                    visible_factor(
+                        &occluders,
+                        &mut region,
+                        x,
+                        n,
+                        &scene.scene.triangles[t],
+                        scene.scene.normals[t],
+                        t as u32,
+                    )
+                })
+                .sum();
+            let mut focused = 0.0;
+            view.factors(&scene, x, n, |_, f| focused += f);
+            assert!(exact > 0.0);
+            assert!((focused / exact - 1.0).abs() < 1e-4, "at {x}: focused {focused} against exact {exact}");
+        }
+    }
+
+    fn g_emitting(scene: &LightScene) -> impl Iterator<Item = usize> + '_ {
+        scene.source.emitting.iter().map(|&t| t as usize)
+    }
 }

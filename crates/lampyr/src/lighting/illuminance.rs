@@ -235,8 +235,8 @@ mod tests {
         };
         assert!(exact.iter().zip(&unblocked).any(|(e, u)| e < &(0.9 * u)), "some point is shaded");
         for ((f, e), u) in focused.iter().zip(&exact).zip(&unblocked) {
-            // Big triangles cut by the shadow: the error is about half a pixel along its edge.
-            assert!((f - e).abs() < 2e-3 * u, "focused {f} against exact {e} (unblocked {u})");
+            // Triangles cut by the shadow are clipped exactly in the image plane.
+            assert!((f - e).abs() < 1e-9 * u, "focused {f} against exact {e} (unblocked {u})");
         }
     }
 

@@ -9,6 +9,7 @@
 //! emitters' bounding sphere, counted as in [`super::focused`]: a triangle in full view gets its
 //! exact projected area. ∮ I dω is the flux that escapes the lamp.
 
+use super::positive;
 use rayon::prelude::*;
 
 use super::raster::{Raster, ScreenPoint, EMPTY, OCCLUDER};
@@ -122,7 +123,7 @@ pub fn intensity_distribution(
 ) -> Result<IntensityDistribution> {
     let count = |range: f64, step: f64, what: &str| -> Result<usize> {
         let k = range / step;
-        if !(step > 0.0) || !k.is_finite() || (k - k.round()).abs() > 1e-9 || k.round() > 3600.0 {
+        if !positive(step) || !k.is_finite() || (k - k.round()).abs() > 1e-9 || k.round() > 3600.0 {
             return Err(Error::InvalidParameter(format!("the {what} step {step}° must divide {range}°")));
         }
         Ok(k.round() as usize)

@@ -88,7 +88,9 @@ fn group_patches(
     let total: f64 = g.areas.iter().sum();
     // Cells of a 600th of the area: with the split by normal, about 1,500 patches on a lamp.
     let cell = size.unwrap_or_else(|| (total / 600.0).sqrt()).max(1e-9);
-    let mut keys: FxHashMap<(i64, i64, i64, u8, u64, u64, u64), u32> = FxHashMap::default();
+    // Cell, octant of the normal, and the bits of exitance, reflectance and transmittance.
+    type Key = (i64, i64, i64, u8, u64, u64, u64);
+    let mut keys: FxHashMap<Key, u32> = FxHashMap::default();
     let patch = (0..g.triangles.len())
         .map(|t| {
             let c = g.centroids[t];

@@ -20,6 +20,7 @@ pub mod illuminance;
 pub mod intensity;
 pub mod interception;
 mod raster;
+mod refine;
 pub mod sources;
 
 pub use focused::FocusedView;
@@ -27,6 +28,12 @@ pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
 pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// Whether `v` is a number above 0 (false for NaN).
+#[inline]
+pub(crate) fn positive(v: f64) -> bool {
+    v > 0.0
+}
 
 /// Progress of a long computation, reported from worker threads, and a way to cancel it.
 pub trait Progress: Sync {

@@ -41,7 +41,13 @@ pub(crate) struct Raster {
     pub depth: Vec<f64>,
     pub items: Vec<u32>,
     inverse_pixel: f64,
+    /// With `Some`, every drawn item is listed in the tiles (squares of [`TILE`] pixels) its screen
+    /// box meets, to find what may overlap a triangle later.
+    pub tiles: Option<Vec<Vec<u32>>>,
 }
+
+/// Pixels along a tile's edge.
+pub(crate) const TILE: usize = 4;
 
 /// A triangle narrower than this many pixels both ways counts its pixels.
 const SMALL: f64 = 6.0;
@@ -58,6 +64,7 @@ impl Raster {
             depth: vec![f64::NEG_INFINITY; columns * rows],
             items: vec![EMPTY; columns * rows],
             inverse_pixel: columns.max(1) as f64 / 2.0,
+            tiles: None,
         }
     }
 
@@ -70,6 +77,40 @@ impl Raster {
         self.weight_plane = weight_plane;
         self.depth.fill(f64::NEG_INFINITY);
         self.items.fill(EMPTY);
+        if let Some(tiles) = &mut self.tiles {
+            tiles.iter_mut().for_each(Vec::clear);
+        }
+    }
+
+    /// Starts listing drawn items by tile.
+    pub fn keep_tiles(&mut self) {
+        if self.tiles.is_none() {
+            self.tiles = Some(vec![Vec::new(); self.columns.div_ceil(TILE) * self.rows.div_ceil(TILE)]);
+        }
+    }
+
+    /// Tile columns and rows whose squares meet the box [s_lo, s_hi] × [t_lo, t_hi].
+    pub fn tile_window(&self, s_lo: f64, s_hi: f64, t_lo: f64, t_hi: f64) -> Option<(usize, usize, usize, usize)> {
+        let (tc, tr) = (self.columns.div_ceil(TILE), self.rows.div_ceil(TILE));
+        let scale = self.inverse_pixel / TILE as f64;
+        let range = |lo: f64, hi: f64, count: usize| {
+            let (a, b) = (lo * scale, hi * scale);
+            if a.is_nan() || b.is_nan() || b < 0.0 || a >= count as f64 {
+                return None;
+            }
+            Some((a.max(0.0) as usize, (b.min(count as f64 - 1.0)) as usize))
+        };
+        let (i0, i1) = range(s_lo - self.s_min, s_hi - self.s_min, tc)?;
+        let (j0, j1) = range(t_lo - self.t_min, t_hi - self.t_min, tr)?;
+        Some((i0, i1, j0, j1))
+    }
+
+    /// The items listed in tile (i, j).
+    pub fn tile(&self, i: usize, j: usize) -> &[u32] {
+        match &self.tiles {
+            Some(tiles) => &tiles[j * self.columns.div_ceil(TILE) + i],
+            None => &[],
+        }
     }
 
     /// Centre of column `i`.
@@ -113,6 +154,25 @@ impl Raster {
         self.weight(self.s_centre(i), self.t_centre(j))
     }
 
+    /// Pixel columns i0..=i1 and rows j0..=j1 whose centres lie in the box [s_lo, s_hi] × [t_lo, t_hi]
+    /// grown by `margin` pixels, clamped to the window.
+    pub fn pixel_window(
+        &self,
+        s_lo: f64,
+        s_hi: f64,
+        t_lo: f64,
+        t_hi: f64,
+        margin: usize,
+    ) -> Option<(usize, usize, usize, usize)> {
+        let inv = self.inverse_pixel;
+        let m = margin as f64;
+        let (i0, i1) =
+            index_range((s_lo - self.s_min) * inv - 0.5 - m, (s_hi - self.s_min) * inv - 0.5 + m, self.columns)?;
+        let (j0, j1) =
+            index_range((t_lo - self.t_min) * inv - 0.5 - m, (t_hi - self.t_min) * inv - 0.5 + m, self.rows)?;
+        Some((i0, i1, j0, j1))
+    }
+
     /// Whether a sphere (camera-space centre `q`, radius `r`, perspective) is hidden: every pixel
     /// centre of its conservative screen box already holds a surface nearer than its nearest point.
     /// A box holding no pixel centre is not hidden.
@@ -136,7 +196,7 @@ impl Raster {
         let nearest = 1.0 / z0;
         for j in j0..=j1 {
             let row = &self.depth[j * self.columns + i0..=j * self.columns + i1];
-            if row.iter().any(|&d| !(d > nearest)) {
+            if row.iter().any(|&d| d.is_nan() || d <= nearest) {
                 return false;
             }
         }
@@ -160,6 +220,17 @@ impl Raster {
         let s_hi = v[0].s.max(v[1].s).max(v[2].s);
         let t_lo = v[0].t.min(v[1].t).min(v[2].t);
         let t_hi = v[0].t.max(v[1].t).max(v[2].t);
+        let window = self.tiles.as_ref().and_then(|_| self.tile_window(s_lo, s_hi, t_lo, t_hi));
+        if let (Some((i0, i1, j0, j1)), Some(tiles)) = (window, self.tiles.as_mut()) {
+            {
+                let columns = self.columns.div_ceil(TILE);
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        tiles[j * columns + i].push(item);
+                    }
+                }
+            }
+        }
         // Padded by a hair: the exact edge tests decide.
         let (inv, pad) = (self.inverse_pixel, 1e-7);
         let s_range = ((s_lo - self.s_min) * inv - 0.5 - pad, (s_hi - self.s_min) * inv - 0.5 + pad);

@@ -46,6 +46,8 @@ pub(crate) struct SourceGeometry {
     /// A sphere around every emitting triangle.
     pub centre: DVec3,
     pub radius: f64,
+    /// The triangles across each edge (a → b, b → c, c → a; `u32::MAX`: none), within a mesh.
+    pub neighbours: Vec<[u32; 3]>,
     /// Source triangles in Morton order of their centroids, cut into clusters of nearby triangles.
     pub order: Vec<u32>,
     pub clusters: Vec<Cluster>,
@@ -72,6 +74,52 @@ fn spread_bits(v: u64) -> u64 {
 }
 
 impl SourceGeometry {
+    /// Finds the triangle across each edge (the first other triangle sharing it).
+    fn build_neighbours(&mut self) {
+        let mut by_edge: rustc_hash::FxHashMap<(u32, u32), u32> = rustc_hash::FxHashMap::default();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                by_edge.entry((a.min(b), a.max(b))).or_insert(t as u32);
+            }
+        }
+        self.neighbours = self
+            .triangles
+            .iter()
+            .enumerate()
+            .map(|(t, tri)| {
+                let mut across = [u32::MAX; 3];
+                for (k, slot) in across.iter_mut().enumerate() {
+                    let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                    // The first triangle on the edge is this one or the other: look both ways.
+                    if let Some(&o) = by_edge.get(&(a.min(b), a.max(b))) {
+                        if o as usize != t {
+                            *slot = o;
+                        }
+                    }
+                }
+                across
+            })
+            .collect();
+        // The first triangle of each edge has not found the second: a second pass from the others.
+        for t in 0..self.triangles.len() {
+            for k in 0..3 {
+                let o = self.neighbours[t][k];
+                if o == u32::MAX {
+                    continue;
+                }
+                let tri = self.triangles[o as usize];
+                let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
+                for j in 0..3 {
+                    let (c, d) = (tri[j], tri[(j + 1) % 3]);
+                    if (c, d) == (b, a) || (c, d) == (a, b) {
+                        self.neighbours[o as usize][j] = t as u32;
+                    }
+                }
+            }
+        }
+    }
+
     /// Orders the triangles along a Morton curve and cuts the order into clusters.
     fn build_clusters(&mut self) {
         let bounds = Aabb::from_points(self.centroids.iter().copied());
@@ -148,6 +196,7 @@ impl LightScene {
             radius: 0.0,
             order: Vec::new(),
             clusters: Vec::new(),
+            neighbours: Vec::new(),
         };
         for source in sources {
             let mesh = source.mesh;
@@ -182,6 +231,7 @@ impl LightScene {
         }
         g.refresh();
         g.build_clusters();
+        g.build_neighbours();
         let meshes: Vec<&Mesh> = sources.iter().map(|s| s.mesh).chain(blockers.iter().copied()).collect();
         let scene = Scene::new(&meshes);
         let first = g.triangles.len();
