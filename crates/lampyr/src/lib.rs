@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod patch;
 pub mod photometry;
 pub mod primitives;
+pub mod render;
 pub mod rng;
 pub mod sampling;
 pub mod scene;
