@@ -3,7 +3,7 @@
 //! iso-line levels), and the value range a picture is coloured over.
 
 use super::colormap::{colour, lightness};
-use super::image::{HAlign, Image, LineStyle, VAlign, BLACK, WHITE};
+use super::image::{HAlign, Image, VAlign, BLACK, WHITE};
 use super::ticks::{format_tick, nice_ticks, tick_step};
 use crate::{Error, Result};
 
@@ -70,8 +70,7 @@ impl ColourBar<'_> {
             let y = self.row_of(mark);
             let t = if self.high > self.low { (mark - self.low) / (self.high - self.low) } else { 0.5 };
             let ink = if lightness(colour(t)) > 0.6 { BLACK } else { WHITE };
-            let (x0, x1) = (self.x as f64, (self.x + self.width) as f64);
-            image.draw_line((x0, y), (x1, y), &LineStyle::solid(ink, 1.0));
+            image.fill_rect(self.x, y.floor() as i64, self.width, 1, ink);
         }
         // Ticks and their labels on the right.
         let right = self.x + self.width + 1;

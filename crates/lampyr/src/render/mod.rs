@@ -24,3 +24,8 @@ pub mod ticks;
 pub use colormap::colour;
 pub use image::{Image, LineStyle, Rgb};
 pub use ticks::nice_ticks;
+pub mod map;
+pub mod polar;
+
+pub use map::{illuminance_map, Interpolation, MapOpts};
+pub use polar::{polar_curves_from, polar_intensity_plot, PolarCurve, PolarOpts};
