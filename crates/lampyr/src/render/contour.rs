@@ -144,7 +144,8 @@ mod tests {
         // Level 0.4: centre above, the high corners are joined; the low ones are cut off.
         let low_cut = iso_segments(&values, 2, 2, 0.4);
         assert_eq!(low_cut.len(), 2);
-        let near = |s: &Segment, corner: (f64, f64)| s.iter().all(|p| (p.0 - corner.0).abs() + (p.1 - corner.1).abs() < 1.0);
+        let near =
+            |s: &Segment, corner: (f64, f64)| s.iter().all(|p| (p.0 - corner.0).abs() + (p.1 - corner.1).abs() < 1.0);
         assert!(low_cut.iter().any(|s| near(s, (1.0, 0.0))) && low_cut.iter().any(|s| near(s, (0.0, 1.0))));
         // Level 0.6: centre below, the high corners are cut off.
         let high_cut = iso_segments(&values, 2, 2, 0.6);

@@ -181,7 +181,15 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
     let centre_x = layout.plot_x + layout.plot_w / 2;
     image.draw_text_aligned(centre_x, u_label_y, &opts.u_label, BLACK, opts.font_scale, HAlign::Centre, VAlign::Top);
     let above_plot = layout.plot_y - 1 - 4 * s;
-    image.draw_text_aligned(layout.plot_x, above_plot, &opts.v_label, BLACK, opts.font_scale, HAlign::Left, VAlign::Bottom);
+    image.draw_text_aligned(
+        layout.plot_x,
+        above_plot,
+        &opts.v_label,
+        BLACK,
+        opts.font_scale,
+        HAlign::Left,
+        VAlign::Bottom,
+    );
     if !opts.title.is_empty() {
         let x = opts.width as i64 / 2;
         image.draw_text_aligned(x, 8 * s, &opts.title, BLACK, opts.font_scale + 1, HAlign::Centre, VAlign::Top);
@@ -260,7 +268,8 @@ fn label_levels(image: &mut Image, layout: &Layout, levels: &[f64], lines: &[Vec
             continue;
         }
         let f = (k + 1) as f64 / (levels.len() + 1) as f64;
-        let target = (layout.plot_x as f64 + f * layout.plot_w as f64, layout.plot_y as f64 + (1.0 - f) * layout.plot_h as f64);
+        let target =
+            (layout.plot_x as f64 + f * layout.plot_w as f64, layout.plot_y as f64 + (1.0 - f) * layout.plot_h as f64);
         let mut candidates: Vec<(f64, Point)> = segments
             .iter()
             .map(|[a, b]| {
@@ -313,7 +322,17 @@ fn v_tick_labels(v_min: f64, v_max: f64, plot_h: i64, font_scale: usize) -> Vec<
 /// The colour bar of a layout.
 fn colour_bar<'a>(layout: &Layout, low: f64, high: f64, unit: &'a str, marks: &'a [f64], s: usize) -> ColourBar<'a> {
     let (y, height) = (layout.plot_y, layout.plot_h);
-    ColourBar { x: layout.bar_x, y, width: (BAR_WIDTH * s) as i64, height, low, high, label: unit, marks, font_scale: s }
+    ColourBar {
+        x: layout.bar_x,
+        y,
+        width: (BAR_WIDTH * s) as i64,
+        height,
+        low,
+        high,
+        label: unit,
+        marks,
+        font_scale: s,
+    }
 }
 
 /// Checks a picture's size and font scale.
@@ -342,7 +361,10 @@ fn layout(opts: &MapOpts, extent: &[f64; 4], low: f64, high: f64) -> Result<Layo
     let v_labels = v_tick_labels(v_min, v_max, guess_h.max(1), opts.font_scale);
     let widest_v = v_labels.iter().map(|(_, l)| text_width(l, opts.font_scale)).max().unwrap_or(0) as i64;
     let left = 6 * s + widest_v + 2 * 3 * s + 1;
-    let bar = ColourBar { height: guess_h.max(1), ..colour_bar(&Layout::default(), low, high, &opts.unit, &[], opts.font_scale) };
+    let bar = ColourBar {
+        height: guess_h.max(1),
+        ..colour_bar(&Layout::default(), low, high, &opts.unit, &[], opts.font_scale)
+    };
     let unit_overhang = (text_width(&opts.unit, opts.font_scale) as i64 - bar.width).max(0) / 2;
     let right = 12 * s + bar.total_width().max(bar.width + unit_overhang) + 8 * s;
     let avail_w = opts.width as i64 - left - right;
@@ -443,7 +465,9 @@ mod tests {
             for y in rows.clone() {
                 // The darkest pixel within 10 pixels of the expected column is the line's core.
                 let window = (expected as i64 - 10)..(expected as i64 + 10);
-                let darkest = window.min_by_key(|&x| image.get(x as usize, y as usize).unwrap().iter().map(|&c| c as u32).sum::<u32>()).unwrap();
+                let darkest = window
+                    .min_by_key(|&x| image.get(x as usize, y as usize).unwrap().iter().map(|&c| c as u32).sum::<u32>())
+                    .unwrap();
                 let lit = image.get(darkest as usize, y as usize).unwrap();
                 if lit == BLACK && (darkest as f64 + 0.5 - expected).abs() <= 1.0 {
                     on_line += 1;

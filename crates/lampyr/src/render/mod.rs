@@ -14,8 +14,8 @@
 //!
 //! Every picture is deterministic: the same input gives the same pixels.
 
-mod colour_bar;
 pub mod colormap;
+mod colour_bar;
 pub mod contour;
 pub mod font;
 pub mod image;
@@ -25,7 +25,9 @@ pub use colormap::colour;
 pub use image::{Image, LineStyle, Rgb};
 pub use ticks::nice_ticks;
 pub mod map;
+pub mod mesh_view;
 pub mod polar;
 
 pub use map::{illuminance_map, Interpolation, MapOpts};
+pub use mesh_view::{mesh_view, MeshViewOpts, Projection};
 pub use polar::{polar_curves_from, polar_intensity_plot, PolarCurve, PolarOpts};

@@ -159,7 +159,14 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
             } else {
                 HAlign::Right
             };
-            let x = x as i64 - if h == HAlign::Left { 2 * s } else if h == HAlign::Right { -2 * s } else { 0 };
+            let x = x as i64
+                - if h == HAlign::Left {
+                    2 * s
+                } else if h == HAlign::Right {
+                    -2 * s
+                } else {
+                    0
+                };
             image.draw_text_aligned(x, y as i64, &text, BLACK, opts.font_scale, h, VAlign::Middle);
         }
     }
@@ -364,7 +371,8 @@ mod tests {
         assert!(!is_curve(image.get(x as usize, y as usize).unwrap(), 0));
         // At γ = 60° the right curve lies at r = R sin 60°; the left one is at the centre, where
         // the right one starts and ends too.
-        let radii: Vec<f64> = radii_along(&image, &layout, 60.0, 1.0, Some(0)).into_iter().filter(|&r| r > 3.0).collect();
+        let radii: Vec<f64> =
+            radii_along(&image, &layout, 60.0, 1.0, Some(0)).into_iter().filter(|&r| r > 3.0).collect();
         let expected = layout.radius * 60f64.to_radians().sin();
         assert!(!radii.is_empty() && radii.iter().all(|r| (r - expected).abs() <= 2.0), "{radii:?} vs {expected}");
         assert!(radii_along(&image, &layout, 60.0, -1.0, Some(0)).iter().all(|&r| r < 3.0));
@@ -372,12 +380,8 @@ mod tests {
 
     #[test]
     fn gamma_zero_is_at_the_bottom() {
-        let curve = PolarCurve {
-            label: "down".into(),
-            right: vec![(0.0, 50.0), (10.0, 50.0)],
-            left: vec![],
-            dashed: false,
-        };
+        let curve =
+            PolarCurve { label: "down".into(), right: vec![(0.0, 50.0), (10.0, 50.0)], left: vec![], dashed: false };
         let opts = PolarOpts { scale_max: Some(50.0), ..PolarOpts::default() };
         let image = polar_intensity_plot(&[curve], &opts).unwrap();
         let layout = layout(&opts, 1, 50.0).unwrap();
@@ -390,7 +394,9 @@ mod tests {
     #[test]
     fn rings_are_nice_and_the_outer_ring_holds_the_largest_value() {
         let opts = PolarOpts::default();
-        for (largest, scale, step) in [(79.6, 80.0, 20.0), (230.0, 250.0, 50.0), (0.0, 100.0, 20.0), (1000.0, 1000.0, 200.0), (0.9, 1.0, 0.2)] {
+        for (largest, scale, step) in
+            [(79.6, 80.0, 20.0), (230.0, 250.0, 50.0), (0.0, 100.0, 20.0), (1000.0, 1000.0, 200.0), (0.9, 1.0, 0.2)]
+        {
             let l = layout(&opts, 2, largest).unwrap();
             assert_eq!((l.scale_max, l.ring_step), (scale, step), "largest {largest}");
         }
