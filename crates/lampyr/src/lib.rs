@@ -1,11 +1,15 @@
 //! lampyr: how light leaves a lamp of any shape and lands on the surfaces around it.
 //!
-//! The engine: triangle meshes in ([`io`]), patches ([`patch`]), visibility ([`bvh`]),
-//! and their IES and EULUMDAT files ([`photometry`]). It knows nothing of a terminal or of Python.
-//! form factors ([`formfactor`]); procedural meshes ([`primitives`]) and parametric lamps ([`lamp`]). It knows nothing of a terminal or of Python.
-//! form factors ([`formfactor`]); procedural meshes ([`primitives`]); lamps' intensity distributions
+//! The engine: triangle meshes ([`mesh`]), their readers and writers ([`io`]), procedural meshes
+//! ([`primitives`]) and parametric lamps ([`lamp`]); small geometric helpers ([`geometry`]), seedable
+//! random numbers ([`rng`]) and sampling warps ([`sampling`]); patches ([`patch`]), visibility
+//! ([`bvh`]) over a flattened scene ([`scene`]) and form factors ([`formfactor`]), checked against a
+//! catalogue of closed forms ([`validation`]); lamps' intensity distributions and their IES and
+//! EULUMDAT files ([`photometry`]); PNG pictures of results ([`render`]); and its errors ([`error`]).
+//! It knows nothing of a terminal or of Python.
 //!
-//! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm.
+//! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm,
+//! illuminances in lx.
 
 pub mod bvh;
 pub mod error;

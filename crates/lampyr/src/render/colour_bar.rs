@@ -78,12 +78,12 @@ impl ColourBar<'_> {
             let y = self.row_of(value).floor() as i64;
             image.fill_rect(right, y, TICK_LENGTH as i64 * s, 1, BLACK);
             let text_x = right + 2 * TICK_LENGTH as i64 * s;
-            image.draw_text_aligned(text_x, y, &label, BLACK, self.font_scale, HAlign::Left, VAlign::Middle);
+            image.draw_text_aligned(text_x, y, &label, BLACK, self.font_scale, (HAlign::Left, VAlign::Middle));
         }
         // The label above.
         let label_y = self.y - 1 - 4 * s;
         let centre = self.x + self.width / 2;
-        image.draw_text_aligned(centre, label_y, self.label, BLACK, self.font_scale, HAlign::Centre, VAlign::Bottom);
+        image.draw_text_aligned(centre, label_y, self.label, BLACK, self.font_scale, (HAlign::Centre, VAlign::Bottom));
     }
 }
 

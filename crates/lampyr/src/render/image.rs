@@ -99,7 +99,7 @@ impl Image {
     /// in sRGB values; outside the image, nothing.
     #[inline]
     pub fn blend(&mut self, x: i64, y: i64, colour: Rgb, alpha: f64) {
-        if x < 0 || y < 0 || x as usize >= self.width || y as usize >= self.height || !(alpha > 0.0) {
+        if x < 0 || y < 0 || x as usize >= self.width || y as usize >= self.height || alpha.is_nan() || alpha <= 0.0 {
             return;
         }
         let p = &mut self.pixels[x as usize + self.width * y as usize];
@@ -172,7 +172,7 @@ impl Image {
     fn stroke(&mut self, pieces: &[(Point, Point)], style: &LineStyle) {
         let finite = |p: &Point| p.0.is_finite() && p.1.is_finite();
         let pieces: Vec<_> = pieces.iter().filter(|(a, b)| finite(a) && finite(b)).copied().collect();
-        if pieces.is_empty() || !(style.width > 0.0) {
+        if pieces.is_empty() || style.width.is_nan() || style.width <= 0.0 {
             return;
         }
         // The stroke's pixel box, clipped to the image.
@@ -235,7 +235,7 @@ impl Image {
         }
     }
 
-    /// Draws `text` with the point of its cap box given by the alignments at (x, y); returns the
+    /// Draws `text` with the point of its cap box given by the alignments (horizontal, vertical) at (x, y); returns the
     /// box it took (x, y, w, h), descenders excluded.
     pub fn draw_text_aligned(
         &mut self,
@@ -244,8 +244,7 @@ impl Image {
         text: &str,
         colour: Rgb,
         scale: usize,
-        h: HAlign,
-        v: VAlign,
+        (h, v): (HAlign, VAlign),
     ) -> (i64, i64, i64, i64) {
         let (left, top, w, height) = text_box(x, y, text, scale, h, v);
         self.draw_text(left, top, text, colour, scale);
@@ -460,13 +459,13 @@ mod tests {
         let style = LineStyle::dashed(BLACK, 1.0, 6.0, 4.0);
         image.draw_polyline(&[(0.0, 5.5), (13.0, 5.5), (60.0, 5.5)], &style);
         let row: Vec<bool> = (0..60).map(|x| image.get(x, 5).unwrap()[0] < 128).collect();
-        for x in 0..60 {
+        for (x, &ink) in row.iter().enumerate() {
             // Pixel centre x + 0.5 lies in a dash when (x + 0.5) mod 10 < 6 (with a pixel of fade).
             let phase = (x as f64 + 0.5) % 10.0;
             if (1.0..5.0).contains(&phase) {
-                assert!(row[x], "x = {x} should be ink");
+                assert!(ink, "x = {x} should be ink");
             } else if (7.0..9.0).contains(&phase) {
-                assert!(!row[x], "x = {x} should be a gap");
+                assert!(!ink, "x = {x} should be a gap");
             }
         }
     }
@@ -518,7 +517,7 @@ mod tests {
         assert_eq!(text_box(100, 50, "ab", 1, HAlign::Right, VAlign::Bottom), (89, 43, 11, 7));
         assert_eq!(text_box(100, 50, "ab", 2, HAlign::Centre, VAlign::Middle), (89, 43, 22, 14));
         let mut image = Image::new(30, 20, WHITE);
-        let (x, y, w, h) = image.draw_text_aligned(15, 10, "I", BLACK, 1, HAlign::Centre, VAlign::Middle);
+        let (x, y, w, h) = image.draw_text_aligned(15, 10, "I", BLACK, 1, (HAlign::Centre, VAlign::Middle));
         assert_eq!((x, y, w, h), (13, 7, 5, 7));
         assert_eq!(image.get(15, 10), Some(BLACK));
     }

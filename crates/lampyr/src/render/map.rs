@@ -87,7 +87,7 @@ struct Layout {
 
 impl Layout {
     /// Pixel position of the plane point (u, v), m, for an extent `[u_min, _, _, v_max]`.
-    fn to_pixel(&self, extent: &[f64; 4], u: f64, v: f64) -> Point {
+    fn pixel_of(&self, extent: &[f64; 4], u: f64, v: f64) -> Point {
         (self.plot_x as f64 + (u - extent[0]) * self.scale_u, self.plot_y as f64 + (extent[3] - v) * self.scale_v)
     }
 }
@@ -164,22 +164,22 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
     let u_step = tick_step(&u_ticks).unwrap_or(u_max - u_min);
     let axis_y = layout.plot_y + layout.plot_h;
     for &u in &u_ticks {
-        let x = layout.to_pixel(&extent_m, u, v_min).0.floor() as i64;
+        let x = layout.pixel_of(&extent_m, u, v_min).0.floor() as i64;
         let x = x.min(layout.plot_x + layout.plot_w - 1);
         image.fill_rect(x, axis_y + 1, 1, tick, BLACK);
         let label = format_tick(u, u_step);
-        image.draw_text_aligned(x, axis_y + 2 * tick, &label, BLACK, opts.font_scale, HAlign::Centre, VAlign::Top);
+        image.draw_text_aligned(x, axis_y + 2 * tick, &label, BLACK, opts.font_scale, (HAlign::Centre, VAlign::Top));
     }
     for (v, label) in v_tick_labels(v_min, v_max, layout.plot_h, opts.font_scale) {
-        let y = layout.to_pixel(&extent_m, u_min, v).1.floor() as i64;
+        let y = layout.pixel_of(&extent_m, u_min, v).1.floor() as i64;
         let y = y.min(layout.plot_y + layout.plot_h - 1);
         image.fill_rect(layout.plot_x - 1 - tick, y, tick, 1, BLACK);
         let x = layout.plot_x - 2 * tick;
-        image.draw_text_aligned(x, y, &label, BLACK, opts.font_scale, HAlign::Right, VAlign::Middle);
+        image.draw_text_aligned(x, y, &label, BLACK, opts.font_scale, (HAlign::Right, VAlign::Middle));
     }
     let u_label_y = axis_y + 2 * tick + (CAP_HEIGHT as i64 + 6) * s;
     let centre_x = layout.plot_x + layout.plot_w / 2;
-    image.draw_text_aligned(centre_x, u_label_y, &opts.u_label, BLACK, opts.font_scale, HAlign::Centre, VAlign::Top);
+    image.draw_text_aligned(centre_x, u_label_y, &opts.u_label, BLACK, opts.font_scale, (HAlign::Centre, VAlign::Top));
     let above_plot = layout.plot_y - 1 - 4 * s;
     image.draw_text_aligned(
         layout.plot_x,
@@ -187,12 +187,11 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
         &opts.v_label,
         BLACK,
         opts.font_scale,
-        HAlign::Left,
-        VAlign::Bottom,
+        (HAlign::Left, VAlign::Bottom),
     );
     if !opts.title.is_empty() {
         let x = opts.width as i64 / 2;
-        image.draw_text_aligned(x, 8 * s, &opts.title, BLACK, opts.font_scale + 1, HAlign::Centre, VAlign::Top);
+        image.draw_text_aligned(x, 8 * s, &opts.title, BLACK, opts.font_scale + 1, (HAlign::Centre, VAlign::Top));
     }
 
     // The colour bar, with the levels marked.
@@ -245,7 +244,7 @@ impl Field<'_> {
         let [u_min, u_max, v_min, v_max] = self.extent;
         let u = u_min + (a + 0.5) * (u_max - u_min) / self.nx as f64;
         let v = v_min + (b + 0.5) * (v_max - v_min) / self.ny as f64;
-        layout.to_pixel(&self.extent, u, v)
+        layout.pixel_of(&self.extent, u, v)
     }
 }
 
@@ -295,7 +294,7 @@ fn label_levels(image: &mut Image, layout: &Layout, levels: &[f64], lines: &[Vec
         });
         if let Some((x, y, bx)) = chosen {
             image.fill_rect(bx.0, bx.1, bx.2, bx.3, WHITE);
-            image.draw_text_aligned(x, y, &text, BLACK, font_scale, HAlign::Centre, VAlign::Middle);
+            image.draw_text_aligned(x, y, &text, BLACK, font_scale, (HAlign::Centre, VAlign::Middle));
             placed.push(bx);
         }
     }
@@ -459,7 +458,7 @@ mod tests {
         let image = illuminance_map(&values, 40, 16, extent, &opts).unwrap();
         let layout = layout_of(&values, extent, &opts);
         for u_level in [2.5, 5.0, 7.5] {
-            let expected = layout.to_pixel(&extent, u_level, 0.0).0;
+            let expected = layout.pixel_of(&extent, u_level, 0.0).0;
             let mut on_line = 0;
             let rows = (layout.plot_y + 5)..(layout.plot_y + layout.plot_h - 5);
             for y in rows.clone() {
@@ -539,11 +538,11 @@ mod tests {
             let opts = MapOpts { interpolation, levels: Some(vec![]), ..MapOpts::default() };
             let image = illuminance_map(&values, 4, 2, extent, &opts).unwrap();
             let layout = layout_of(&values, extent, &opts);
-            let (x, y) = layout.to_pixel(&extent, 1.5, 1.5);
+            let (x, y) = layout.pixel_of(&extent, 1.5, 1.5);
             assert_eq!(image.get(x as usize, y as usize), Some(NAN_GREY), "{interpolation:?}");
             if interpolation == Interpolation::Nearest {
                 // Cell (2, 0) holds 2 of 0 to 7 (NaN left out of the range).
-                let (x, y) = layout.to_pixel(&extent, 2.3, 0.2);
+                let (x, y) = layout.pixel_of(&extent, 2.3, 0.2);
                 assert_eq!(image.get(x as usize, y as usize), Some(colour(2.0 / 7.0)));
             }
         }
@@ -569,7 +568,8 @@ mod tests {
     fn bad_input_is_an_invalid_parameter_naming_the_map() {
         let extent = [0.0, 1.0, 0.0, 1.0];
         let opts = MapOpts::default();
-        let cases: Vec<(Vec<f64>, usize, usize, [f64; 4], MapOpts)> = vec![
+        type Case = (Vec<f64>, usize, usize, [f64; 4], MapOpts);
+        let cases: Vec<Case> = vec![
             (vec![1.0; 3], 2, 2, extent, opts.clone()),
             (vec![], 0, 2, extent, opts.clone()),
             (vec![1.0; 4], 2, 2, [0.0, 0.0, 0.0, 1.0], opts.clone()),

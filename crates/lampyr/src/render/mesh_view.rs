@@ -132,12 +132,12 @@ pub fn mesh_view(mesh: &Mesh, triangle_values: &[f64], opts: &MeshViewOpts) -> R
         raster.resolve_into(&mut image, layout.area_x, layout.area_y, s);
     } else {
         let (x, y) = ((layout.area_x + layout.area_w / 2) as i64, (layout.area_y + layout.area_h / 2) as i64);
-        image.draw_text_aligned(x, y, "empty mesh", BLACK, opts.font_scale, HAlign::Centre, VAlign::Middle);
+        image.draw_text_aligned(x, y, "empty mesh", BLACK, opts.font_scale, (HAlign::Centre, VAlign::Middle));
     }
     let scale = opts.font_scale as i64;
     if !opts.title.is_empty() {
         let x = opts.width as i64 / 2;
-        image.draw_text_aligned(x, 8 * scale, &opts.title, BLACK, opts.font_scale + 1, HAlign::Centre, VAlign::Top);
+        image.draw_text_aligned(x, 8 * scale, &opts.title, BLACK, opts.font_scale + 1, (HAlign::Centre, VAlign::Top));
     }
     layout.bar(low, high, &opts.value_label, opts.font_scale).draw(&mut image);
     Ok(image)
@@ -257,7 +257,7 @@ impl Fit {
     /// Raster position of camera-plane point (x, y) in fixed point ([`SUBPIXELS`] per pixel) with
     /// its depth key; `None` where it is not finite or lies more than 2²⁰ pixels out.
     #[inline]
-    fn to_raster(&self, (x, y, key): (f64, f64, f64)) -> Option<ScreenVertex> {
+    fn raster_position(&self, (x, y, key): (f64, f64, f64)) -> Option<ScreenVertex> {
         let px = (self.origin.0 + self.scale * (x - self.mid.0)) * SUBPIXELS as f64;
         let py = (self.origin.1 - self.scale * (y - self.mid.1)) * SUBPIXELS as f64;
         let limit = (1u32 << 20) as f64 * SUBPIXELS as f64;
@@ -303,7 +303,7 @@ impl Raster {
         projected: &[(f64, f64, f64)],
         fit: &Fit,
     ) {
-        let screen: Vec<Option<ScreenVertex>> = projected.iter().map(|&p| fit.to_raster(p)).collect();
+        let screen: Vec<Option<ScreenVertex>> = projected.iter().map(|&p| fit.raster_position(p)).collect();
         for (t, tri) in mesh.triangles.iter().enumerate() {
             let [a, b, c] = tri.map(|v| v as usize);
             let (Some(sa), Some(sb), Some(sc)) = (screen[a], screen[b], screen[c]) else {

@@ -12,22 +12,23 @@
 //! - [`mesh_view`]: [`mesh_view`](mesh_view::mesh_view), a z-buffered software rendering of a mesh
 //!   coloured by a value per triangle.
 //!
-//! Every picture is deterministic: the same input gives the same pixels.
+//! Every picture is deterministic: the same input gives the same pixels. Bad input is an
+//! [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the picture; writing a file
+//! that fails is an [`Error::Io`](crate::Error::Io) naming the path.
 
 pub mod colormap;
 mod colour_bar;
 pub mod contour;
 pub mod font;
 pub mod image;
+pub mod map;
+pub mod mesh_view;
+pub mod polar;
 pub mod ticks;
 
 pub use colormap::colour;
 pub use image::{Image, LineStyle, Rgb};
-pub use ticks::nice_ticks;
-pub mod map;
-pub mod mesh_view;
-pub mod polar;
-
 pub use map::{illuminance_map, Interpolation, MapOpts};
 pub use mesh_view::{mesh_view, MeshViewOpts, Projection};
 pub use polar::{polar_curves_from, polar_intensity_plot, PolarCurve, PolarOpts};
+pub use ticks::nice_ticks;

@@ -119,7 +119,7 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
 
     // Rings, and their values just inside them along the upward axis.
     let mut rings = ticks_with_step(layout.ring_step, layout.scale_max, layout.ring_step);
-    if rings.last().is_none_or(|&r| r < layout.scale_max * (1.0 - 1e-9)) {
+    if rings.last().map_or(true, |&r| r < layout.scale_max * (1.0 - 1e-9)) {
         rings.push(layout.scale_max);
     }
     for &ring in &rings {
@@ -167,7 +167,7 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
                 } else {
                     0
                 };
-            image.draw_text_aligned(x, y as i64, &text, BLACK, opts.font_scale, h, VAlign::Middle);
+            image.draw_text_aligned(x, y as i64, &text, BLACK, opts.font_scale, (h, VAlign::Middle));
         }
     }
 
@@ -182,17 +182,17 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
     // Title, unit and legend.
     if !opts.title.is_empty() {
         let x = opts.width as i64 / 2;
-        image.draw_text_aligned(x, 8 * s, &opts.title, BLACK, opts.font_scale + 1, HAlign::Centre, VAlign::Top);
+        image.draw_text_aligned(x, 8 * s, &opts.title, BLACK, opts.font_scale + 1, (HAlign::Centre, VAlign::Top));
     }
     let unit_y = (cy - label_radius) as i64 - (CAP_HEIGHT as i64) * s;
-    image.draw_text_aligned(8 * s, unit_y.max(0), &opts.unit, BLACK, opts.font_scale, HAlign::Left, VAlign::Top);
+    image.draw_text_aligned(8 * s, unit_y.max(0), &opts.unit, BLACK, opts.font_scale, (HAlign::Left, VAlign::Top));
     for (k, curve) in planes.iter().enumerate() {
         let y = (layout.legend_y + (k * LINE_HEIGHT) as i64 * s + (CAP_HEIGHT as i64 * s) / 2) as f64 + 0.5;
         let x0 = cx - 0.5 * legend_width(planes, opts.font_scale) as f64;
         let sample = 24.0 * s as f64;
         image.draw_line((x0, y), (x0 + sample, y), &curve_style(k, curve.dashed));
         let text_x = (x0 + sample) as i64 + 4 * s;
-        image.draw_text_aligned(text_x, y as i64, &curve.label, BLACK, opts.font_scale, HAlign::Left, VAlign::Middle);
+        image.draw_text_aligned(text_x, y as i64, &curve.label, BLACK, opts.font_scale, (HAlign::Left, VAlign::Middle));
     }
     Ok(image)
 }
