@@ -5,7 +5,7 @@
 //! anti-aliased by the coverage of a capsule of the line's width around the segment, estimated from
 //! the distance d of the pixel centre to the segment: α = clamp(w/2 + 1/2 − d, 0, 1). A stroke takes
 //! the largest coverage of its pieces at each pixel, so joints of a polyline are not drawn twice.
-//! Text is the bitmap [`font`](super::font), scaled by whole pixels and never blended.
+//! Text is the bitmap [`font`], scaled by whole pixels and never blended.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -9,7 +9,7 @@
 //! - [`contour`]: iso-lines by marching squares, and their levels.
 //! - [`map`]: [`illuminance_map`], a field over a plane with axes in metres, a colour bar and iso-lines.
 //! - [`polar`]: [`polar_intensity_plot`], the C-plane polar diagram in cd/klm.
-//! - [`mesh_view`]: [`mesh_view`](mesh_view::mesh_view), a z-buffered software rendering of a mesh
+//! - [`mesh_view`](mod@mesh_view): [`mesh_view()`], a z-buffered software rendering of a mesh
 //!   coloured by a value per triangle.
 //!
 //! Every picture is deterministic: the same input gives the same pixels. Bad input is an
