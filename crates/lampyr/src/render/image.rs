@@ -9,6 +9,7 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::font;
 use crate::{Error, Result};
@@ -313,10 +314,13 @@ pub fn text_box(x: i64, y: i64, text: &str, scale: usize, h: HAlign, v: VAlign) 
     (left, top, w, height)
 }
 
-/// A name for the temporary file beside `path`: `.NAME.PID.tmp`, hidden on Unix.
+/// A name for the temporary file beside `path`, `.NAME.PID-N.tmp` (hidden on Unix), with N counting
+/// the writes of this process so that threads writing the same picture do not share one.
 fn temporary_path(path: &Path) -> PathBuf {
+    static WRITES: AtomicU64 = AtomicU64::new(0);
+    let n = WRITES.fetch_add(1, Ordering::Relaxed);
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "image.png".into());
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    path.with_file_name(format!(".{name}.{}-{n}.tmp", std::process::id()))
 }
 
 /// Appends the drawn pieces of segment a–b under `dash`, starting `phase` pixels into the pattern;

@@ -565,6 +565,46 @@ mod tests {
     }
 
     #[test]
+    fn extreme_extents_and_values_give_a_picture() {
+        let values = [1.0, f64::INFINITY, -f64::INFINITY, 2.0, f64::MAX, 0.0];
+        for extent in [[-1e308, 1e308, 0.0, 1.0], [0.0, 1e-300, 0.0, 1e-300], [1e12, 1e12 + 1.0, -5.0, 5.0]] {
+            let image = illuminance_map(&values, 3, 2, extent, &MapOpts::default()).unwrap();
+            assert_eq!((image.width, image.height), (900, 700), "{extent:?}");
+        }
+    }
+
+    #[test]
+    fn random_odd_input_gives_a_picture_or_an_invalid_parameter() {
+        // Grids of 1 to 6 cells a side holding ordinary, huge, tiny, infinite and NaN values, over
+        // extents that are sometimes empty or reversed, at small sizes (fixed seed).
+        let mut rng = crate::rng::Pcg32::new(0x5EED, 7);
+        let odd = [0.0, -0.0, 1.0, -3.5, 1e300, -1e300, 1e-300, f64::MAX, f64::INFINITY, -f64::INFINITY, f64::NAN];
+        for _ in 0..300 {
+            let mut pick = |n: usize| (rng.next_u32() as usize) % n;
+            let (nx, ny) = (1 + pick(6), 1 + pick(6));
+            let values: Vec<f64> =
+                (0..nx * ny).map(|_| if pick(3) == 0 { odd[pick(odd.len())] } else { pick(1000) as f64 }).collect();
+            let mut extent = [0.0, 1.0 + pick(20) as f64, -(pick(5) as f64), 1.0 + pick(5) as f64];
+            if pick(10) == 0 {
+                extent[pick(4)] = odd[pick(odd.len())];
+            }
+            let opts = MapOpts {
+                width: 100 + 100 * pick(6),
+                height: 80 + 100 * pick(5),
+                levels: if pick(4) == 0 { Some(vec![odd[pick(4)], 500.0]) } else { None },
+                interpolation: if pick(2) == 0 { Interpolation::Nearest } else { Interpolation::Bilinear },
+                font_scale: 1 + pick(3),
+                ..MapOpts::default()
+            };
+            match illuminance_map(&values, nx, ny, extent, &opts) {
+                Ok(image) => assert_eq!(image.pixels.len(), opts.width * opts.height),
+                Err(Error::InvalidParameter(m)) => assert!(m.starts_with("illuminance map: "), "{m}"),
+                Err(e) => panic!("{e}"),
+            }
+        }
+    }
+
+    #[test]
     fn bad_input_is_an_invalid_parameter_naming_the_map() {
         let extent = [0.0, 1.0, 0.0, 1.0];
         let opts = MapOpts::default();

@@ -40,6 +40,9 @@ use crate::{Error, Result};
 /// The part of a triangle's brightness that does not depend on its orientation (dimensionless).
 pub const AMBIENT: f64 = 0.6;
 
+/// Largest number of samples of a view's raster (8192², 448 MiB of colour and depth).
+pub const MAX_RASTER_SAMPLES: usize = 1 << 26;
+
 /// How the mesh is projected onto the picture.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {
@@ -98,7 +101,7 @@ impl Default for MeshViewOpts {
 /// An empty mesh gives the background, the title and the bar. Errors ([`Error::InvalidParameter`]):
 /// a number of values other than the number of triangles, a triangle naming a vertex the mesh lacks,
 /// a bounding box that is not finite, a view direction or up that is zero or not finite, a field of
-/// view outside (0°, 180°), or bad options.
+/// view outside (0°, 180°), a raster of more than [`MAX_RASTER_SAMPLES`] samples, or bad options.
 pub fn mesh_view(mesh: &Mesh, triangle_values: &[f64], opts: &MeshViewOpts) -> Result<Image> {
     let fail = |message: String| Err(Error::InvalidParameter(format!("mesh view: {message}")));
     check_size(opts.width, opts.height, opts.font_scale, "mesh view")?;
@@ -122,6 +125,12 @@ pub fn mesh_view(mesh: &Mesh, triangle_values: &[f64], opts: &MeshViewOpts) -> R
     if !mesh.is_empty() {
         let s = opts.supersample;
         let (w, h) = (layout.area_w * s, layout.area_h * s);
+        if w * h > MAX_RASTER_SAMPLES {
+            return fail(format!(
+                "{} × {} pixels at {s} × {s} samples is more than {MAX_RASTER_SAMPLES} samples",
+                layout.area_w, layout.area_h
+            ));
+        }
         let mut raster = Raster::new(w, h);
         // Project every vertex once; fit the picture to the vertices that triangles use.
         let projected: Vec<(f64, f64, f64)> = mesh.vertices.iter().map(|&p| camera.project(p)).collect();
@@ -673,6 +682,7 @@ mod tests {
             (&mesh, &values, MeshViewOpts { supersample: 0, ..opts.clone() }),
             (&mesh, &values, MeshViewOpts { width: 40, height: 40, ..opts.clone() }),
             (&mesh, &values, MeshViewOpts { range: Some((1.0, 1.0)), ..opts.clone() }),
+            (&mesh, &values, MeshViewOpts { width: 9000, height: 9000, supersample: 4, ..opts.clone() }),
         ];
         for (k, (mesh, values, opts)) in cases.into_iter().enumerate() {
             let error = mesh_view(mesh, values, &opts).unwrap_err();
@@ -681,6 +691,50 @@ mod tests {
         // Up along the view: another up is taken.
         let along = MeshViewOpts { view_direction: DVec3::Z, up: DVec3::Z, ..opts };
         assert!(mesh_view(&mesh, &values, &along).is_ok());
+    }
+
+    #[test]
+    fn random_odd_meshes_give_a_picture_or_an_invalid_parameter() {
+        let mut rng = crate::rng::Pcg32::new(0x5EED, 11);
+        let odd = [0.0, 1e300, -1e-300, 1e15, f64::INFINITY, f64::NAN];
+        for _ in 0..200 {
+            let vertex_count = 1 + (rng.next_u32() as usize) % 8;
+            let mut coordinate = || {
+                let k = rng.next_u32() as usize;
+                if k % 8 == 0 {
+                    odd[(k / 8) % odd.len()]
+                } else {
+                    (k % 100) as f64 / 10.0
+                }
+            };
+            let vertices: Vec<DVec3> =
+                (0..vertex_count).map(|_| DVec3::new(coordinate(), coordinate(), coordinate())).collect();
+            let mut pick = |n: usize| (rng.next_u32() as usize) % n;
+            let triangles: Vec<[u32; 3]> =
+                (0..pick(10)).map(|_| [0; 3].map(|_| pick(vertices.len() + 1) as u32)).collect();
+            let values: Vec<f64> =
+                triangles.iter().map(|_| if pick(4) == 0 { odd[pick(odd.len())] } else { 1.0 }).collect();
+            let mesh = Mesh { vertices, triangles, ..Mesh::default() };
+            let projection = if pick(2) == 0 {
+                Projection::Orthographic
+            } else {
+                Projection::Perspective { field_of_view_deg: 10.0 + pick(150) as f64 }
+            };
+            let view_direction = DVec3::new(pick(3) as f64 - 1.0, pick(3) as f64 - 1.0, pick(3) as f64 - 1.0);
+            let opts = MeshViewOpts {
+                width: 120,
+                height: 100,
+                projection,
+                view_direction,
+                font_scale: 1,
+                ..MeshViewOpts::default()
+            };
+            match mesh_view(&mesh, &values, &opts) {
+                Ok(image) => assert_eq!(image.pixels.len(), 120 * 100),
+                Err(Error::InvalidParameter(m)) => assert!(m.starts_with("mesh view: "), "{m}"),
+                Err(e) => panic!("{e}"),
+            }
+        }
     }
 
     #[test]

@@ -249,6 +249,9 @@ fn layout(opts: &PolarOpts, curves: usize, largest: f64) -> Result<Layout> {
             ((largest / step * (1.0 - 1e-12)).ceil().max(1.0) * step, step)
         }
     };
+    if !scale_max.is_finite() {
+        return Err(Error::InvalidParameter(format!("polar plot: intensity {largest} is too large to draw")));
+    }
     let title = if opts.title.is_empty() { 0.0 } else { (CAP_HEIGHT as f64) * (s + 1.0) + 16.0 * s };
     let legend = (curves * LINE_HEIGHT) as f64 * s + 8.0 * s;
     let label_room = (LABEL_GAP + CAP_HEIGHT as f64) * s;
@@ -423,6 +426,8 @@ mod tests {
             let error = polar_intensity_plot(&[bad], &PolarOpts::default()).unwrap_err();
             assert!(matches!(&error, Error::InvalidParameter(m) if m.starts_with("polar plot: curve")), "{error}");
         }
+        let huge = curve(10.0, f64::MAX);
+        assert!(matches!(polar_intensity_plot(&[huge], &PolarOpts::default()), Err(Error::InvalidParameter(_))));
         let tiny = PolarOpts { width: 50, height: 50, ..PolarOpts::default() };
         assert!(matches!(polar_intensity_plot(&[], &tiny), Err(Error::InvalidParameter(_))));
         let bad_scale = PolarOpts { scale_max: Some(0.0), ..PolarOpts::default() };

@@ -8,7 +8,7 @@
 const MANTISSAS: [f64; 4] = [1.0, 2.0, 2.5, 5.0];
 
 /// The smallest nice step (1, 2, 2.5 or 5 × 10^k) that is at least `rough` (> 0, finite); `None`
-/// for a step that is not positive and finite.
+/// for a step that is not positive and finite, or whose nice step would overflow.
 pub fn nice_step(rough: f64) -> Option<f64> {
     if !(rough > 0.0 && rough.is_finite()) {
         return None;
@@ -20,7 +20,7 @@ pub fn nice_step(rough: f64) -> Option<f64> {
     }
     let decade = 10f64.powf(exponent);
     let mantissa = MANTISSAS.iter().copied().find(|&m| m * decade >= rough * (1.0 - 1e-12)).unwrap_or(10.0);
-    Some(mantissa * decade)
+    Some(mantissa * decade).filter(|step| step.is_finite())
 }
 
 /// Ticks for the range from `min` to `max` with about `intervals` intervals between them: the
@@ -41,13 +41,16 @@ pub fn nice_ticks(min: f64, max: f64, intervals: usize) -> Vec<f64> {
 /// with the rounding noise of k × step removed; none for a step that is not positive and finite, or
 /// more than 10⁵ ticks.
 pub fn ticks_with_step(min: f64, max: f64, step: f64) -> Vec<f64> {
-    if !(step > 0.0 && step.is_finite() && min.is_finite() && max.is_finite()) || (max - min) / step > 1e5 {
+    if !(step > 0.0 && step.is_finite() && min.is_finite() && max.is_finite()) {
         return Vec::new();
     }
     let slack = 1e-9 * step;
-    let first = ((min - slack) / step).ceil() as i64;
-    let last = ((max + slack) / step).floor() as i64;
-    (first..=last).map(|k| snap(k as f64 * step, step)).collect()
+    let first = ((min - slack) / step).ceil();
+    let last = ((max + slack) / step).floor();
+    if !(first.is_finite() && last.is_finite() && last - first <= 1e5) {
+        return Vec::new();
+    }
+    (first as i64..=last as i64).map(|k| snap(k as f64 * step, step)).collect()
 }
 
 /// The step between successive ticks of `ticks`, or `None` for fewer than two.
@@ -143,6 +146,9 @@ mod tests {
         assert_eq!(nice_step(-1.0), None);
         assert_eq!(nice_step(f64::NAN), None);
         assert_eq!(nice_step(f64::INFINITY), None);
+        assert_eq!(nice_step(1.5e308), None);
+        assert!(ticks_with_step(-1e308, 1e308, 1e-300).is_empty());
+        assert!(ticks_with_step(0.0, 1.0, 0.0).is_empty());
     }
 
     #[test]
