@@ -1,11 +1,17 @@
 //! lampyr: how light leaves a lamp of any shape and lands on the surfaces around it.
 //!
-//! The engine: triangle meshes in and out ([`io`]), patches ([`patch`]), visibility ([`bvh`]),
-//! form factors ([`formfactor`]); procedural meshes ([`primitives`]) and parametric lamps ([`lamp`]);
-//! lamps' intensity distributions and their IES and EULUMDAT files ([`photometry`]); scene files
-//! ([`scene_file`]). It knows nothing of a terminal or of Python.
+//! The engine: triangle meshes ([`mesh`]), their readers and writers ([`io`]), procedural meshes
+//! ([`primitives`]) and parametric lamps ([`lamp`]); small geometric helpers ([`geometry`]), seedable
+//! random numbers ([`rng`]) and sampling warps ([`sampling`]); patches ([`patch`]), visibility
+//! ([`bvh`]) over a flattened scene ([`scene`]) and form factors ([`formfactor`]), checked against a
+//! catalogue of closed forms ([`validation`]); light from lamps onto receivers, the lamps'
+//! self-interception and far field ([`lighting`]); lamps' intensity distributions and their IES and
+//! EULUMDAT files ([`photometry`]); scene files ([`scene_file`]) and whole studies with their report
+//! and files ([`study`]); PNG pictures of results ([`render`]); and its errors ([`error`]).
+//! It knows nothing of a terminal or of Python.
 //!
-//! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm.
+//! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm,
+//! illuminances in lx.
 
 pub mod bvh;
 pub mod error;
@@ -18,6 +24,7 @@ pub mod mesh;
 pub mod patch;
 pub mod photometry;
 pub mod primitives;
+pub mod render;
 pub mod rng;
 pub mod sampling;
 pub mod scene;
