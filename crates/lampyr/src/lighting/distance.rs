@@ -6,8 +6,9 @@
 //! distance is the distance beyond which |E_far / E_near − 1| stays within a tolerance (1%), taken
 //! over the sampled distances and the worst of the directions.
 
+use super::focused::FocusedView;
 use super::illuminance::{illuminance, IlluminanceParams};
-use super::intensity::ParallelView;
+use super::intensity::intensity_towards;
 use super::sources::LightScene;
 use super::Silent;
 use crate::geometry::{DMat3, DVec3};
@@ -58,19 +59,22 @@ pub fn photometric_distance(
     let distances: Vec<f64> =
         (0..samples).map(|k| first * (last / first).powf(k as f64 / (samples - 1) as f64)).collect();
     let rotation = orientation.unwrap_or(DMat3::IDENTITY);
-    let mut view = ParallelView::new(params.resolution.max(256));
+    let flux = scene.emitted_flux();
+    let mut view = FocusedView::new(params.resolution);
     let mut curves = Vec::new();
     for &(c, gamma) in directions {
         let omega: DVec3 = rotation * direction(c, gamma);
-        let intensity = view.intensity(scene, omega);
+        let intensity = intensity_towards(&mut view, scene, omega);
         let points: Vec<(DVec3, DVec3)> = distances.iter().map(|&d| (centre + omega * d, -omega)).collect();
         let near = illuminance(scene, &points, params, &Silent)?;
         let far: Vec<f64> = distances.iter().map(|d| intensity / (d * d)).collect();
         // The first distance from which every farther sample agrees.
         let mut reached = None;
         for k in (0..samples).rev() {
-            // Agreement within the tolerance, or darkness in both (towards a base that hides the tube).
-            let ok = (far[k] - near[k]).abs() <= tolerance * near[k].max(far[k]) || near[k].max(far[k]) == 0.0;
+            // Agreement within the tolerance, or darkness in both (towards a base that hides the
+            // tube): below 10⁻⁶ of the illuminance of the whole flux spread evenly at that distance.
+            let dark = 1e-6 * flux / (4.0 * std::f64::consts::PI * distances[k] * distances[k]);
+            let ok = (far[k] - near[k]).abs() <= tolerance * near[k].max(far[k]) || near[k].max(far[k]) <= dark;
             if !ok {
                 break;
             }

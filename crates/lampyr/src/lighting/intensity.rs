@@ -5,109 +5,40 @@
 //!
 //!   I(ω) = Σ_t (M_t / π) A_t max(n_t · ω, 0) v_t(ω),  cd,
 //!
-//! with v_t the visible share measured on a parallel projection along −ω, n × n pixels over the
-//! emitters' bounding sphere, counted as in [`super::focused`]: a triangle in full view gets its
-//! exact projected area. ∮ I dω is the flux that escapes the lamp.
+//! with v_t the visible share of the triangle seen from far away along ω: the focused view
+//! ([`super::focused`]) from 10⁵ radii of the emitters' bounding sphere, where a triangle in full
+//! view gets its exact projected area and one an occlusion boundary crosses its exact visible part.
+//! ∮ I dω is the flux that escapes the lamp.
 
 use super::positive;
 use rayon::prelude::*;
 
-use super::raster::{Raster, ScreenPoint, EMPTY, OCCLUDER};
+use super::focused::FocusedView;
 use super::sources::LightScene;
 use super::Progress;
-use crate::geometry::{orthonormal_basis, DMat3, DVec3};
+use crate::geometry::{DMat3, DVec3};
 use crate::photometry::{direction, IntensityDistribution, Symmetry};
 use crate::{Error, Result};
 
-/// Buffers of a parallel view (one per thread).
-pub struct ParallelView {
-    raster: Raster,
-    resolution: usize,
-    screen: Vec<ScreenPoint>,
-    covered: Vec<f64>,
-    visible: Vec<f64>,
-}
+/// Distance of the far view, in radii of the emitters' bounding sphere: the view's rays then
+/// differ in direction by at most 10⁻⁵ rad, and I = E D² holds to that order.
+const FAR: f64 = 1e5;
 
-impl ParallelView {
-    pub fn new(resolution: usize) -> ParallelView {
-        let n = resolution.max(8);
-        ParallelView {
-            raster: Raster::new(n, n),
-            resolution: n,
-            screen: Vec::new(),
-            covered: Vec::new(),
-            visible: Vec::new(),
-        }
+/// Luminous intensity of the source meshes of `scene` towards unit world direction `omega`, cd:
+/// E D² on a receiver facing the lamp from D = 10⁵ R along ω, by the focused view (exact shares
+/// of the triangles occlusion boundaries cross).
+pub fn intensity_towards(view: &mut FocusedView, scene: &LightScene, omega: DVec3) -> f64 {
+    let omega = omega.normalize_or_zero();
+    let (centre, radius) = scene.emitter_bounds();
+    if omega == DVec3::ZERO || !positive(radius) {
+        return 0.0;
     }
-
-    /// Luminous intensity of the source meshes of `scene` towards unit world direction `omega`, cd.
-    pub fn intensity(&mut self, scene: &LightScene, omega: DVec3) -> f64 {
-        let mut i = 0.0;
-        let g = &scene.source;
-        self.visible_areas(scene, omega, |t, area| i += g.exitance[t] / std::f64::consts::PI * area);
-        i
-    }
-
-    /// Calls `sink(t, A_t (n_t · ω) v_t)`, m², for every emitting source triangle seen from direction ω.
-    pub fn visible_areas(&mut self, scene: &LightScene, omega: DVec3, mut sink: impl FnMut(usize, f64)) {
-        let g = &scene.source;
-        let omega = omega.normalize_or_zero();
-        if g.emitting.is_empty() || omega == DVec3::ZERO {
-            return;
-        }
-        let (u, v) = orthonormal_basis(omega);
-        let r = g.radius;
-        let n = self.resolution;
-        self.raster.reset(-r, -r, 2.0 * r / n as f64, None);
-        self.screen.clear();
-        self.screen.extend(g.vertices.iter().map(|&p| {
-            let q = p - g.centre;
-            ScreenPoint { s: u.dot(q), t: v.dot(q), depth: omega.dot(q) }
-        }));
-        self.covered.clear();
-        self.covered.resize(g.triangles.len(), 0.0);
-        self.visible.clear();
-        self.visible.resize(g.triangles.len(), 0.0);
-        for (t, tri) in g.triangles.iter().enumerate() {
-            let facing = g.normals[t].dot(omega);
-            let front = facing > 0.0;
-            if !front && g.closed[t] {
-                continue;
-            }
-            let counted = front && g.exitance[t] > 0.0;
-            let item = if counted { t as u32 } else { OCCLUDER };
-            let c = self.raster.draw(&tri.map(|k| self.screen[k as usize]), item, false);
-            if counted {
-                self.covered[t] += c;
-            }
-        }
-        for &item in &self.raster.items {
-            if item < OCCLUDER {
-                self.visible[item as usize] += 1.0;
-            }
-        }
-        for &t in &g.emitting {
-            let t = t as usize;
-            let facing = g.normals[t].dot(omega);
-            if facing <= 0.0 {
-                continue;
-            }
-            let share = if self.covered[t] > 0.0 {
-                (self.visible[t] / self.covered[t]).min(1.0)
-            } else {
-                // Too small to cover a pixel centre: seen when nothing stands two sizes nearer.
-                let q = g.centroids[t] - g.centre;
-                let (s, tt, depth) = (u.dot(q), v.dot(q), omega.dot(q));
-                match self.raster.pixel_at(s, tt) {
-                    Some(p) if self.raster.items[p] != EMPTY && self.raster.depth[p] > depth + 2.0 * g.sizes[t] => 0.0,
-                    _ => 1.0,
-                }
-            };
-            if share > 0.0 {
-                sink(t, g.areas[t] * facing * share);
-            }
-        }
-    }
+    let d = FAR * radius;
+    let exitance = scene.exitance();
+    let x = centre + omega * d;
+    let mut e = 0.0;
+    view.factors(scene, x, -omega, |t, f| e += exitance[t] * f);
+    e * d * d
 }
 
 /// The intensity distribution I(C, γ), cd, of the source meshes of `scene` with no symmetry, C from
@@ -135,13 +66,13 @@ pub fn intensity_distribution(
     let rotation = orientation.unwrap_or(DMat3::IDENTITY);
     let mut values = vec![0.0; nc * ng];
     values.par_chunks_mut(ng).enumerate().try_for_each_init(
-        || ParallelView::new(resolution),
+        || FocusedView::new(resolution),
         |view, (i, plane)| {
             if progress.cancelled() {
                 return Err(Error::Cancelled);
             }
             for (j, value) in plane.iter_mut().enumerate() {
-                *value = view.intensity(scene, rotation * direction(c_angles[i], gamma_angles[j]));
+                *value = intensity_towards(view, scene, rotation * direction(c_angles[i], gamma_angles[j]));
             }
             progress.advance(1);
             Ok(())

@@ -18,8 +18,6 @@
 
 /// Item of a pixel nothing covers.
 pub(crate) const EMPTY: u32 = u32::MAX;
-/// Item of a pixel an occluder (not a counted source triangle) covers.
-pub(crate) const OCCLUDER: u32 = u32::MAX - 1;
 
 /// A screen vertex: position and depth (larger is nearer).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -10,13 +10,13 @@ use crate::lamp::{Lamp, SpiralCfl, BASE_OBJECT, TUBE_OBJECT};
 /// turned 180° about x (base up, tube down) and raised so that the middle of the tube's height lies
 /// 1 m above the work-plane.
 pub const DEFAULT_SCENE_TOML: &str = r#"# The default scene: a 23 W spiral lamp (1,500 lm) hung base-up, the middle of its tube
-# 1 m above a 2 m x 2 m work-plane measured in 0.04 m cells.
+# 1 m above a 2 m x 2 m work-plane measured in 0.08 m cells; its intensity in C planes 15 deg apart.
 
 [[surface]]
 name = "lamp"
-generator = { kind = "spiral", preset = "23W" }
-# Tube down; 1.05319876574 m = 1 m plus half the tube's height (0.10639753148 m).
-transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 1.05319876574] }
+generator = { kind = "spiral", preset = "23W", segments_around = 16 }
+# Tube down; 1.05314907881 m = 1 m plus half the tube's height (0.10629815762 m).
+transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 1.05314907881] }
 emit = { flux_lm = 1500 }
 
 [[surface.part]]
@@ -29,13 +29,18 @@ kind = "grid"
 centre_m = [0, 0, 0]
 normal = [0, 0, 1]
 size_m = [2, 2]
-spacing_m = 0.04
+spacing_m = 0.08
+
+[analysis]
+c_step_deg = 15
 "#;
 
 /// Height of the work-plane below the middle of the lamp's tube, m.
 const MOUNTING_HEIGHT_M: f64 = 1.0;
 /// Flux of the default lamp, lm.
 const DEFAULT_FLUX_LM: f64 = 1500.0;
+/// Quadrilaterals around the default lamp's tube (about 18,000 triangles in all).
+const SEGMENTS_AROUND: usize = 16;
 /// Reflectance of the lamp's base.
 const BASE_REFLECTANCE: f64 = 0.2;
 
@@ -43,9 +48,10 @@ impl SceneSetup {
     /// The built-in default scene ([`DEFAULT_SCENE_TOML`]): the 23 W spiral preset with its base,
     /// emitting 1,500 lm from its tube (reflectance 0; the base 0.2), hung base-up with the middle
     /// of the tube 1 m above a 2 m × 2 m horizontal work-plane centred below it at z = 0, measured
-    /// upward in 50 × 50 cells of 0.04 m.
+    /// upward in 25 × 25 cells of 0.08 m; the intensity distribution in C planes 15° apart.
     pub fn default_scene() -> SceneSetup {
-        let spiral = SpiralCfl::preset("23W").expect("the 23W spiral preset exists");
+        let mut spiral = SpiralCfl::preset("23W").expect("the 23W spiral preset exists");
+        spiral.resolution.segments_around = SEGMENTS_AROUND;
         let lamp = Lamp::Spiral(spiral);
         let mut mesh = lamp.mesh().expect("the 23W spiral preset meshes");
         mesh.name = "lamp".into();
@@ -74,7 +80,7 @@ impl SceneSetup {
             patch_size_m: None,
         };
         let grid =
-            GridShape { nx: 50, ny: 50, centre: DVec3::ZERO, u_axis: DVec3::X, v_axis: DVec3::Y, size_m: [2.0; 2] };
+            GridShape { nx: 25, ny: 25, centre: DVec3::ZERO, u_axis: DVec3::X, v_axis: DVec3::Y, size_m: [2.0; 2] };
         SceneSetup {
             source: None,
             seed: 0,
@@ -82,7 +88,7 @@ impl SceneSetup {
             surfaces: vec![surface],
             point_sources: Vec::new(),
             receivers: vec![grid_receiver("work-plane", grid, false)],
-            analysis: AnalysisOptions::default(),
+            analysis: AnalysisOptions { c_step_deg: 15.0, ..AnalysisOptions::default() },
             output: OutputOptions::default(),
         }
     }

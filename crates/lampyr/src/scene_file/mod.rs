@@ -278,13 +278,13 @@ mod tests {
         assert_eq!(lamp.emission, Some(Emission::Flux(1500.0)));
         let exitance = lamp.emission.unwrap().exitance(lamp.emitting_area_m2());
         assert!((exitance * lamp.emitting_area_m2() - 1500.0).abs() < 1e-9);
-        // The work-plane: 50 × 50 cells of 0.04 m at z = 0, facing up, under the lamp's axis.
+        // The work-plane: 25 × 25 cells of 0.08 m at z = 0, facing up, under the lamp's axis.
         let plane = &scene.receivers[0];
-        assert_eq!(plane.points.len(), 2500);
+        assert_eq!(plane.points.len(), 625);
         assert!((plane.area_m2() - 4.0).abs() < 1e-12);
         assert!(plane.normals.iter().all(|n| *n == DVec3::Z));
         assert!(plane.points.iter().all(|p| p.z == 0.0 && p.x.abs() < 1.0 && p.y.abs() < 1.0));
-        assert_eq!(plane.grid.unwrap().cell_size_m(), [0.04, 0.04]);
+        assert_eq!(plane.grid.unwrap().cell_size_m(), [0.08, 0.08]);
         assert!(!plane.occludes);
     }
 

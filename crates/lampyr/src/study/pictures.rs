@@ -1,11 +1,69 @@
-//! PNG pictures of a study.
+//! PNG pictures of a study: a false-colour map of every grid receiver with iso-lux lines and a
+//! colour bar, the polar intensity diagram (C0–C180 and C90–C270, cd/klm), and a view of the lamp
+//! coloured by self-interception.
 
 use std::path::Path;
 
+use super::output::file_stem;
+use super::report::Units;
 use super::Study;
+use crate::render::{
+    illuminance_map, mesh_view, polar_curves_from, polar_intensity_plot, MapOpts, MeshViewOpts, PolarOpts,
+};
 use crate::Result;
 
 /// Writes the study's pictures into `folder`; returns their names.
-pub fn write_pictures(_study: &Study, _folder: &Path) -> Result<Vec<String>> {
-    Ok(Vec::new())
+pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
+    let u = Units::of(study.setup.radiometric);
+    let (e_unit, i_unit) = if study.setup.radiometric { ("W/m²", "W/sr/kW") } else { ("lx", "cd/klm") };
+    let mut files = Vec::new();
+
+    // Every grid receiver as a map in its own plane.
+    for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
+        let Some(g) = &setup.grid else { continue };
+        let (hu, hv) = (0.5 * g.size_m[0], 0.5 * g.size_m[1]);
+        let opts = MapOpts {
+            title: format!(
+                "{}: {} (mean {:.1} {e_unit}, U0 {:.2})",
+                r.name,
+                u.illuminance_name(),
+                r.mean,
+                r.uniformity
+            ),
+            unit: e_unit.to_string(),
+            u_label: "u (m)".into(),
+            v_label: "v (m)".into(),
+            ..Default::default()
+        };
+        let image = illuminance_map(&r.illuminance, g.nx, g.ny, [-hu, hu, -hv, hv], &opts)?;
+        let name = format!("{}_{}.png", u.illuminance_name(), file_stem(&r.name));
+        image.save_png(folder.join(&name))?;
+        files.push(name);
+    }
+
+    if let (Some(intensity), Some(lamp)) = (&study.intensity, &study.lamp) {
+        let curves = polar_curves_from(&intensity.distribution, lamp.flux)?;
+        let opts = PolarOpts {
+            title: format!("{}: intensity distribution", lamp.surfaces.join(" + ")),
+            unit: i_unit.to_string(),
+            ..Default::default()
+        };
+        polar_intensity_plot(&curves, &opts)?.save_png(folder.join("intensity_polar.png"))?;
+        files.push("intensity_polar.png".into());
+    }
+
+    if let Some(lamp) = &study.lamp {
+        if let Some(i) = &lamp.interception {
+            let values: Vec<f64> = i.patch_of_triangle.iter().map(|&p| i.patch_self_interception[p as usize]).collect();
+            let opts = MeshViewOpts {
+                title: format!("{}: self-interception {:.1} %", lamp.surfaces.join(" + "), 100.0 * i.self_interception),
+                value_label: "self-interception".into(),
+                range: Some((0.0, values.iter().copied().fold(0.0, f64::max).max(1e-12))),
+                ..Default::default()
+            };
+            mesh_view(&lamp.mesh, &values, &opts)?.save_png(folder.join("lamp_self_interception.png"))?;
+            files.push("lamp_self_interception.png".into());
+        }
+    }
+    Ok(files)
 }
