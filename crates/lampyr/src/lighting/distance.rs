@@ -93,3 +93,78 @@ pub fn photometric_distance(
     let photometric_distance_m = curves.iter().try_fold(0.0f64, |m, c| c.photometric_distance_m.map(|d| m.max(d)));
     Ok(PhotometricDistance { tolerance, curves, photometric_distance_m })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lamp::{Resolution, SpiralCfl, TUBE_OBJECT};
+    use crate::lighting::intensity::intensity_distribution;
+    use crate::lighting::interception::{interception, InterceptionParams};
+    use crate::lighting::{illuminance, LightScene, Silent, SurfaceSource};
+    use crate::primitives;
+
+    fn spiral_scene() -> (crate::Mesh, LightScene) {
+        let mut lamp = SpiralCfl::preset("15W").unwrap();
+        lamp.resolution = Resolution::around(8);
+        let mesh = lamp.mesh().unwrap();
+        let tube = mesh.objects.iter().position(|o| o.name == TUBE_OBJECT).unwrap() as u32;
+        let emitting: Vec<bool> = mesh.triangle_object.iter().map(|&o| o == tube).collect();
+        let exitance = crate::lighting::uniform_exitance(&mesh, &emitting, 1000.0).unwrap();
+        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
+        (mesh, scene)
+    }
+
+    #[test]
+    fn a_closed_sphere_around_a_lamp_receives_what_escapes_it() {
+        let (mesh, scene) = spiral_scene();
+        let (centre, _) = scene.emitter_bounds();
+        // An inward geodesic sphere around the whole lamp, base included (light that reaches the
+        // base has not escaped), with the illuminance at its triangles' centroids.
+        let reach = mesh.vertices.iter().map(|v| (*v - centre).length()).fold(0.0, f64::max);
+        let mut sphere = primitives::geodesic_sphere(1.5 * reach, 20).unwrap();
+        sphere.flip();
+        sphere.transform(glam::DMat4::from_translation(centre));
+        let points: Vec<(DVec3, DVec3)> = (0..sphere.len())
+            .map(|t| {
+                let [a, b, c] = sphere.triangle(t);
+                ((a + b + c) / 3.0, (b - a).cross(c - a).normalize())
+            })
+            .collect();
+        let areas: Vec<f64> = (0..sphere.len())
+            .map(|t| {
+                let [a, b, c] = sphere.triangle(t);
+                crate::geometry::triangle_area(a, b, c)
+            })
+            .collect();
+        let e = illuminance(&scene, &points, &IlluminanceParams::default(), &Silent).unwrap();
+        let received: f64 = e.iter().zip(&areas).map(|(e, a)| e * a).sum();
+        let len = scene.source_len();
+        let params = InterceptionParams { rays_per_patch: 16384, ..Default::default() };
+        let black = interception(&scene, &vec![0.0; len], &vec![0.0; len], &params, &Silent).unwrap();
+        let far = intensity_distribution(&scene, 10.0, 5.0, None, 192, &Silent).unwrap().total_flux();
+        assert!((received / black.escaped_flux - 1.0).abs() < 1e-3, "{received} lm against {} lm", black.escaped_flux);
+        assert!((far / black.escaped_flux - 1.0).abs() < 2e-3, "∮ I dω {far} lm against {} lm", black.escaped_flux);
+    }
+
+    #[test]
+    fn far_away_the_lamp_is_a_point_source() {
+        let (_, scene) = spiral_scene();
+        let d = photometric_distance(
+            &scene,
+            &[(0.0, 45.0), (0.0, 90.0), (90.0, 120.0)],
+            None,
+            16,
+            0.01,
+            &IlluminanceParams::default(),
+        )
+        .unwrap();
+        let (_, radius) = scene.emitter_bounds();
+        for c in &d.curves {
+            let reached = c.photometric_distance_m.expect("the point-source law holds far away");
+            assert!(reached > 1.5 * radius && reached < 200.0 * radius);
+            let (near, far) = (c.near_field_lx.last().unwrap(), c.far_field_lx.last().unwrap());
+            assert!((far / near - 1.0).abs() < 2e-3, "at 200 R: {far} against {near}");
+        }
+        assert!(d.photometric_distance_m.is_some());
+    }
+}

@@ -28,6 +28,8 @@ use crate::geometry::{orthonormal_basis, DVec3};
 
 /// Beyond this many longest edges the centroid formula replaces Lambert's.
 const FAR_RATIO: f64 = 50.0;
+/// Depths closer than this share of the distance count as equal.
+const MARGIN: f64 = 1e-9;
 /// Most occluders one triangle's exact share is clipped against (beyond, the pixels decide).
 const MAX_OCCLUDERS: usize = 512;
 /// Covered weight of a triangle whose cluster was found hidden.
@@ -570,12 +572,15 @@ impl Refine<'_> {
         let dt = (e2[2] * e1[0] - e1[2] * e2[0]) / area2;
         let d0 = v[0][2] - ds * v[0][0] - dt * v[0][1];
         let centre_z = to_camera(&self.face.frame, self.x, g.centroids[t]).z;
-        let own = g.neighbours[t];
-        let mine = |w: u32| w as usize == t || own.contains(&w);
-        // Whether what a pixel shows is a different surface in front: nearer than the target's
-        // plane by more than a fifth of the target's size (its own surface, curving, comes no
-        // nearer than that over a neighbour).
-        let decision_margin = (0.2 * g.sizes[t]).min(0.01 * centre_z);
+        // The target and the triangles that share a corner with it: its own surface, which cannot
+        // hide it.
+        let corners = g.triangles[t];
+        let source_len = g.triangles.len() as u32;
+        let mine = |w: u32| w < source_len && g.triangles[w as usize].iter().any(|v| corners.contains(v));
+        // Whether what a pixel shows is in front: nearer than the target's plane beyond rounding.
+        // Its own surface a ring away may pass as nearer where it curves (a saddle): clipping
+        // against it then removes nothing.
+        let decision_margin = MARGIN * centre_z;
         let in_front = |z: f64, s: f64, tt: f64| {
             let plane = ds * s + dt * tt + d0;
             plane > 0.0 && z < 1.0 / plane - decision_margin
