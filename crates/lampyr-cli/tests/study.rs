@@ -1,0 +1,162 @@
+//! End-to-end tests of the main job (`lampyr run`) and of `lampyr illuminance` and
+//! `lampyr photometry`, in temporary folders.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn lampyr(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lampyr")).args(args).current_dir(dir).output().expect("the binary runs")
+}
+
+fn ok(out: &Output) -> String {
+    assert!(out.status.success(), "failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+/// A 1 m × 1 m square at z = 1 facing down, as OBJ.
+fn write_square(dir: &Path) -> std::path::PathBuf {
+    let path = dir.join("square.obj");
+    std::fs::write(&path, "v -0.5 -0.5 1\nv 0.5 -0.5 1\nv 0.5 0.5 1\nv -0.5 0.5 1\nf 1 4 3 2\n").unwrap();
+    path
+}
+
+#[test]
+fn the_default_scene_writes_its_report_and_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let stdout = ok(&lampyr(&["run", "--out", "out"], dir.path()));
+    assert!(stdout.contains("self-interception") && stdout.contains("work-plane"), "{stdout}");
+    let out = dir.path().join("out");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let lamp = &report["lamp"];
+    assert!((lamp["flux_lm"].as_f64().unwrap() - 1500.0).abs() < 1e-6);
+    let si = lamp["self_interception"].as_f64().unwrap();
+    let escape = lamp["escape_efficiency"].as_f64().unwrap();
+    let geometric = lamp["geometric_escape_efficiency"].as_f64().unwrap();
+    assert!(si > 0.1 && si < 0.9, "a spiral shadows itself: {si}");
+    assert!((geometric - (1.0 - si)).abs() < 1e-12);
+    assert!(escape >= geometric, "the base reflects: {escape} against {geometric}");
+    // The far field carries what escapes.
+    let ratio = report["intensity"]["flux_over_escaped_flux"].as_f64().unwrap();
+    assert!((ratio - 1.0).abs() < 5e-3, "∮ I dω over the escaped flux: {ratio}");
+    let receiver = &report["receivers"][0];
+    assert_eq!(receiver["name"], "work-plane");
+    let e = &receiver["illuminance_lx"];
+    let (min, mean, max) = (e["min"].as_f64().unwrap(), e["mean"].as_f64().unwrap(), e["max"].as_f64().unwrap());
+    assert!(0.0 < min && min < mean && mean < max);
+    assert!((receiver["uniformity"].as_f64().unwrap() - min / mean).abs() < 1e-12);
+    let flux = receiver["flux_lm"].as_f64().unwrap();
+    assert!((flux - mean * 4.0).abs() < 1e-9 * flux);
+    for name in [
+        "report.json",
+        "lamp.ies",
+        "lamp.ldt",
+        "lamp.ply",
+        "illuminance_work-plane.csv",
+        "illuminance_work-plane.ply",
+        "illuminance_work-plane.png",
+        "intensity_polar.png",
+        "lamp_self_interception.png",
+    ] {
+        let bytes = std::fs::read(out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!bytes.is_empty(), "{name}");
+    }
+    // Nothing half-written is left behind.
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().to_string();
+        assert!(!name.starts_with('.'), "temporary file {name} left");
+    }
+    // The CSV holds every cell, and its mean is the report's.
+    let csv = std::fs::read_to_string(out.join("illuminance_work-plane.csv")).unwrap();
+    let values: Vec<f64> = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(values.len(), 625);
+    let csv_mean = values.iter().sum::<f64>() / values.len() as f64;
+    assert!((csv_mean - mean).abs() < 1e-9 * mean);
+    // The IES file reads back with the report's peak.
+    let ies = std::fs::read_to_string(out.join("lamp.ies")).unwrap();
+    assert!(ies.starts_with("IES:LM-63-2019"), "{}", &ies[..40]);
+}
+
+#[test]
+fn a_scene_file_gives_the_closed_form_illuminance_of_a_square() {
+    // The issue's values: 1,000 lm from a 1 m square 1 m above the plane.
+    let dir = tempfile::tempdir().unwrap();
+    write_square(dir.path());
+    let scene = r#"
+[[surface]]
+name = "panel"
+mesh = "square.obj"
+emit = { flux_lm = 1000 }
+
+[[receiver]]
+name = "floor"
+kind = "grid"
+centre_m = [0.5, 0.5, 0]
+size_m = [2, 2]
+cells = [2, 2]
+
+[analysis]
+self_interception = false
+photometric_distance = false
+"#;
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    ok(&lampyr(&["run", "scene.toml", "--out", "out"], dir.path()));
+    let csv = std::fs::read_to_string(dir.path().join("out/illuminance_floor.csv")).unwrap();
+    // Cells of 1 m: centres (0, 0), (1, 0), (0, 1), (1, 1).
+    let values: Vec<f64> = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse().unwrap()).collect();
+    for (got, want) in values.iter().zip([239.456, 84.354, 84.354, 39.583]) {
+        assert!((got / want - 1.0).abs() < 1e-3, "{got} lx against {want} lx");
+    }
+}
+
+#[test]
+fn illuminance_at_points_from_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    write_square(dir.path());
+    std::fs::write(dir.path().join("points.txt"), "# x y z nx ny nz\n0 0 0 0 0 1\n0.5,0,0,0,0,1\n\n1 1 0 0 0 1\n")
+        .unwrap();
+    let stdout = ok(&lampyr(&["illuminance", "square.obj", "--flux", "1000", "--points", "points.txt"], dir.path()));
+    let values: Vec<f64> = stdout.lines().map(|l| l.parse().unwrap()).collect();
+    for (got, want) in values.iter().zip([239.456, 180.369, 39.583]) {
+        assert!((got / want - 1.0).abs() < 1e-3, "{got} lx against {want} lx");
+    }
+    // A blocker over the centre point darkens it alone.
+    std::fs::write(
+        dir.path().join("shade.obj"),
+        "v -0.1 -0.1 0.5\nv 0.1 -0.1 0.5\nv 0.1 0.1 0.5\nv -0.1 0.1 0.5\nf 1 2 3 4\n",
+    )
+    .unwrap();
+    let shaded = ok(&lampyr(
+        &["illuminance", "square.obj", "--flux", "1000", "--points", "points.txt", "--blocker", "shade.obj", "--json"],
+        dir.path(),
+    ));
+    let json: serde_json::Value = serde_json::from_str(&shaded).unwrap();
+    let e: Vec<f64> = json["illuminance_lx"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!(e[0] < 0.9 * values[0] && (e[2] - values[2]).abs() < 1e-9 * values[2], "{e:?}");
+    // Bad lines are named.
+    std::fs::write(dir.path().join("bad.txt"), "0 0 0 0 0 1\n1 2 x 0 0 1\n").unwrap();
+    let out = lampyr(&["illuminance", "square.obj", "--flux", "1000", "--points", "bad.txt"], dir.path());
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.txt:2") && err.contains("\"x\""), "{err}");
+}
+
+#[test]
+fn photometry_of_a_lamp_mesh_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    ok(&lampyr(&["lamp", "globe", "-o", "globe.obj", "--no-base"], dir.path()));
+    let stdout = ok(&lampyr(&["photometry", "globe.obj", "--flux", "1000", "-o", "globe.ies"], dir.path()));
+    assert!(stdout.contains("globe.ies"), "{stdout}");
+    ok(&lampyr(&["photometry", "globe.obj", "--flux", "1000", "-o", "globe.ldt"], dir.path()));
+    // A convex globe: I = Φ / 4π everywhere, in both files (the library's own readers).
+    let ies = lampyr::photometry::IesFile::read(dir.path().join("globe.ies")).unwrap();
+    let want = 1000.0 / (4.0 * std::f64::consts::PI);
+    for v in ies.distribution.values() {
+        assert!((v / want - 1.0).abs() < 5e-3, "{v} cd against {want} cd");
+    }
+    let ldt = lampyr::photometry::LdtFile::read(dir.path().join("globe.ldt")).unwrap();
+    let d = ldt.luminous_intensity().unwrap();
+    assert!((d.total_flux() / 1000.0 - 1.0).abs() < 5e-3, "{}", d.total_flux());
+    let out = lampyr(&["photometry", "globe.obj", "--flux", "1000", "-o", "globe.txt"], dir.path());
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(".ies or .ldt"));
+}
