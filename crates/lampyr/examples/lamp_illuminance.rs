@@ -73,6 +73,15 @@ fn main() -> lampyr::Result<()> {
     let mut sum = 0.0;
     for (k, &i) in subset.iter().enumerate() {
         let err = (e[i] / exact[k] - 1.0).abs();
+        if err > 5e-4 {
+            println!(
+                "  point {i} at {:?}: {} lx against {} lx ({:+.4}%)",
+                points[i].0,
+                e[i],
+                exact[k],
+                (e[i] / exact[k] - 1.0) * 100.0
+            );
+        }
         worst = worst.max(err);
         sum += err;
     }

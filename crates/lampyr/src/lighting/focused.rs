@@ -340,6 +340,17 @@ impl FocusedView {
     }
 }
 
+/// Camera coordinates of the corners of scene triangle `id`: a source triangle's from the
+/// projected vertices `camera`, a blocker's from the world.
+fn camera_corners(scene: &LightScene, camera: &[DVec3], frame: &[DVec3; 3], x: DVec3, id: u32) -> [DVec3; 3] {
+    let g = &scene.source;
+    if (id as usize) < g.triangles.len() {
+        g.triangles[id as usize].map(|v| camera[v as usize])
+    } else {
+        scene.scene.triangles[id as usize].map(|p| to_camera(frame, x, p))
+    }
+}
+
 /// Camera coordinates of p in frame (u, v, w) from x.
 #[inline]
 fn to_camera(frame: &[DVec3; 3], x: DVec3, p: DVec3) -> DVec3 {
@@ -505,12 +516,7 @@ impl Refine<'_> {
     /// Whether the image of scene triangle `id` meets the box [s_lo, s_hi, t_lo, t_hi] (true when it
     /// reaches behind the eye).
     fn box_meets(&self, id: u32, b: [f64; 4]) -> bool {
-        let g = &self.scene.source;
-        let q: [DVec3; 3] = if (id as usize) < g.triangles.len() {
-            g.triangles[id as usize].map(|v| self.camera[v as usize])
-        } else {
-            self.scene.scene.triangles[id as usize].map(|p| to_camera(&self.face.frame, self.x, p))
-        };
+        let q = camera_corners(self.scene, self.camera, &self.face.frame, self.x, id);
         if q.iter().any(|p| !positive(p.z)) {
             return true;
         }
@@ -524,12 +530,7 @@ impl Refine<'_> {
 
     /// The image-plane triangle of scene triangle `id` (source or blocker), if wholly in front.
     fn image(&self, id: u32) -> Option<Piece> {
-        let g = &self.scene.source;
-        let q: [DVec3; 3] = if (id as usize) < g.triangles.len() {
-            g.triangles[id as usize].map(|v| self.camera[v as usize])
-        } else {
-            self.scene.scene.triangles[id as usize].map(|p| to_camera(&self.face.frame, self.x, p))
-        };
+        let q = camera_corners(self.scene, self.camera, &self.face.frame, self.x, id);
         if q.iter().any(|p| !positive(p.z)) {
             return None;
         }
@@ -615,7 +616,6 @@ impl Refine<'_> {
         if all_nearer && covers_pixels {
             return Some(0.0);
         }
-        let source_len = g.triangles.len() as u32;
         let plane_normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize_or_zero();
         // The eye (the camera's origin) is on this side of the target's plane.
         let side = -plane_normal.dot(tri[0]).signum();
@@ -629,11 +629,7 @@ impl Refine<'_> {
         // The image of the part of triangle `o` in front of the target's plane, if any; `Err` when
         // it reaches behind the eye.
         let mut front_part = |o: u32| -> Result<Option<Piece>, ()> {
-            let q: [DVec3; 3] = if o < source_len {
-                g.triangles[o as usize].map(|v| camera[v as usize])
-            } else {
-                scene.scene.triangles[o as usize].map(|p| to_camera(&frame, x, p))
-            };
+            let q = camera_corners(scene, camera, &frame, x, o);
             if q.iter().all(|p| p.z >= target_farthest) {
                 return Ok(None); // wholly beyond the target's farthest corner
             }
