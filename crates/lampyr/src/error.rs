@@ -29,6 +29,10 @@ pub enum Error {
     /// A parameter given to the engine is out of its domain.
     #[error("{0}")]
     InvalidParameter(String),
+    /// A solver cannot do what was asked: the memory it would need is above the limit, or the
+    /// options contradict each other. The message says what to change.
+    #[error("{0}")]
+    Solver(String),
     /// The caller asked a long computation to stop.
     #[error("cancelled")]
     Cancelled,

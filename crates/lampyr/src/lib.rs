@@ -5,7 +5,8 @@
 //! random numbers ([`rng`]) and sampling warps ([`sampling`]); patches ([`patch`]), visibility
 //! ([`bvh`]) over a flattened scene ([`scene`]) and form factors ([`formfactor`]), checked against a
 //! catalogue of closed forms ([`validation`]); light from lamps onto receivers, the lamps'
-//! self-interception and far field ([`lighting`]); lamps' intensity distributions and their IES and
+//! self-interception and far field ([`lighting`]); interreflection between all surfaces, rooms and
+//! work planes ([`radiosity`]); lamps' intensity distributions and their IES and
 //! EULUMDAT files ([`photometry`]); scene files ([`scene_file`]) and whole studies with their report
 //! and files ([`study`]); PNG pictures of results ([`render`]); and its errors ([`error`]).
 //! It knows nothing of a terminal or of Python.
@@ -24,6 +25,7 @@ pub mod mesh;
 pub mod patch;
 pub mod photometry;
 pub mod primitives;
+pub mod radiosity;
 pub mod render;
 pub mod rng;
 pub mod sampling;

@@ -242,6 +242,18 @@ impl ItemBuffer {
         }
     }
 
+    /// Adds each pixel's weight to the side of the triangle it sees: triangle `id`'s front as `id`,
+    /// its back as `id + triangles` (`triangles`: the scene's count). Empty pixels are skipped.
+    pub fn gather_sided(&self, weights: &[f64], triangles: usize, acc: &mut FactorAccumulator) {
+        let back_offset = triangles as u32;
+        for (&item, &w) in self.items.iter().zip(weights) {
+            if item != EMPTY && w > 0.0 {
+                let id = item & !BACK;
+                acc.add(if item & BACK == 0 { id } else { id + back_offset }, w);
+            }
+        }
+    }
+
     /// The item-buffer entry of a pixel: the triangle and whether its front is seen.
     #[cfg(test)]
     pub fn item(&self, pixel: usize) -> Option<(u32, bool)> {
@@ -436,6 +448,30 @@ impl WeightedFaces {
         self.accumulator.prepare(scene.len());
         self.buffer.gather(&self.weights, &mut self.accumulator);
         self.accumulator.drain(sink);
+    }
+
+    /// Like [`WeightedFaces::point_factors`], but reports the triangles seen from behind too:
+    /// `sink(triangle, front, weight)`.
+    pub fn sided_factors(
+        &mut self,
+        scene: &Scene,
+        point: DVec3,
+        normal: DVec3,
+        sink: &mut dyn FnMut(u32, bool, f64),
+    ) {
+        let normal = normal.normalize_or_zero();
+        if normal == DVec3::ZERO || !point.is_finite() {
+            return;
+        }
+        let (tangent, bitangent) = orthonormal_basis(normal);
+        self.buffer.render(scene, point, [tangent, bitangent, normal]);
+        let n = scene.len();
+        self.accumulator.prepare(2 * n);
+        self.buffer.gather_sided(&self.weights, n, &mut self.accumulator);
+        self.accumulator.drain(&mut |id, w| {
+            let front = (id as usize) < n;
+            sink(if front { id } else { id - n as u32 }, front, w)
+        });
     }
 }
 

@@ -1,0 +1,324 @@
+//! Box rooms and work-plane grids.
+//!
+//! A room is the box [0, L] × [0, W] × [0, H] (m, x along the length, z up) seen from inside: a
+//! floor, a ceiling and four walls, each a grid of square-ish quadrilateral patches no larger than
+//! the patch size, with rectangular openings (windows, doors) cut out on the patch grid. Light that
+//! leaves through an opening is lost (escaped).
+//!
+//! The work-plane grid follows EN 12464-1 (2021, §5.2.3 after EN 12464-1:2011 Annex): the largest
+//! spacing is p = 0.2 × 5^log10(d) m for the longer dimension d (m) of the area, the number of points
+//! along each side is the side over p rounded up, and the points stand at the centres of the cells.
+
+use super::{RadiositySurface, SurfaceKind};
+use crate::geometry::DVec3;
+use crate::mesh::{MeshBuilder, NO_MATERIAL};
+use crate::{Error, Result};
+
+/// A side of the room.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Floor,
+    Ceiling,
+    /// The wall at y = 0.
+    South,
+    /// The wall at y = W.
+    North,
+    /// The wall at x = 0.
+    West,
+    /// The wall at x = L.
+    East,
+}
+
+impl Side {
+    pub const ALL: [Side; 6] = [Side::Floor, Side::Ceiling, Side::South, Side::North, Side::West, Side::East];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Floor => "floor",
+            Side::Ceiling => "ceiling",
+            Side::South => "south",
+            Side::North => "north",
+            Side::West => "west",
+            Side::East => "east",
+        }
+    }
+}
+
+impl std::str::FromStr for Side {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Side> {
+        Side::ALL
+            .into_iter()
+            .find(|side| side.name() == s)
+            .ok_or_else(|| Error::InvalidParameter(format!("unknown room side {s:?} (expected floor, ceiling, south, north, west or east)")))
+    }
+}
+
+/// A rectangular hole in a side: `(u, v)` its lower-left corner and `(width, height)` its size, m,
+/// in the side's own coordinates (u along x for floor, ceiling and the south and north walls, along
+/// y for the west and east walls; v along y for floor and ceiling, else up).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Opening {
+    pub side: Side,
+    pub u: f64,
+    pub v: f64,
+    pub width: f64,
+    pub height: f64,
+}
+
+/// A box room.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Room {
+    /// Along x, y and z, m.
+    pub length: f64,
+    pub width: f64,
+    pub height: f64,
+    pub ceiling_reflectance: f64,
+    pub wall_reflectance: f64,
+    pub floor_reflectance: f64,
+    /// Largest patch edge, m.
+    pub patch_size: f64,
+    pub openings: Vec<Opening>,
+}
+
+impl Default for Room {
+    /// 4 m × 4 m × 3 m with the reflectances EN 12464-1 names as typical (ceiling 0.7, walls 0.5,
+    /// floor 0.2), patches of 0.25 m.
+    fn default() -> Self {
+        Room {
+            length: 4.0,
+            width: 4.0,
+            height: 3.0,
+            ceiling_reflectance: 0.7,
+            wall_reflectance: 0.5,
+            floor_reflectance: 0.2,
+            patch_size: 0.25,
+            openings: Vec::new(),
+        }
+    }
+}
+
+impl Room {
+    /// Size of a side: (extent along u, extent along v), m.
+    fn extent(&self, side: Side) -> (f64, f64) {
+        match side {
+            Side::Floor | Side::Ceiling => (self.length, self.width),
+            Side::South | Side::North => (self.length, self.height),
+            Side::West | Side::East => (self.width, self.height),
+        }
+    }
+
+    /// The point of side `side` at (u, v), m.
+    fn point(&self, side: Side, u: f64, v: f64) -> DVec3 {
+        match side {
+            Side::Floor => DVec3::new(u, v, 0.0),
+            Side::Ceiling => DVec3::new(u, v, self.height),
+            Side::South => DVec3::new(u, 0.0, v),
+            Side::North => DVec3::new(u, self.width, v),
+            Side::West => DVec3::new(0.0, u, v),
+            Side::East => DVec3::new(self.length, u, v),
+        }
+    }
+
+    /// Whether (u, v) × (u, v) counter-clockwise faces into the room for `side`.
+    fn uv_faces_in(side: Side) -> bool {
+        // u × v: floor +z (in), ceiling +z (out), south and north x × z = −y (out at y = 0, in at
+        // y = W), west and east y × z = +x (in at x = 0, out at x = L).
+        matches!(side, Side::Floor | Side::North | Side::West)
+    }
+
+    /// Number of patches along u and v of `side`.
+    fn cells(&self, side: Side) -> (usize, usize) {
+        let (a, b) = self.extent(side);
+        ((a / self.patch_size).ceil().max(1.0) as usize, (b / self.patch_size).ceil().max(1.0) as usize)
+    }
+
+    /// Number of patches of the room (before openings are cut).
+    pub fn patch_count(&self) -> usize {
+        Side::ALL.iter().map(|&s| {
+            let (nu, nv) = self.cells(s);
+            nu * nv
+        }).sum()
+    }
+
+    fn check(&self) -> Result<()> {
+        let fail = |m: String| Err(Error::InvalidParameter(format!("room: {m}")));
+        for (what, v) in [("length", self.length), ("width", self.width), ("height", self.height), ("patch size", self.patch_size)] {
+            if !(v.is_finite() && v > 0.0) {
+                return fail(format!("{what} must be positive, got {v} m"));
+            }
+        }
+        for (what, r) in [
+            ("ceiling reflectance", self.ceiling_reflectance),
+            ("wall reflectance", self.wall_reflectance),
+            ("floor reflectance", self.floor_reflectance),
+        ] {
+            if !(0.0..=1.0).contains(&r) {
+                return fail(format!("{what} must lie in [0, 1], got {r}"));
+            }
+        }
+        let patches = self.patch_count();
+        if patches > 4_000_000 {
+            return fail(format!("{patches} patches of {} m is too many; make the patches larger", self.patch_size));
+        }
+        for (k, o) in self.openings.iter().enumerate() {
+            let (a, b) = self.extent(o.side);
+            let inside = o.u >= 0.0 && o.v >= 0.0 && o.width > 0.0 && o.height > 0.0 && o.u + o.width <= a + 1e-9 && o.v + o.height <= b + 1e-9;
+            if !inside || ![o.u, o.v, o.width, o.height].iter().all(|x| x.is_finite()) {
+                return fail(format!(
+                    "opening {k} on the {} ({} m at {} m, {} m × {} m) does not lie within the side ({a} m × {b} m)",
+                    o.side.name(), o.u, o.v, o.width, o.height
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The room's surfaces, "ceiling", "walls" and "floor", opaque, facing in, each face one patch.
+    /// Patches whose centre lies in an opening are left out.
+    pub fn surfaces(&self) -> Result<Vec<RadiositySurface>> {
+        self.check()?;
+        let groups: [(&str, &[Side], f64); 3] = [
+            ("ceiling", &[Side::Ceiling], self.ceiling_reflectance),
+            ("walls", &[Side::South, Side::North, Side::West, Side::East], self.wall_reflectance),
+            ("floor", &[Side::Floor], self.floor_reflectance),
+        ];
+        let mut out = Vec::new();
+        for (name, sides, reflectance) in groups {
+            let mut b = MeshBuilder::new(name);
+            for &side in sides {
+                b.begin_object(side.name());
+                let (a, c) = self.extent(side);
+                let (nu, nv) = self.cells(side);
+                let mut index = vec![0u32; (nu + 1) * (nv + 1)];
+                for j in 0..=nv {
+                    for i in 0..=nu {
+                        let (u, v) = (a * i as f64 / nu as f64, c * j as f64 / nv as f64);
+                        index[j * (nu + 1) + i] = b.add_vertex(self.point(side, u, v));
+                    }
+                }
+                for j in 0..nv {
+                    for i in 0..nu {
+                        let (u, v) = (a * (i as f64 + 0.5) / nu as f64, c * (j as f64 + 0.5) / nv as f64);
+                        let open = self.openings.iter().any(|o| {
+                            o.side == side && u > o.u && u < o.u + o.width && v > o.v && v < o.v + o.height
+                        });
+                        if open {
+                            continue;
+                        }
+                        let at = |di: usize, dj: usize| index[(j + dj) * (nu + 1) + i + di];
+                        let mut quad = [at(0, 0), at(1, 0), at(1, 1), at(0, 1)];
+                        if !Self::uv_faces_in(side) {
+                            quad.reverse();
+                        }
+                        b.add_polygon(&quad, NO_MATERIAL).map_err(|e| {
+                            Error::InvalidParameter(format!("room: {} patch ({i}, {j}): {e:?}", side.name()))
+                        })?;
+                    }
+                }
+            }
+            out.push(RadiositySurface {
+                name: name.into(),
+                mesh: b.finish(),
+                kind: SurfaceKind::Opaque,
+                reflectance,
+                transmittance: 0.0,
+                exitance: 0.0,
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// A grid of calculation points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkPlane {
+    /// Points along x and y.
+    pub nx: usize,
+    pub ny: usize,
+    /// Spacing along x and y, m.
+    pub dx: f64,
+    pub dy: f64,
+    /// Height, m.
+    pub height: f64,
+    /// Corner of the grid's area (x, y), m, and its size.
+    pub origin: [f64; 2],
+    pub size: [f64; 2],
+}
+
+/// EN 12464-1's largest grid spacing for an area whose longer side is `d` m:
+/// p = 0.2 × 5^log10(d) m (0.2 m for 1 m, 0.53 m for 4 m, 1 m for 10 m).
+pub fn en12464_spacing(d: f64) -> f64 {
+    0.2 * 5f64.powf(d.log10())
+}
+
+impl WorkPlane {
+    /// The EN 12464-1 grid over the rectangle at `origin` of `size` (m), at `height` m.
+    pub fn en12464(origin: [f64; 2], size: [f64; 2], height: f64) -> Result<WorkPlane> {
+        if !size.iter().all(|s| s.is_finite() && *s > 0.0) || !height.is_finite() || !origin.iter().all(|o| o.is_finite()) {
+            return Err(Error::InvalidParameter(format!(
+                "work plane: size {size:?} m must be positive and the height {height} m finite"
+            )));
+        }
+        let p = en12464_spacing(size[0].max(size[1]));
+        let nx = (size[0] / p).ceil().max(1.0) as usize;
+        let ny = (size[1] / p).ceil().max(1.0) as usize;
+        Ok(WorkPlane { nx, ny, dx: size[0] / nx as f64, dy: size[1] / ny as f64, height, origin, size })
+    }
+
+    /// Points, row by row (x fastest), at the cell centres, facing up.
+    pub fn points(&self) -> Vec<DVec3> {
+        (0..self.ny)
+            .flat_map(|j| {
+                (0..self.nx).map(move |i| {
+                    DVec3::new(
+                        self.origin[0] + (i as f64 + 0.5) * self.dx,
+                        self.origin[1] + (j as f64 + 0.5) * self.dy,
+                        self.height,
+                    )
+                })
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spacing_follows_the_standard() {
+        assert!((en12464_spacing(1.0) - 0.2).abs() < 1e-12);
+        assert!((en12464_spacing(10.0) - 1.0).abs() < 1e-12);
+        assert!((en12464_spacing(4.0) - 0.52706).abs() < 1e-5);
+        let g = WorkPlane::en12464([0.0, 0.0], [4.0, 4.0], 0.75).unwrap();
+        assert_eq!((g.nx, g.ny), (8, 8));
+        assert!((g.dx - 0.5).abs() < 1e-12);
+        let pts = g.points();
+        assert_eq!(pts.len(), 64);
+        assert!((pts[0] - DVec3::new(0.25, 0.25, 0.75)).length() < 1e-12);
+    }
+
+    #[test]
+    fn a_room_faces_in_and_openings_are_cut() {
+        let mut room = Room { patch_size: 0.5, ..Room::default() };
+        let full = room.surfaces().unwrap();
+        let area: f64 = full.iter().map(|s| s.mesh.area()).sum();
+        assert!((area - 2.0 * (16.0 + 12.0 + 12.0)).abs() < 1e-9, "{area}");
+        // Every face's normal points to the room's centre.
+        let centre = DVec3::new(2.0, 2.0, 1.5);
+        for s in &full {
+            for t in 0..s.mesh.len() {
+                let [a, b, c] = s.mesh.triangle(t);
+                let n = (b - a).cross(c - a);
+                assert!(n.dot(centre - a) > 0.0, "{} triangle {t} faces out", s.name);
+            }
+        }
+        room.openings.push(Opening { side: Side::South, u: 1.0, v: 1.0, width: 1.0, height: 1.0 });
+        let cut: f64 = room.surfaces().unwrap().iter().map(|s| s.mesh.area()).sum();
+        assert!((area - cut - 1.0).abs() < 1e-9, "{cut}");
+        room.openings[0].width = 4.0;
+        let err = room.surfaces().unwrap_err().to_string();
+        assert!(err.contains("opening 0 on the south"), "{err}");
+    }
+}
