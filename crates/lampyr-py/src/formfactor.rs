@@ -1,15 +1,15 @@
 //! View factors, point form factors and view-factor matrices.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::arrays::points_and_normals;
 use crate::errors;
 use crate::mesh::PyMesh;
 use lampyr::formfactor::area::{view_factor as engine_view_factor, AreaParams};
 use lampyr::formfactor::matrix::view_factor_matrix as engine_matrix;
 use lampyr::formfactor::{point_view_factors, Method, PointMethodParams};
-use lampyr::geometry::DVec3;
 use lampyr::patch::{patches, subdivide};
 use lampyr::{Mesh, Scene};
 
@@ -59,27 +59,27 @@ fn view_factor(
     let from: Mesh = from_mesh.borrow().inner.clone();
     let to: Mesh = to_mesh.borrow().inner.clone();
     let blockers: Vec<Mesh> = blockers.iter().map(|b| b.inner.clone()).collect();
-    Ok(py.detach(|| {
+    errors::detached(py, || {
         let mut meshes = vec![&from];
         if !same {
             meshes.push(&to);
         }
         meshes.extend(blockers.iter());
         let scene = Scene::new(&meshes);
-        engine_view_factor(&scene, scene.mesh_triangles(0), scene.mesh_triangles(if same { 0 } else { 1 }), &p)
-    }))
+        Ok(engine_view_factor(&scene, scene.mesh_triangles(0), scene.mesh_triangles(if same { 0 } else { 1 }), &p))
+    })
 }
 
 /// Point form factors F_{dA→mesh} from differential areas at `points` (N, 3) with unit
-/// `normals` (N, 3) to `to_mesh` (front sides), with `to_mesh` and `blockers` occluding:
+/// `normals` (N, 3, or one (3,) for all) to `to_mesh` (front sides), with `to_mesh` and `blockers` occluding:
 /// an (N,) array. Multiply by the mesh's exitance M (lm/m²) for illuminance in lx.
 #[pyfunction]
 #[pyo3(signature = (points, normals, to_mesh, blockers = Vec::new(), method = "analytic", resolution = 256, samples = 16384, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 fn point_form_factors<'py>(
     py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    normals: PyReadonlyArray2<'py, f64>,
+    points: &Bound<'py, PyAny>,
+    normals: &Bound<'py, PyAny>,
     to_mesh: PyRef<'py, PyMesh>,
     blockers: Vec<PyRef<'py, PyMesh>>,
     method: &str,
@@ -88,33 +88,15 @@ fn point_form_factors<'py>(
     seed: u64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let p = params(py, method, resolution, samples, seed, None)?;
-    let (pts, nrm) = (points.as_array(), normals.as_array());
-    if pts.ncols() != 3 || nrm.ncols() != 3 || pts.nrows() != nrm.nrows() {
-        return Err(errors::parameter(
-            py,
-            format!("points and normals must both be (N, 3), got {:?} and {:?}", pts.shape(), nrm.shape()),
-        ));
-    }
-    let mut queries = Vec::with_capacity(pts.nrows());
-    for i in 0..pts.nrows() {
-        let x = DVec3::new(pts[[i, 0]], pts[[i, 1]], pts[[i, 2]]);
-        let n = DVec3::new(nrm[[i, 0]], nrm[[i, 1]], nrm[[i, 2]]);
-        if !x.is_finite() || !n.is_finite() || n == DVec3::ZERO {
-            return Err(errors::parameter(
-                py,
-                format!("point {i}: position {x} and normal {n} must be finite, the normal non-zero"),
-            ));
-        }
-        queries.push((x, n.normalize()));
-    }
+    let queries = points_and_normals(py, points, normals)?;
     let to: Mesh = to_mesh.inner.clone();
     let blockers: Vec<Mesh> = blockers.iter().map(|b| b.inner.clone()).collect();
-    let values: Vec<f64> = py.detach(|| {
+    let values: Vec<f64> = errors::detached(py, || {
         let mut meshes = vec![&to];
         meshes.extend(blockers.iter());
         let scene = Scene::new(&meshes);
-        point_view_factors(&scene, &queries, scene.mesh_triangles(0), &p)
-    });
+        Ok(point_view_factors(&scene, &queries, scene.mesh_triangles(0), &p))
+    })?;
     Ok(PyArray1::from_vec(py, values))
 }
 
@@ -139,7 +121,7 @@ fn view_factor_matrix<'py>(
     for m in &meshes {
         all.append(&m.inner);
     }
-    let result = py.detach(|| -> lampyr::Result<_> {
+    let m = errors::detached(py, || {
         let mesh = match patch_size {
             Some(s) => subdivide(&all, s)?,
             None => all,
@@ -147,8 +129,7 @@ fn view_factor_matrix<'py>(
         let list = patches(&mesh);
         let scene = Scene::new(&[&mesh]);
         Ok(engine_matrix(&scene, &list, &p))
-    });
-    let m = result.map_err(|e| errors::to_py(py, e))?;
+    })?;
     let f = PyArray1::from_vec(py, m.values).reshape([m.n, m.n]).expect("n×n");
     Ok((f, PyArray1::from_vec(py, m.areas)))
 }
@@ -165,7 +146,7 @@ fn validate<'py>(py: Python<'py>, methods: Option<Vec<String>>) -> PyResult<Vec<
             names.iter().map(|n| n.parse::<Method>()).collect::<Result<_, _>>().map_err(|e| errors::to_py(py, e))?
         }
     };
-    let results = py.detach(|| -> lampyr::Result<Vec<_>> {
+    let results = errors::detached(py, || {
         let mut out = Vec::new();
         for case in lampyr::validation::catalogue() {
             for &method in &methods {
@@ -173,8 +154,7 @@ fn validate<'py>(py: Python<'py>, methods: Option<Vec<String>>) -> PyResult<Vec<
             }
         }
         Ok(out)
-    });
-    let results = results.map_err(|e| errors::to_py(py, e))?;
+    })?;
     results
         .into_iter()
         .map(|r| {

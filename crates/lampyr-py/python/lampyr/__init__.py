@@ -1,46 +1,131 @@
 """lampyr: how light leaves a lamp of any shape and lands on the surfaces around it.
 
-Meshes in metres (``Mesh.load`` reads OBJ, STL, PLY, glTF/GLB and 3DS), form factors between
-points, meshes and patches with every triangle occluding (``view_factor``,
-``point_form_factors``, ``view_factor_matrix``), and the closed-form catalogue (``validate``).
+- Meshes in metres: ``Mesh.load`` (OBJ, STL, PLY, glTF/GLB, 3DS), primitives, and the parametric
+  lamps of ``lampyr lamp`` (``Lamp``, ``spiral_lamp``, ``u_tube_lamp``, ``straight_tube``,
+  ``globe_lamp``).
+- Form factors with every triangle occluding: ``view_factor``, ``point_form_factors``,
+  ``view_factor_matrix``; the closed-form catalogue ``validate``.
+  F_ij = (1/A_i) ∫∫ cosθ_i cosθ_j V / (π r²) dA_j dA_i (dimensionless).
+- Light from lamps: ``illuminance`` (lx) at arrays of points, E = Σ_t M_t F_t + Σ_s I_s cos θ / d²;
+  ``self_interception`` (the lamp's escape efficiency), ``intensity_distribution`` (I(C, γ), cd),
+  ``photometric_distance`` (m), ``PointSource``.
+- Photometric files: ``IesFile`` (LM-63), ``LdtFile`` (EULUMDAT), ``read_photometry``,
+  ``write_photometry``, ``IntensityDistribution``.
+- Scenes and the main job: ``load_scene``, ``parse_scene``, ``default_scene``, ``run`` → ``Report``.
+- Plots with matplotlib: ``lampyr.plot`` (``pip install 'lampyr[plot]'``).
 
-Form factors are dimensionless: F_ij = (1/A_i) ∫∫ cosθ_i cosθ_j V / (π r²) dA_j dA_i.
+Units: m, m², lm, lx, cd, cd/m², lm/m²; angles in degrees. Long calls release the GIL, run in
+parallel, take ``progress=True`` and stop on Ctrl-C (KeyboardInterrupt).
 """
 
-from .errors import FileError, LampyrError, MeshError, ParameterError, PhotometryError, SceneError
+from .errors import (
+    FileError,
+    InternalError,
+    LampyrError,
+    MeshError,
+    ParameterError,
+    PhotometryError,
+    SceneError,
+    SolverError,
+)
 from ._lampyr import (
+    DEFAULT_SCENE_TOML,
+    DistanceCurve,
+    IesFile,
+    IntensityDistribution,
+    Interception,
+    Lamp,
+    LampReport,
+    LdtFile,
     Mesh,
+    PhotometricDistance,
+    PointSource,
+    ReceiverReport,
+    Report,
+    Scene,
     __version__,
     box_mesh,
     cylinder,
+    default_scene,
     disk,
     geodesic_sphere,
+    illuminance,
+    intensity_distribution,
+    load_scene,
+    object_area,
+    parse_scene,
+    photometric_distance,
     point_form_factors,
+    read_photometry,
     rectangle,
+    run,
+    self_interception,
     validate,
     view_factor,
     view_factor_matrix,
+    write_photometry,
 )
+from .grid import Grid, grid
+from .lamps import globe_lamp, spiral_lamp, straight_tube, u_tube_lamp
 
+#: Form-factor methods of ``view_factor``, ``point_form_factors`` and ``view_factor_matrix``.
 METHODS = ("analytic", "hemicube", "cubic-tetrahedron", "hemisphere", "pixel-count")
+#: Methods of ``illuminance`` and ``photometric_distance``.
+ILLUMINANCE_METHODS = ("focused", "analytic", "hemicube", "cubic-tetrahedron", "hemisphere")
+#: Lamp kinds of ``Lamp``.
+LAMP_KINDS = ("spiral", "u-tube", "straight", "globe")
 
 __all__ = [
+    "DEFAULT_SCENE_TOML",
+    "DistanceCurve",
     "FileError",
+    "Grid",
+    "ILLUMINANCE_METHODS",
+    "IesFile",
+    "IntensityDistribution",
+    "Interception",
+    "InternalError",
+    "LAMP_KINDS",
+    "Lamp",
+    "LampReport",
     "LampyrError",
+    "LdtFile",
     "METHODS",
     "Mesh",
     "MeshError",
     "ParameterError",
+    "PhotometricDistance",
     "PhotometryError",
+    "PointSource",
+    "ReceiverReport",
+    "Report",
+    "Scene",
     "SceneError",
+    "SolverError",
     "__version__",
     "box_mesh",
     "cylinder",
+    "default_scene",
     "disk",
     "geodesic_sphere",
+    "globe_lamp",
+    "grid",
+    "illuminance",
+    "intensity_distribution",
+    "load_scene",
+    "object_area",
+    "parse_scene",
+    "photometric_distance",
     "point_form_factors",
+    "read_photometry",
     "rectangle",
+    "run",
+    "self_interception",
+    "spiral_lamp",
+    "straight_tube",
+    "u_tube_lamp",
     "validate",
     "view_factor",
     "view_factor_matrix",
+    "write_photometry",
 ]

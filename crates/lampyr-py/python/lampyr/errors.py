@@ -1,4 +1,8 @@
-"""Exception classes of lampyr: one per kind of failure, each also a builtin error."""
+"""Exception classes of lampyr: one per kind of failure, each also a builtin error.
+
+Every message is the engine's and names the input at fault: the file and line of a mesh or
+photometric file, the file, line and key of a scene file, or the parameter and its limit.
+"""
 
 
 class LampyrError(Exception):
@@ -10,11 +14,11 @@ class MeshError(LampyrError, ValueError):
 
 
 class FileError(LampyrError, OSError):
-    """A file could not be read or written."""
+    """A file could not be read or written; the message names the file and the system's error."""
 
 
 class ParameterError(LampyrError, ValueError):
-    """A parameter is out of its domain."""
+    """A parameter is out of its domain; the message names it and its limits."""
 
 
 class PhotometryError(LampyrError, ValueError):
@@ -26,4 +30,22 @@ class SceneError(LampyrError, ValueError):
     file, the line and the key."""
 
 
-__all__ = ["LampyrError", "MeshError", "FileError", "ParameterError", "PhotometryError", "SceneError"]
+class SolverError(LampyrError, RuntimeError):
+    """An iterative solve did not converge within its iterations (the radiosity of a lamp whose
+    reflectance + transmittance is near 1, or too few iterations for the tolerance)."""
+
+
+class InternalError(LampyrError, RuntimeError):
+    """The engine failed where it should not: a bug, worth reporting with the input that caused it."""
+
+
+__all__ = [
+    "LampyrError",
+    "MeshError",
+    "FileError",
+    "ParameterError",
+    "PhotometryError",
+    "SceneError",
+    "SolverError",
+    "InternalError",
+]

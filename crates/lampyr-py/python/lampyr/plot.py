@@ -1,4 +1,7 @@
-"""Plots with matplotlib (install ``lampyr[plot]``)."""
+"""Plots with matplotlib (install ``lampyr[plot]``): illuminance maps, polar intensity curves, meshes
+coloured by a value, near against far field. Each function draws into ``ax`` (a new figure when
+None) and returns the axes.
+"""
 
 from __future__ import annotations
 
@@ -14,7 +17,8 @@ def _pyplot():
 
 
 def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
-    """Draws `mesh` in 3-D with one value per triangle (a colour bar labelled `label`)."""
+    """Draws `mesh` in 3-D with one value per triangle (a colour bar labelled `label`), for
+    example ``Interception.triangle_self_interception`` or a receiver mesh's illuminance."""
     plt = _pyplot()
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -28,9 +32,11 @@ def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
     colours = plt.get_cmap(cmap)(norm(values))
     ax.add_collection3d(Poly3DCollection(tris, facecolors=colours, edgecolor="none"))
     lo, hi = mesh.bounds
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_zlim(lo[2], hi[2])
+    centre = (np.asarray(lo) + np.asarray(hi)) / 2
+    half = max(np.asarray(hi) - np.asarray(lo)) / 2 or 1.0
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
     ax.set_xlabel("x, m")
     ax.set_ylabel("y, m")
     ax.set_zlabel("z, m")
@@ -38,17 +44,91 @@ def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
     return ax
 
 
-def illuminance_map(x, y, lux, ax=None, levels=8, cmap="inferno"):
-    """A false-colour map of illuminance on a grid (x, y in m; lux of shape (len(y), len(x)))
-    with iso-lux lines and a colour bar in lx."""
+def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap="inferno"):
+    """A false-colour map of illuminance on a grid with iso-lux lines and a colour bar in lx.
+
+    Either ``illuminance_map(receiver)`` with a grid ``ReceiverReport`` of ``run()`` (its cell
+    centres along u and v from its centre, m), or ``illuminance_map(x, y, lux)`` with x (nx,) and
+    y (ny,) in m and lux of shape (ny, nx) (``Grid.reshape`` gives it).
+    """
     plt = _pyplot()
+    if y is None and lux is None and hasattr(x, "grid_lx"):
+        receiver = x
+        if receiver.grid_lx is None:
+            raise ValueError(f"receiver {receiver.name!r} is not a grid")
+        (x, y), lux = receiver.grid_uv_m, receiver.grid_lx
+        title = receiver.name
+    else:
+        title = None
+    x, y, lux = np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.asarray(lux, dtype=float)
+    if lux.shape != (len(y), len(x)):
+        raise ValueError(f"lux must be (len(y), len(x)) = ({len(y)}, {len(x)}), got {lux.shape}")
     if ax is None:
         ax = plt.figure().add_subplot()
     mesh = ax.pcolormesh(x, y, lux, shading="auto", cmap=cmap)
-    lines = ax.contour(x, y, lux, levels=levels, colors="white", linewidths=0.6)
-    ax.clabel(lines, fmt="%.0f")
+    if min(lux.shape) >= 2 and np.ptp(lux) > 0:
+        lines = ax.contour(x, y, lux, levels=levels, colors="white", linewidths=0.6)
+        ax.clabel(lines, fmt="%.0f")
     ax.set_aspect("equal")
-    ax.set_xlabel("x, m")
-    ax.set_ylabel("y, m")
+    ax.set_xlabel("u, m" if title else "x, m")
+    ax.set_ylabel("v, m" if title else "y, m")
+    if title:
+        ax.set_title(title)
     plt.colorbar(mesh, ax=ax, label="illuminance, lx")
     return ax
+
+
+def polar_curves(distribution, flux_lm=None, planes=((0.0, 180.0), (90.0, 270.0)), gamma_step=1.0):
+    """The curves of a polar intensity diagram: for each pair (C, C + 180°) of `planes`, the
+    angles θ (radians, −π to π: negative on the C + 180° side, 0 at nadir) and I in cd/klm of
+    `flux_lm` (default: the distribution's own flux; give the lamp's flux for the usual LOR
+    scaling). Returns a list of (label, theta, cd_per_klm)."""
+    flux = distribution.total_flux_lm if flux_lm is None else float(flux_lm)
+    if not flux > 0:
+        raise ValueError(f"the flux must be positive to scale to cd/klm, got {flux}")
+    gamma = np.arange(0.0, 180.0 + gamma_step / 2, gamma_step)
+    curves = []
+    for c, opposite in planes:
+        near = distribution.intensity_at(np.full_like(gamma, c), gamma)
+        far = distribution.intensity_at(np.full_like(gamma, opposite), gamma)
+        theta = np.concatenate([-gamma[::-1], gamma[1:]]) * np.pi / 180.0
+        values = np.concatenate([far[::-1], near[1:]]) * 1000.0 / flux
+        curves.append((f"C{c:g}–C{opposite:g}", theta, values))
+    return curves
+
+
+def polar_intensity(distribution, ax=None, flux_lm=None, planes=((0.0, 180.0), (90.0, 270.0))):
+    """The polar intensity diagram of an IntensityDistribution: the C0–C180 and C90–C270 curves
+    (by default) in cd/klm, nadir at the bottom (see ``polar_curves``)."""
+    plt = _pyplot()
+    if ax is None:
+        ax = plt.figure().add_subplot(projection="polar")
+    ax.set_theta_zero_location("S")
+    for (label, theta, values), style in zip(polar_curves(distribution, flux_lm, planes), ["-", "--", ":", "-."] * 4):
+        ax.plot(theta, values, style, label=label)
+    ax.set_thetagrids(range(0, 360, 30), labels=[f"{abs(a if a <= 180 else a - 360)}°" for a in range(0, 360, 30)])
+    ax.set_title("luminous intensity, cd/klm")
+    ax.legend(loc="upper right", bbox_to_anchor=(1.25, 1.1))
+    return ax
+
+
+def distance_curves(distance, ax=None):
+    """Near field over far field, E_near / E_far, against distance (m) for each direction of a
+    PhotometricDistance, with the tolerance band and the photometric distance."""
+    plt = _pyplot()
+    if ax is None:
+        ax = plt.figure().add_subplot()
+    for curve in distance.curves:
+        ratio = np.divide(curve.near_field_lx, curve.far_field_lx, out=np.ones_like(curve.near_field_lx),
+                          where=curve.far_field_lx > 0)
+        ax.semilogx(curve.distance_m, ratio, label=f"C {curve.c_deg:g}°, γ {curve.gamma_deg:g}°")
+    ax.axhspan(1 - distance.tolerance, 1 + distance.tolerance, color="0.9")
+    if distance.distance_m is not None:
+        ax.axvline(distance.distance_m, color="0.4", linestyle="--", label=f"{distance.distance_m:.3f} m")
+    ax.set_xlabel("distance from the lamp, m")
+    ax.set_ylabel("E_near / E_far")
+    ax.legend()
+    return ax
+
+
+__all__ = ["distance_curves", "illuminance_map", "mesh_values", "polar_curves", "polar_intensity"]
