@@ -630,10 +630,8 @@ impl PyDistanceCurve {
         self.inner.photometric_distance_m
     }
     fn __repr__(&self) -> String {
-        format!(
-            "DistanceCurve(C {}°, γ {}°, {:?} m)",
-            self.inner.c_deg, self.inner.gamma_deg, self.inner.photometric_distance_m
-        )
+        let d = self.inner.photometric_distance_m.map_or("not reached".to_string(), |d| format!("{d:.4} m"));
+        format!("DistanceCurve(C {}°, γ {}°: {d})", self.inner.c_deg, self.inner.gamma_deg)
     }
 }
 
@@ -661,7 +659,8 @@ impl PyPhotometricDistance {
         self.inner.curves.iter().map(|c| PyDistanceCurve { inner: c.clone() }).collect()
     }
     fn __repr__(&self) -> String {
-        format!("PhotometricDistance({:?} m within {})", self.inner.photometric_distance_m, self.inner.tolerance)
+        let d = self.inner.photometric_distance_m.map_or("not reached".to_string(), |d| format!("{d:.4} m"));
+        format!("PhotometricDistance({d}, tolerance {})", self.inner.tolerance)
     }
 }
 

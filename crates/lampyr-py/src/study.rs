@@ -147,12 +147,13 @@ impl PyLampReport {
     }
     fn __repr__(&self) -> String {
         let l = self.lamp();
+        let show = |v: Option<f64>| v.map_or("None".to_string(), |v| format!("{v:.6}"));
         format!(
-            "LampReport({:?}, {:.3} lm, self_interception={:?}, escape_efficiency={:?})",
+            "LampReport({:?}, {:.3} lm, self_interception={}, escape_efficiency={})",
             l.surfaces.join("+"),
             l.flux,
-            self.self_interception(),
-            self.escape_efficiency()
+            show(self.self_interception()),
+            show(self.escape_efficiency())
         )
     }
 }
