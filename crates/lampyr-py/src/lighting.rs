@@ -36,6 +36,9 @@ const MAX_SAMPLES: usize = 1 << 24;
 const DISTANCE_DIRECTIONS: [(f64, f64); 6] =
     [(0.0, 0.0), (0.0, 45.0), (0.0, 90.0), (90.0, 90.0), (0.0, 135.0), (0.0, 180.0)];
 
+/// The stage that solves the interreflection within a lamp.
+const INTERREFLECTION: &str = "interreflection within the lamp";
+
 /// R = R_z R_y R_x of angles in degrees, as scene files turn things.
 pub fn rotation(degrees: [f64; 3]) -> DMat3 {
     let [x, y, z] = degrees.map(f64::to_radians);
@@ -59,6 +62,15 @@ impl Emitter {
         self.reflectance.iter().chain(&self.transmittance).any(|&v| v != 0.0)
     }
 
+    /// The first stage of a call whose own work is `stage`: the interreflection when there is one.
+    fn first_stage<'a>(&self, stage: &'a str) -> &'a str {
+        if self.interreflects() {
+            INTERREFLECTION
+        } else {
+            stage
+        }
+    }
+
     /// Interception parameters of the calls that solve the interreflection first (as `lampyr
     /// illuminance --reflectance` does).
     fn interception_params(&self) -> InterceptionParams {
@@ -77,7 +89,7 @@ impl Emitter {
         let source = SurfaceSource { mesh: &self.mesh, exitance: &self.exitance };
         let mut scene = LightScene::new(&[source], &blockers, point_sources)?;
         if self.interreflects() {
-            monitor.stage("interreflection within the lamp", 0);
+            monitor.stage(INTERREFLECTION, 0);
             let found =
                 interception(&scene, &self.reflectance, &self.transmittance, &self.interception_params(), monitor)?;
             scene.set_exitance(&found.exitance)?;
@@ -365,7 +377,9 @@ fn illuminance<'py>(
     let sources: Vec<PointSource> = point_sources.iter().map(|s| s.inner.clone()).collect();
     let params = IlluminanceParams { method, resolution, samples, seed };
     let total = queries.len() as u64;
-    let values = progress::run(py, progress.as_ref(), "illuminance", total, |monitor| {
+    let first = lamp.as_ref().map_or("illuminance", |l| l.first_stage("illuminance"));
+    let first_total = if first == INTERREFLECTION { 0 } else { total };
+    let values = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
         let scene = match &lamp {
             Some(lamp) => lamp.scene(&blockers, sources, monitor)?,
             None => {
@@ -578,7 +592,9 @@ fn intensity_distribution<'py>(
     check_resolution(py, resolution)?;
     let orientation = rotate_deg.map(rotation);
     let planes = if c_step > 0.0 && c_step.is_finite() { (360.0 / c_step).round() as u64 } else { 0 };
-    let d = progress::run(py, progress.as_ref(), "intensity distribution", planes, |monitor| {
+    let first = lamp.first_stage("intensity distribution");
+    let first_total = if first == INTERREFLECTION { 0 } else { planes };
+    let d = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
         let scene = lamp.scene(&[], vec![], monitor)?;
         monitor.stage("intensity distribution", planes);
         engine_intensity(&scene, c_step, gamma_step, orientation, resolution, monitor)
@@ -724,7 +740,8 @@ fn photometric_distance<'py>(
     }
     let orientation = rotate_deg.map(rotation);
     let params = IlluminanceParams { method, resolution, seed, ..Default::default() };
-    let found = progress::run(py, progress.as_ref(), "photometric distance", 0, |monitor| {
+    let first = lamp.first_stage("photometric distance");
+    let found = progress::run(py, progress.as_ref(), first, 0, |monitor| {
         let scene = lamp.scene(&[], vec![], monitor)?;
         monitor.stage("photometric distance", 0);
         engine_distance(&scene, &directions, orientation, samples, tolerance, &params)

@@ -21,9 +21,13 @@ use crate::errors;
 /// How often the calling thread looks for Ctrl-C and redraws the progress display.
 const POLL: Duration = Duration::from_millis(50);
 
+/// A stage of a long call: its name, its units of work (0: unknown), and the units done when
+/// it ended (`None` while it runs).
+type Stage = (String, u64, Option<u64>);
+
 /// Progress counters and the cancel flag, shared with the engine's worker threads.
 pub struct Monitor {
-    stage: Mutex<(String, u64)>,
+    stages: Mutex<Vec<Stage>>,
     done: AtomicU64,
     cancel: AtomicBool,
 }
@@ -31,16 +35,20 @@ pub struct Monitor {
 impl Monitor {
     fn new(stage: &str, total: u64) -> Monitor {
         Monitor {
-            stage: Mutex::new((stage.to_string(), total)),
+            stages: Mutex::new(vec![(stage.to_string(), total, None)]),
             done: AtomicU64::new(0),
             cancel: AtomicBool::new(false),
         }
     }
 
-    /// The current stage, its total (0: unknown) and the units done.
-    fn snapshot(&self) -> (String, u64, u64) {
-        let stage = self.stage.lock().map(|s| s.clone()).unwrap_or_default();
-        (stage.0, stage.1, self.done.load(Ordering::Relaxed))
+    /// The stages from `first` on, as (name, done, total): those that ended with their final
+    /// count, the running one with the count so far.
+    fn since(&self, first: usize) -> Vec<(String, u64, u64)> {
+        let Ok(stages) = self.stages.lock() else {
+            return Vec::new();
+        };
+        let done = self.done.load(Ordering::Relaxed);
+        stages.iter().skip(first).cloned().map(|(name, total, ended)| (name, ended.unwrap_or(done), total)).collect()
     }
 }
 
@@ -55,10 +63,19 @@ impl lampyr::lighting::Progress for Monitor {
 
 impl lampyr::study::Observer for Monitor {
     fn stage(&self, name: &str, total: u64) {
-        if let Ok(mut stage) = self.stage.lock() {
-            *stage = (name.to_string(), total);
+        if let Ok(mut stages) = self.stages.lock() {
+            let done = self.done.swap(0, Ordering::Relaxed);
+            let first = stages.len() == 1;
+            match stages.last_mut() {
+                // The stage a call announced before its work began, begun again: one stage.
+                Some(last) if first && last.0 == name && done == 0 => last.1 = total,
+                Some(last) => {
+                    last.2 = Some(done);
+                    stages.push((name.to_string(), total, None));
+                }
+                None => stages.push((name.to_string(), total, None)),
+            }
         }
-        self.done.store(0, Ordering::Relaxed);
     }
     fn advance(&self, done: u64) {
         self.done.fetch_add(done, Ordering::Relaxed);
@@ -92,6 +109,17 @@ pub fn run<T: Send>(
     let monitor = Monitor::new(stage, total);
     let mut interrupt: Option<PyErr> = None;
     let mut display_error: Option<PyErr> = None;
+    // Every stage is shown, however short: those that ended between two looks with their final count.
+    let mut shown_stages = 0;
+    let mut show = |shown: &Bound<'_, PyAny>| -> PyResult<()> {
+        let stages = monitor.since(shown_stages);
+        let ended = stages.len().saturating_sub(1);
+        for (name, done, total) in stages {
+            shown.call_method1("update", (name, done, total))?;
+        }
+        shown_stages += ended;
+        Ok(())
+    };
     let outcome = std::thread::scope(|scope| {
         let (sender, mut receiver) = mpsc::channel();
         let monitor = &monitor;
@@ -118,8 +146,7 @@ pub fn run<T: Send>(
                 }
             }
             if let (Some(shown), None) = (&shown, &display_error) {
-                let (name, total, done) = monitor.snapshot();
-                if let Err(e) = shown.call_method1("update", (name, done, total)) {
+                if let Err(e) = show(shown) {
                     // A display that fails (a callback that raises) stops the work too.
                     monitor.cancel.store(true, Ordering::Relaxed);
                     display_error = Some(e);
@@ -129,8 +156,7 @@ pub fn run<T: Send>(
     });
     if let Some(shown) = &shown {
         if display_error.is_none() && interrupt.is_none() {
-            let (name, total, done) = monitor.snapshot();
-            let _ = shown.call_method1("update", (name, done, total));
+            show(shown)?;
         }
         shown.call_method0("close")?;
     }
