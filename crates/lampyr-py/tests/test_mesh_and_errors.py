@@ -77,3 +77,55 @@ def test_python_and_command_line_give_identical_numbers(tmp_path):
         cli = json.loads(out.stdout)["view_factor"]
         py = lampyr.view_factor(lampyr.Mesh.load(a), lampyr.Mesh.load(b), method=method)
         assert py == cli, method
+
+
+def test_meshes_take_array_likes_and_are_placed_as_scene_files_place_them():
+    m = lampyr.Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], name="tri")
+    assert m.area == pytest.approx(0.5) and m.normals == pytest.approx(np.array([[0.0, 0.0, 1.0]]))
+    again = lampyr.Mesh(m.vertices, m.triangles)  # uint32 triangles
+    assert np.array_equal(again.triangles, m.triangles)
+    # Scale 2, 90° about z, then up 1 m: (1, 0, 0) → (0, 2, 1).
+    moved = m.transformed(scale=2.0, rotate_deg=(0.0, 0.0, 90.0), translate_m=(0.0, 0.0, 1.0))
+    assert moved.vertices[1] == pytest.approx([0.0, 2.0, 1.0]) and moved.area == pytest.approx(2.0)
+    both = m.merged([moved])
+    assert len(both) == 2 and both.area == pytest.approx(2.5) and both.name == "tri"
+    assert both.centroids[0] == pytest.approx([1 / 3, 1 / 3, 0.0])
+    assert both.triangle_areas == pytest.approx([0.5, 2.0])
+    with pytest.raises(lampyr.MeshError, match="triangles must be integers"):
+        lampyr.Mesh(m.vertices, [[0.0, 1.5, 2.0]])
+    with pytest.raises(lampyr.MeshError, match=r"must be \(N, 3\) and \(M, 3\) arrays, got shapes \[3, 3\] and \[3\]"):
+        lampyr.Mesh(m.vertices, [0, 1, 2])
+    with pytest.raises(lampyr.ParameterError, match="scale must be positive"):
+        m.transformed(scale=0.0)
+
+
+def test_every_error_kind_has_its_class():
+    kinds = {
+        lampyr.MeshError: ValueError,
+        lampyr.ParameterError: ValueError,
+        lampyr.PhotometryError: ValueError,
+        lampyr.SceneError: ValueError,
+        lampyr.FileError: OSError,
+        lampyr.SolverError: RuntimeError,
+        lampyr.InternalError: RuntimeError,
+    }
+    for cls, builtin in kinds.items():
+        assert issubclass(cls, lampyr.LampyrError) and issubclass(cls, builtin), cls
+    assert len({*kinds}) == 7
+
+
+def test_the_stubs_list_what_the_native_module_has():
+    import ast
+
+    stub = Path(lampyr.__file__).with_name("_lampyr.pyi")
+    tree = ast.parse(stub.read_text())
+    stubbed = {n.name: n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    native = {n for n in dir(lampyr._lampyr) if not n.startswith("_")} - {"DEFAULT_SCENE_TOML"}
+    assert native == set(stubbed), (native ^ set(stubbed))
+    for name, node in stubbed.items():
+        if isinstance(node, ast.ClassDef):
+            members = {m.name for m in node.body if isinstance(m, ast.FunctionDef)}
+            members |= {m.target.id for m in node.body if isinstance(m, ast.AnnAssign)}
+            public = {m for m in dir(getattr(lampyr, name)) if not m.startswith("_")}
+            assert members - {"__init__", "__len__"} == public, (name, members ^ public)
+    assert (stub.parent / "py.typed").exists()
