@@ -1,7 +1,8 @@
 //! Light from lamps: illuminance at arrays of points (surface emitters with their self-shadowing,
 //! point sources, blockers), the lamp's self-interception and escape efficiency, its intensity
-//! distribution and photometric distance. Every call runs in parallel without the GIL, can be
-//! interrupted with Ctrl-C, and shows progress on request (`progress=True`).
+//! distribution and photometric distance. Every call runs in parallel without the GIL, stops on
+//! Ctrl-C (the photometric distance only at its end), and shows progress on request
+//! (`progress=True`).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
