@@ -18,6 +18,10 @@ use pyo3::prelude::*;
 
 use crate::errors;
 
+/// Stack of the worker thread, bytes: that of a program's main thread, where the command line runs
+/// the same engine code.
+const WORKER_STACK: usize = 8 << 20;
+
 /// How often the calling thread looks for Ctrl-C and redraws the progress display.
 const POLL: Duration = Duration::from_millis(50);
 
@@ -95,9 +99,9 @@ fn display<'py>(py: Python<'py>, progress: Option<&Bound<'py, PyAny>>) -> PyResu
 }
 
 /// Runs `work` on a worker thread without the GIL, in parallel inside the engine, raising
-/// `KeyboardInterrupt` on Ctrl-C and drawing progress as `progress` asks (False, True, or a
-/// callable `progress(stage, done, total)`; None as False). `stage` and `total` name the first stage and its
-/// units of work (0: unknown). Panics become `InternalError`.
+/// `KeyboardInterrupt` on Ctrl-C and drawing progress as `progress` asks (False or None, True,
+/// or a callable `progress(stage, done, total)`). `stage` and `total` name the first stage and
+/// its units of work (0: unknown). Panics become `InternalError`.
 pub fn run<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
@@ -123,10 +127,15 @@ pub fn run<T: Send>(
     let outcome = std::thread::scope(|scope| {
         let (sender, mut receiver) = mpsc::channel();
         let monitor = &monitor;
-        scope.spawn(move || {
-            let outcome = errors::catch(|| work(monitor));
-            let _ = sender.send(outcome);
-        });
+        let worker =
+            std::thread::Builder::new().name("lampyr".into()).stack_size(WORKER_STACK).spawn_scoped(scope, move || {
+                let outcome = errors::catch(|| work(monitor));
+                let _ = sender.send(outcome);
+            });
+        if let Err(e) = worker {
+            let payload: Box<dyn std::any::Any + Send> = Box::new(format!("cannot start a worker thread: {e}"));
+            return Some(Err(payload));
+        }
         loop {
             // A receiver is not Sync: it travels into the GIL-free wait and back.
             let (back, waited) = py.detach(move || {
@@ -165,6 +174,6 @@ pub fn run<T: Send>(
     }
     match outcome {
         Some(outcome) => errors::settle(py, outcome),
-        None => Err(pyo3::exceptions::PyRuntimeError::new_err("the lampyr worker thread stopped without a result")),
+        None => Err(errors::internal(py, &"the worker thread stopped without a result")),
     }
 }

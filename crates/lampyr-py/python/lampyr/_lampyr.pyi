@@ -452,7 +452,8 @@ def ies_required_keywords() -> list[str]: ...
 
 class Scene:
     @property
-    def source(self) -> Optional[str]: ...
+    def source(self) -> Optional[PathLike[str]]:
+        """The scene file as given (a pathlib.Path), None for the built-in default."""
     @property
     def radiometric(self) -> bool: ...
     @property
