@@ -3,6 +3,7 @@ and a panic in the engine raised as InternalError."""
 
 import os
 import signal
+import sys
 import threading
 import time
 
@@ -109,11 +110,14 @@ def test_progress_reaches_a_callable(globe):
     assert list(dict.fromkeys(study)) == ["scene", "self-interception", "intensity distribution", "illuminance on plane"]
 
 
-def test_progress_true_draws_a_bar_on_stderr(globe, capsys):
+def test_progress_true_draws_a_bar_on_stderr(globe, capsys, monkeypatch):
     pts, nrm = points_round(200)
+    # Without tqdm: the bar of lampyr._progress.
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
     lampyr.illuminance(pts, nrm, globe, flux_lm=1500.0, progress=True)
-    err = capsys.readouterr().err
-    assert "illuminance" in err and "200/200" in err
+    last = capsys.readouterr().err.split("\r")[-1]
+    assert last.startswith("illuminance") and "[==============================] 200/200" in last
 
 
 def test_a_progress_callback_that_raises_stops_the_call(spiral):
