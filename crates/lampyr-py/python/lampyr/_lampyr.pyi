@@ -13,6 +13,7 @@ _Path = Union[str, PathLike[str]]
 _Vec3 = Tuple[float, float, float]
 _Floats = npt.NDArray[np.float64]
 #: False or None: none; True: tqdm if installed, else a bar on stderr; or progress(stage, done, total).
+#: Reflectance and transmittance None mean 0.
 _Progress = Union[bool, None, Callable[[str, int, int], object]]
 
 # Meshes ----------------------------------------------------------------------------------------
@@ -199,8 +200,8 @@ def illuminance(
     exitance: Union[float, npt.ArrayLike, None] = None,
     luminance: Optional[float] = None,
     emit_objects: Optional[Sequence[str]] = None,
-    reflectance: Union[float, npt.ArrayLike] = 0.0,
-    transmittance: Union[float, npt.ArrayLike] = 0.0,
+    reflectance: Union[float, npt.ArrayLike, None] = None,
+    transmittance: Union[float, npt.ArrayLike, None] = None,
     blockers: Sequence[Mesh] = ...,
     point_sources: Sequence[PointSource] = ...,
     method: str = "focused",
@@ -208,7 +209,7 @@ def illuminance(
     samples: int = 16384,
     seed: int = 0,
     rays_per_patch: int = 4096,
-    progress: _Progress = False,
+    progress: _Progress = None,
 ) -> _Floats:
     """E = Σ_t M_t F_t + Σ_s I_s cos θ / d² at each point, lx: an (N,) array."""
 
@@ -257,14 +258,14 @@ def self_interception(
     exitance: Union[float, npt.ArrayLike, None] = None,
     luminance: Optional[float] = None,
     emit_objects: Optional[Sequence[str]] = None,
-    reflectance: Union[float, npt.ArrayLike] = 0.0,
-    transmittance: Union[float, npt.ArrayLike] = 0.0,
+    reflectance: Union[float, npt.ArrayLike, None] = None,
+    transmittance: Union[float, npt.ArrayLike, None] = None,
     rays_per_patch: int = 4096,
     patch_size: Optional[float] = None,
     seed: int = 0,
     tolerance: float = 1e-12,
     max_iterations: int = 10000,
-    progress: _Progress = False,
+    progress: _Progress = None,
 ) -> Interception: ...
 def intensity_distribution(
     emitter: Mesh,
@@ -273,15 +274,15 @@ def intensity_distribution(
     exitance: Union[float, npt.ArrayLike, None] = None,
     luminance: Optional[float] = None,
     emit_objects: Optional[Sequence[str]] = None,
-    reflectance: Union[float, npt.ArrayLike] = 0.0,
-    transmittance: Union[float, npt.ArrayLike] = 0.0,
+    reflectance: Union[float, npt.ArrayLike, None] = None,
+    transmittance: Union[float, npt.ArrayLike, None] = None,
     c_step: float = 5.0,
     gamma_step: float = 5.0,
     resolution: int = 192,
     rotate_deg: Optional[_Vec3] = None,
     rays_per_patch: int = 4096,
     seed: int = 0,
-    progress: _Progress = False,
+    progress: _Progress = None,
 ) -> "IntensityDistribution":
     """I(C, γ) = Σ_t (M_t/π) A_t max(n_t·ω, 0) v_t(ω), cd."""
 
@@ -316,8 +317,8 @@ def photometric_distance(
     exitance: Union[float, npt.ArrayLike, None] = None,
     luminance: Optional[float] = None,
     emit_objects: Optional[Sequence[str]] = None,
-    reflectance: Union[float, npt.ArrayLike] = 0.0,
-    transmittance: Union[float, npt.ArrayLike] = 0.0,
+    reflectance: Union[float, npt.ArrayLike, None] = None,
+    transmittance: Union[float, npt.ArrayLike, None] = None,
     directions: Optional[Sequence[Tuple[float, float]]] = None,
     samples: int = 24,
     tolerance: float = 0.01,
@@ -326,7 +327,7 @@ def photometric_distance(
     rotate_deg: Optional[_Vec3] = None,
     rays_per_patch: int = 4096,
     seed: int = 0,
-    progress: _Progress = False,
+    progress: _Progress = None,
 ) -> PhotometricDistance: ...
 
 # Photometry ------------------------------------------------------------------------------------
@@ -493,7 +494,7 @@ class Scene:
         csv: Optional[bool] = None,
         ply: Optional[bool] = None,
     ) -> "Scene": ...
-    def run(self, out: Optional[_Path] = None, progress: _Progress = False) -> "Report": ...
+    def run(self, out: Optional[_Path] = None, progress: _Progress = None) -> "Report": ...
 
 def load_scene(path: _Path) -> Scene: ...
 def parse_scene(text: str, path: _Path = "scene.toml") -> Scene: ...
@@ -589,5 +590,5 @@ class Report:
     def to_dict(self) -> dict: ...
     def write(self, folder: _Path) -> list[str]: ...
 
-def run(scene: Union[Scene, _Path, None] = None, out: Optional[_Path] = None, progress: _Progress = False) -> Report:
+def run(scene: Union[Scene, _Path, None] = None, out: Optional[_Path] = None, progress: _Progress = None) -> Report:
     """The main job of `lampyr run`: a Scene, a scene file, or the built-in default."""
