@@ -29,6 +29,9 @@ enum Command {
     /// The main job: a lamp's self-interception, escape efficiency, intensity distribution and the
     /// illuminance on every receiver of a scene (or of the built-in default), into a folder.
     Run(commands::run::Args),
+    /// A lamp in a box room with interreflection between all surfaces: the work plane with and
+    /// without it, every surface's light and the energy balance.
+    Room(commands::room::Args),
     /// Illuminance at points from a lamp mesh of a given flux, its self-shadowing included.
     Illuminance(commands::emitter::IlluminanceArgs),
     /// The intensity distribution of a lamp mesh of a given flux, as IES LM-63-2019 or EULUMDAT.
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
+        Command::Room(args) => commands::room::run(args),
         Command::Illuminance(args) => commands::emitter::run_illuminance(args),
         Command::Photometry(args) => commands::emitter::run_photometry(args),
         Command::ViewFactor(args) => commands::view_factor::run(args),

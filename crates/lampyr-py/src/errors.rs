@@ -17,16 +17,13 @@ fn raise(py: Python<'_>, class: &str, message: String) -> PyErr {
     }
 }
 
-/// What the interception analysis says when its radiosity solve does not converge.
-const SOLVE_FAILED: &str = "radiosity solve did not reach";
-
 /// Converts an engine error into the matching Python exception.
 pub fn to_py(py: Python<'_>, e: lampyr::Error) -> PyErr {
     let message = e.to_string();
     match e {
         lampyr::Error::Io { .. } => raise(py, "FileError", message),
         lampyr::Error::Mesh { .. } | lampyr::Error::UnsupportedFormat { .. } => raise(py, "MeshError", message),
-        lampyr::Error::InvalidParameter(_) if message.contains(SOLVE_FAILED) => raise(py, "SolverError", message),
+        lampyr::Error::Solver(_) => raise(py, "SolverError", message),
         lampyr::Error::InvalidParameter(_) => raise(py, "ParameterError", message),
         lampyr::Error::Photometry { .. } => raise(py, "PhotometryError", message),
         lampyr::Error::Scene { .. } => raise(py, "SceneError", message),

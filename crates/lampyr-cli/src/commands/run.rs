@@ -71,11 +71,43 @@ pub fn run(args: Args) -> Result<()> {
         None => SceneSetup::default_scene(),
     };
     let title = args.scene.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string());
+    run_and_report(setup, &title, &args.out)
+}
+
+/// Runs the study of `setup`, writes its files into `out` and prints the summary.
+pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> Result<()> {
+    if let Some(r) = &setup.radiosity {
+        let patches: usize = setup.surfaces.iter().map(|s| s.mesh.face_count()).sum();
+        eprintln!(
+            "lampyr: radiosity over about {patches} faces (before lamps are grouped and surfaces subdivided); \
+             the stored form factors are measured on a sample first and may take up to {:.1} GiB",
+            r.memory_limit_gib
+        );
+    }
     let bars = Bars { bar: Mutex::new(None) };
     let study = run_study(setup, &bars);
     bars.finish();
     let study = study?;
-    let files = write_outputs(&study, &args.out).with_context(|| format!("writing into {}", args.out.display()))?;
+    if let Some(inter) = &study.interreflection {
+        let r = &inter.solution;
+        eprintln!(
+            "lampyr: radiosity: {} patches, {} hemicubes, form factors {:.2} GiB {} ({:.1} s), {} {} {} to a residual of {:.2e} ({:.1} s)",
+            inter.system.patch_count(),
+            r.hemicubes,
+            r.form_factor_bytes as f64 / (1u64 << 30) as f64,
+            if r.stored { "stored" } else { "on demand" },
+            r.form_factor_seconds,
+            r.solver.name(),
+            r.iterations,
+            if r.solver == lampyr::radiosity::Solver::GaussSeidel { "sweeps" } else { "shots" },
+            r.residual,
+            r.solve_seconds
+        );
+        if let Some(w) = r.warning(inter.options.tolerance) {
+            eprintln!("lampyr: warning: {w}");
+        }
+    }
+    let files = write_outputs(&study, out).with_context(|| format!("writing into {}", out.display()))?;
 
     // The summary.
     let flux_unit = if study.setup.radiometric { "W" } else { "lm" };
@@ -117,6 +149,35 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     }
+    if let Some(inter) = &study.interreflection {
+        let r = &inter.solution;
+        crate::outln!(
+            "energy: emitted {:.1} {flux_unit}, absorbed {:.1}, escaped {:.1}, unshot {:.3} (balance {:.1e})",
+            r.emitted_lm,
+            r.absorbed_lm,
+            r.escaped_lm,
+            r.unshot_lm,
+            (r.emitted_lm - r.absorbed_lm - r.escaped_lm - r.unshot_lm) / r.emitted_lm
+        );
+        crate::outln!(
+            "{:<20} {:>12} {:>12} {:>12} {:>12}",
+            "surface",
+            format!("recv. {flux_unit}"),
+            format!("absorbed {flux_unit}"),
+            format!("mean {e_unit}"),
+            format!("direct {e_unit}")
+        );
+        for s in &r.surfaces {
+            crate::outln!(
+                "{:<20} {:>12.2} {:>12.2} {:>12.2} {:>12.2}",
+                s.name,
+                s.received_lm,
+                s.absorbed_lm,
+                s.mean_illuminance_lx,
+                s.mean_direct_illuminance_lx
+            );
+        }
+    }
     if !study.receivers.is_empty() {
         crate::outln!(
             "{:<20} {:>8} {:>10} {:>10} {:>10} {:>7} {:>10} {:>8}",
@@ -130,20 +191,24 @@ pub fn run(args: Args) -> Result<()> {
             "util."
         );
         for r in &study.receivers {
-            crate::outln!(
-                "{:<20} {:>8} {:>10.2} {:>10.2} {:>10.2} {:>7.3} {:>10.2} {:>8.4}",
-                r.name,
-                r.illuminance.len(),
-                r.min,
-                r.mean,
-                r.max,
-                r.uniformity,
-                r.flux,
-                r.utilisation
-            );
+            let rows = std::iter::once((r.name.clone(), r))
+                .chain(r.direct.as_deref().map(|d| ("  direct only".to_string(), d)));
+            for (name, r) in rows {
+                crate::outln!(
+                    "{:<20} {:>8} {:>10.2} {:>10.2} {:>10.2} {:>7.3} {:>10.2} {:>8.4}",
+                    name,
+                    r.illuminance.len(),
+                    r.min,
+                    r.mean,
+                    r.max,
+                    r.uniformity,
+                    r.flux,
+                    r.utilisation
+                );
+            }
         }
     }
     let seconds: f64 = study.timings.iter().map(|t| t.1).sum();
-    crate::outln!("{} files in {} ({seconds:.1} s): {}", files.len(), args.out.display(), files.join(", "));
+    crate::outln!("{} files in {} ({seconds:.1} s): {}", files.len(), out.display(), files.join(", "));
     Ok(())
 }

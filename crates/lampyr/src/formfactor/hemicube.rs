@@ -130,13 +130,7 @@ impl Hemicube {
     /// every triangle it sees: `sink(triangle, front, factor)`, `front` false where the triangle is
     /// seen from behind. The factors of one call add up to the share of the hemisphere that meets
     /// the scene (1 in a closed enclosure); what is left sees nothing.
-    pub fn sided_factors(
-        &mut self,
-        scene: &Scene,
-        point: DVec3,
-        normal: DVec3,
-        sink: &mut dyn FnMut(u32, bool, f64),
-    ) {
+    pub fn sided_factors(&mut self, scene: &Scene, point: DVec3, normal: DVec3, sink: &mut dyn FnMut(u32, bool, f64)) {
         self.faces.sided_factors(scene, point, normal, sink);
     }
 }

@@ -452,13 +452,7 @@ impl WeightedFaces {
 
     /// Like [`WeightedFaces::point_factors`], but reports the triangles seen from behind too:
     /// `sink(triangle, front, weight)`.
-    pub fn sided_factors(
-        &mut self,
-        scene: &Scene,
-        point: DVec3,
-        normal: DVec3,
-        sink: &mut dyn FnMut(u32, bool, f64),
-    ) {
+    pub fn sided_factors(&mut self, scene: &Scene, point: DVec3, normal: DVec3, sink: &mut dyn FnMut(u32, bool, f64)) {
         let normal = normal.normalize_or_zero();
         if normal == DVec3::ZERO || !point.is_finite() {
             return;

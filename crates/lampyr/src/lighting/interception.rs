@@ -218,7 +218,7 @@ pub fn interception(
                 break;
             }
             if iterations >= params.max_iterations {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Solver(format!(
                     "interception: the radiosity solve did not reach a change of {:e} in {} iterations (last {residual:e}); \
                      a reflectance + transmittance near 1 converges slowly",
                     params.tolerance, params.max_iterations

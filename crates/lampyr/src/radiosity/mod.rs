@@ -28,8 +28,8 @@
 //! `memory_limit` ([`plan`] says how much they take before anything is computed) or, for progressive
 //! refinement, computed on demand from each shooter.
 
-mod rows;
 pub mod room;
+mod rows;
 pub mod vertex;
 
 use std::time::Instant;
@@ -90,13 +90,24 @@ impl Default for SystemParams {
 }
 
 /// The solver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Solver {
     /// Sweeps shooting every element's unshot flux in order.
     #[default]
     GaussSeidel,
     /// Progressive refinement: the element with the most unshot flux shoots next.
     Progressive,
+}
+
+impl Storage {
+    pub fn name(self) -> &'static str {
+        match self {
+            Storage::Auto => "auto",
+            Storage::Stored => "stored",
+            Storage::OnDemand => "on-demand",
+        }
+    }
 }
 
 impl Solver {
@@ -120,7 +131,8 @@ impl std::str::FromStr for Solver {
 }
 
 /// Where the form factors live during the solve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Storage {
     /// Stored when they fit in the memory limit; otherwise computed on demand (progressive
     /// refinement) or refused (Gauss–Seidel).
@@ -231,7 +243,9 @@ impl System {
 pub fn build_system(surfaces: &[RadiositySurface], params: &SystemParams) -> Result<System> {
     for (name, res) in [("resolution", params.resolution), ("lamp resolution", params.lamp_resolution)] {
         if !(2..=4096).contains(&res) {
-            return Err(Error::InvalidParameter(format!("radiosity: hemicube {name} must be from 2 to 4096, got {res}")));
+            return Err(Error::InvalidParameter(format!(
+                "radiosity: hemicube {name} must be from 2 to 4096, got {res}"
+            )));
         }
     }
     if let Some(c) = params.lamp_cell {
@@ -400,10 +414,7 @@ pub fn plan(system: &System) -> Plan {
     let rows: Vec<usize> = (0..system.element_count()).filter(|&e| system.active[e]).collect();
     let step = (rows.len() / 64).max(1);
     let sample: Vec<usize> = rows.iter().copied().step_by(step).take(64).collect();
-    let entries: usize = sample
-        .par_iter()
-        .map_init(rows::Renderer::default, |r, &e| r.row(system, e).len())
-        .sum();
+    let entries: usize = sample.par_iter().map_init(rows::Renderer::default, |r, &e| r.row(system, e).len()).sum();
     let mean = if sample.is_empty() { 0.0 } else { entries as f64 / sample.len() as f64 };
     let hemicubes = rows.iter().map(|&e| (system.sample_start[e / 2 + 1] - system.sample_start[e / 2]) as usize).sum();
     Plan {
@@ -485,7 +496,10 @@ impl Radiosity {
 /// nothing, [`Error::Cancelled`].
 pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> Result<Radiosity> {
     if !(params.tolerance.is_finite() && params.tolerance > 0.0) {
-        return Err(Error::InvalidParameter(format!("radiosity: tolerance must be positive, got {}", params.tolerance)));
+        return Err(Error::InvalidParameter(format!(
+            "radiosity: tolerance must be positive, got {}",
+            params.tolerance
+        )));
     }
     if params.max_iterations == 0 {
         return Err(Error::InvalidParameter("radiosity: max_iterations must be at least 1".into()));

@@ -4,10 +4,7 @@
 //! floor, a ceiling and four walls, each a grid of square-ish quadrilateral patches no larger than
 //! the patch size, with rectangular openings (windows, doors) cut out on the patch grid. Light that
 //! leaves through an opening is lost (escaped).
-//!
-//! The work-plane grid follows EN 12464-1 (2021, §5.2.3 after EN 12464-1:2011 Annex): the largest
-//! spacing is p = 0.2 × 5^log10(d) m for the longer dimension d (m) of the area, the number of points
-//! along each side is the side over p rounded up, and the points stand at the centres of the cells.
+//! Work planes are grid receivers of scene files, whose default spacing is EN 12464-1's.
 
 use super::{RadiositySurface, SurfaceKind};
 use crate::geometry::DVec3;
@@ -47,10 +44,11 @@ impl Side {
 impl std::str::FromStr for Side {
     type Err = Error;
     fn from_str(s: &str) -> Result<Side> {
-        Side::ALL
-            .into_iter()
-            .find(|side| side.name() == s)
-            .ok_or_else(|| Error::InvalidParameter(format!("unknown room side {s:?} (expected floor, ceiling, south, north, west or east)")))
+        Side::ALL.into_iter().find(|side| side.name() == s).ok_or_else(|| {
+            Error::InvalidParameter(format!(
+                "unknown room side {s:?} (expected floor, ceiling, south, north, west or east)"
+            ))
+        })
     }
 }
 
@@ -135,15 +133,20 @@ impl Room {
 
     /// Number of patches of the room (before openings are cut).
     pub fn patch_count(&self) -> usize {
-        Side::ALL.iter().map(|&s| {
-            let (nu, nv) = self.cells(s);
-            nu * nv
-        }).sum()
+        Side::ALL
+            .iter()
+            .map(|&s| {
+                let (nu, nv) = self.cells(s);
+                nu * nv
+            })
+            .sum()
     }
 
     fn check(&self) -> Result<()> {
         let fail = |m: String| Err(Error::InvalidParameter(format!("room: {m}")));
-        for (what, v) in [("length", self.length), ("width", self.width), ("height", self.height), ("patch size", self.patch_size)] {
+        for (what, v) in
+            [("length", self.length), ("width", self.width), ("height", self.height), ("patch size", self.patch_size)]
+        {
             if !(v.is_finite() && v > 0.0) {
                 return fail(format!("{what} must be positive, got {v} m"));
             }
@@ -163,11 +166,20 @@ impl Room {
         }
         for (k, o) in self.openings.iter().enumerate() {
             let (a, b) = self.extent(o.side);
-            let inside = o.u >= 0.0 && o.v >= 0.0 && o.width > 0.0 && o.height > 0.0 && o.u + o.width <= a + 1e-9 && o.v + o.height <= b + 1e-9;
+            let inside = o.u >= 0.0
+                && o.v >= 0.0
+                && o.width > 0.0
+                && o.height > 0.0
+                && o.u + o.width <= a + 1e-9
+                && o.v + o.height <= b + 1e-9;
             if !inside || ![o.u, o.v, o.width, o.height].iter().all(|x| x.is_finite()) {
                 return fail(format!(
                     "opening {k} on the {} ({} m at {} m, {} m × {} m) does not lie within the side ({a} m × {b} m)",
-                    o.side.name(), o.u, o.v, o.width, o.height
+                    o.side.name(),
+                    o.u,
+                    o.v,
+                    o.width,
+                    o.height
                 ));
             }
         }
@@ -200,9 +212,10 @@ impl Room {
                 for j in 0..nv {
                     for i in 0..nu {
                         let (u, v) = (a * (i as f64 + 0.5) / nu as f64, c * (j as f64 + 0.5) / nv as f64);
-                        let open = self.openings.iter().any(|o| {
-                            o.side == side && u > o.u && u < o.u + o.width && v > o.v && v < o.v + o.height
-                        });
+                        let open = self
+                            .openings
+                            .iter()
+                            .any(|o| o.side == side && u > o.u && u < o.u + o.width && v > o.v && v < o.v + o.height);
                         if open {
                             continue;
                         }
@@ -230,74 +243,9 @@ impl Room {
     }
 }
 
-/// A grid of calculation points.
-#[derive(Clone, Debug, PartialEq)]
-pub struct WorkPlane {
-    /// Points along x and y.
-    pub nx: usize,
-    pub ny: usize,
-    /// Spacing along x and y, m.
-    pub dx: f64,
-    pub dy: f64,
-    /// Height, m.
-    pub height: f64,
-    /// Corner of the grid's area (x, y), m, and its size.
-    pub origin: [f64; 2],
-    pub size: [f64; 2],
-}
-
-/// EN 12464-1's largest grid spacing for an area whose longer side is `d` m:
-/// p = 0.2 × 5^log10(d) m (0.2 m for 1 m, 0.53 m for 4 m, 1 m for 10 m).
-pub fn en12464_spacing(d: f64) -> f64 {
-    0.2 * 5f64.powf(d.log10())
-}
-
-impl WorkPlane {
-    /// The EN 12464-1 grid over the rectangle at `origin` of `size` (m), at `height` m.
-    pub fn en12464(origin: [f64; 2], size: [f64; 2], height: f64) -> Result<WorkPlane> {
-        if !size.iter().all(|s| s.is_finite() && *s > 0.0) || !height.is_finite() || !origin.iter().all(|o| o.is_finite()) {
-            return Err(Error::InvalidParameter(format!(
-                "work plane: size {size:?} m must be positive and the height {height} m finite"
-            )));
-        }
-        let p = en12464_spacing(size[0].max(size[1]));
-        let nx = (size[0] / p).ceil().max(1.0) as usize;
-        let ny = (size[1] / p).ceil().max(1.0) as usize;
-        Ok(WorkPlane { nx, ny, dx: size[0] / nx as f64, dy: size[1] / ny as f64, height, origin, size })
-    }
-
-    /// Points, row by row (x fastest), at the cell centres, facing up.
-    pub fn points(&self) -> Vec<DVec3> {
-        (0..self.ny)
-            .flat_map(|j| {
-                (0..self.nx).map(move |i| {
-                    DVec3::new(
-                        self.origin[0] + (i as f64 + 0.5) * self.dx,
-                        self.origin[1] + (j as f64 + 0.5) * self.dy,
-                        self.height,
-                    )
-                })
-            })
-            .collect()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn spacing_follows_the_standard() {
-        assert!((en12464_spacing(1.0) - 0.2).abs() < 1e-12);
-        assert!((en12464_spacing(10.0) - 1.0).abs() < 1e-12);
-        assert!((en12464_spacing(4.0) - 0.52706).abs() < 1e-5);
-        let g = WorkPlane::en12464([0.0, 0.0], [4.0, 4.0], 0.75).unwrap();
-        assert_eq!((g.nx, g.ny), (8, 8));
-        assert!((g.dx - 0.5).abs() < 1e-12);
-        let pts = g.points();
-        assert_eq!(pts.len(), 64);
-        assert!((pts[0] - DVec3::new(0.25, 0.25, 0.75)).length() < 1e-12);
-    }
 
     #[test]
     fn a_room_faces_in_and_openings_are_cut() {

@@ -32,8 +32,9 @@ fn a_furnace_glows_at_e_over_one_minus_rho() {
     // a little, amplified by ρ/(1 − ρ) in B (largest deviation measured: 0.08% at ρ = 0.5, N = 256,
     // 1,280 facets; 0.13% at ρ = 0.8, N = 512).
     let (e, rho) = (100.0, 0.5);
-    let system = build_system(&[opaque("sphere", mesh, rho, e)], &SystemParams { resolution: 256, ..Default::default() })
-        .unwrap();
+    let system =
+        build_system(&[opaque("sphere", mesh, rho, e)], &SystemParams { resolution: 256, ..Default::default() })
+            .unwrap();
     for solver in [Solver::GaussSeidel, Solver::Progressive] {
         let params = SolveParams { solver, tolerance: 1e-8, max_iterations: 1_000_000, ..Default::default() };
         let r = solve(&system, &params, &Quiet).unwrap();
@@ -57,8 +58,8 @@ fn a_closed_box_balances_and_its_radiosity_is_near_the_furnace_value() {
     // is exact whatever the form factors.
     let mesh = primitives::box_mesh(DVec3::new(2.0, 3.0, 1.5), [4, 6, 3], Facing::Inward).unwrap();
     let (e, rho) = (100.0, 0.8);
-    let system = build_system(&[opaque("box", mesh, rho, e)], &SystemParams { resolution: 32, ..Default::default() })
-        .unwrap();
+    let system =
+        build_system(&[opaque("box", mesh, rho, e)], &SystemParams { resolution: 32, ..Default::default() }).unwrap();
     let r = solve(&system, &SolveParams { tolerance: 1e-8, ..Default::default() }, &Quiet).unwrap();
     let expected = e / (1.0 - rho);
     let spread = r.radiosity.iter().step_by(2).map(|b| (b - expected).abs() / expected).fold(0.0, f64::max);
@@ -99,7 +100,9 @@ fn parallel_plates_exchange_as_two_surfaces_do() {
     let (x, y) = (side / gap, side / gap);
     let (x1, y1) = ((1.0 + x * x).sqrt(), (1.0 + y * y).sqrt());
     let exact = 2.0 / (std::f64::consts::PI * x * y)
-        * ((x1 * x1 * y1 * y1 / (x1 * x1 + y1 * y1 - 1.0)).sqrt().ln() + x * y1 * (x / y1).atan() + y * x1 * (y / x1).atan()
+        * ((x1 * x1 * y1 * y1 / (x1 * x1 + y1 * y1 - 1.0)).sqrt().ln()
+            + x * y1 * (x / y1).atan()
+            + y * x1 * (y / x1).atan()
             - x * x.atan()
             - y * y.atan());
     assert!((f12 - exact).abs() < 5e-3 * exact, "hemicube F {f12} against {exact}");
@@ -187,7 +190,14 @@ fn a_lamps_escape_efficiency_matches_its_own_patch_solve() {
     )
     .unwrap();
     let system = build_system(
-        &[RadiositySurface { name: "lamp".into(), mesh, kind: SurfaceKind::Lamp, reflectance: rho, transmittance: tau, exitance: m }],
+        &[RadiositySurface {
+            name: "lamp".into(),
+            mesh,
+            kind: SurfaceKind::Lamp,
+            reflectance: rho,
+            transmittance: tau,
+            exitance: m,
+        }],
         &SystemParams { lamp_resolution: 128, ..Default::default() },
     )
     .unwrap();
@@ -229,7 +239,8 @@ fn storage_and_solvers_agree_and_the_memory_limit_is_kept() {
     assert!(!streamed.stored);
     assert_eq!(streamed.radiosity, on_demand.radiosity);
     // A maximum reached says so.
-    let short = solve(&system, &SolveParams { max_iterations: 2, tolerance: 1e-12, ..Default::default() }, &Quiet).unwrap();
+    let short =
+        solve(&system, &SolveParams { max_iterations: 2, tolerance: 1e-12, ..Default::default() }, &Quiet).unwrap();
     assert!(!short.converged && short.iterations == 2);
     assert!(short.warning(1e-12).unwrap().contains("2 sweeps"));
     let p = plan(&system);

@@ -70,7 +70,8 @@ pub fn write_glb(path: &Path, mesh: &Mesh, colours: &[[f32; 3]], values: &[(&str
         let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
         let view = push_view(&mut bin, &bytes, 34962);
         accessors.push(serde_json::json!({"bufferView": view, "componentType": 5126, "count": n, "type": "SCALAR"}));
-        let key: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' }).collect();
+        let key: String =
+            name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' }).collect();
         attributes.insert(format!("_{key}"), (accessors.len() - 1).into());
     }
     // Indices.

@@ -82,6 +82,8 @@ impl SceneSetup {
         let grid =
             GridShape { nx: 25, ny: 25, centre: DVec3::ZERO, u_axis: DVec3::X, v_axis: DVec3::Y, size_m: [2.0; 2] };
         SceneSetup {
+            room: None,
+            radiosity: None,
             source: None,
             seed: 0,
             radiometric: false,

@@ -29,6 +29,7 @@ mod generator;
 mod locate;
 mod raw;
 mod receiver;
+mod room;
 mod setup;
 mod source;
 mod surface;
@@ -39,8 +40,8 @@ use std::path::{Path, PathBuf};
 pub use default::DEFAULT_SCENE_TOML;
 pub use receiver::{grid_spacing_m, MAX_RECEIVER_POINTS};
 pub use setup::{
-    AnalysisOptions, Emission, GridShape, IlluminanceMethod, OutputOptions, PointSourceSetup, ReceiverKind,
-    ReceiverSetup, SceneSetup, SurfaceSetup, MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
+    AnalysisOptions, Emission, GridShape, IlluminanceMethod, OutputOptions, PointSourceSetup, RadiosityOptions,
+    ReceiverKind, ReceiverSetup, RoomSetup, SceneSetup, SurfaceSetup, MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 pub use validate::MAX_GENERATED_CELLS;
 
@@ -102,11 +103,18 @@ impl SceneFile {
         let receivers =
             raw.receiver.iter().enumerate().map(|(i, r)| receiver::build_receiver(r, &format!("receiver[{i}]"), cx));
         let radiometric = raw.surface.iter().flat_map(|s| s.emit.iter().flat_map(|e| e.given())).any(|(_, _, w)| w);
+        let mut surfaces: Vec<SurfaceSetup> = surfaces.collect::<Result<_>>()?;
+        let room = match &raw.room {
+            Some(r) => Some(room::build_room(r, cx, &mut surfaces)?),
+            None => None,
+        };
         Ok(SceneSetup {
             source: Some(PathBuf::from(&cx.path)),
             seed: raw.settings.seed,
             radiometric,
-            surfaces: surfaces.collect::<Result<_>>()?,
+            room,
+            radiosity: raw.radiosity.clone(),
+            surfaces,
             point_sources: point_sources.collect::<Result<_>>()?,
             receivers: receivers.collect::<Result<_>>()?,
             analysis: raw.analysis.clone(),

@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::setup::{AnalysisOptions, OutputOptions, ReceiverKind};
+use super::setup::{AnalysisOptions, OutputOptions, RadiosityOptions, ReceiverKind};
 
 /// The whole file.
 #[derive(Debug, Default, Deserialize)]
@@ -21,6 +21,31 @@ pub(crate) struct RawScene {
     pub analysis: AnalysisOptions,
     #[serde(default)]
     pub output: OutputOptions,
+    pub room: Option<RawRoom>,
+    pub radiosity: Option<RadiosityOptions>,
+}
+
+/// `[room]`: a box room seen from inside.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRoom {
+    pub size_m: [f64; 3],
+    pub origin_m: Option<[f64; 3]>,
+    pub ceiling_reflectance: Option<f64>,
+    pub wall_reflectance: Option<f64>,
+    pub floor_reflectance: Option<f64>,
+    pub patch_size_m: Option<f64>,
+    #[serde(default)]
+    pub opening: Vec<RawOpening>,
+}
+
+/// `[[room.opening]]`: a rectangular hole in a side of the room.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawOpening {
+    pub side: String,
+    pub at_m: [f64; 2],
+    pub size_m: [f64; 2],
 }
 
 /// `[settings]`.

@@ -26,6 +26,55 @@ pub struct SceneSetup {
     pub receivers: Vec<ReceiverSetup>,
     pub analysis: AnalysisOptions,
     pub output: OutputOptions,
+    /// The box room whose surfaces ("ceiling", "walls", "floor") close the surfaces, if any.
+    pub room: Option<RoomSetup>,
+    /// Interreflection between all surfaces, when asked for.
+    pub radiosity: Option<RadiosityOptions>,
+}
+
+/// `[room]` as built: the room and where its corner stands.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoomSetup {
+    pub room: crate::radiosity::room::Room,
+    /// The corner (0, 0, 0) of the room, m.
+    pub origin: DVec3,
+}
+
+/// `[radiosity]`: interreflection between every surface (the room's, the lamp's, the others').
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RadiosityOptions {
+    /// "gauss-seidel" (default) or "progressive".
+    pub solver: crate::radiosity::Solver,
+    /// Stop when the unshot flux is at most this share of the emitted flux (default 1e-4).
+    pub tolerance: f64,
+    /// Most sweeps (Gauss-Seidel) or shots (progressive) (default 10000).
+    pub max_iterations: usize,
+    /// Hemicube resolution at the patches (default 128).
+    pub resolution: usize,
+    /// Hemicube resolution at each lamp triangle (default 128).
+    pub lamp_resolution: usize,
+    /// Hemicube resolution at the receivers' points, for the light from the surfaces (default 256).
+    pub receiver_resolution: usize,
+    /// "auto" (default), "stored" or "on-demand" (progressive only).
+    pub storage: crate::radiosity::Storage,
+    /// Most memory the stored form factors may take, GiB (default 8).
+    pub memory_limit_gib: f64,
+}
+
+impl Default for RadiosityOptions {
+    fn default() -> Self {
+        RadiosityOptions {
+            solver: crate::radiosity::Solver::GaussSeidel,
+            tolerance: 1e-4,
+            max_iterations: 10_000,
+            resolution: 128,
+            lamp_resolution: 128,
+            receiver_resolution: 256,
+            storage: crate::radiosity::Storage::Auto,
+            memory_limit_gib: 8.0,
+        }
+    }
 }
 
 /// A surface: a placed mesh with its emission and per-triangle materials.

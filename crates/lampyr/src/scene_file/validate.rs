@@ -29,7 +29,39 @@ pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
     if scene.point_source.is_empty() && scene.surface.iter().all(|s| s.emit.is_none()) {
         return Err(cx.file_error("nothing emits: give a surface an emit table, or add a point_source"));
     }
-    check_analysis(&scene.analysis, cx)
+    check_analysis(&scene.analysis, cx)?;
+    if let Some(r) = &scene.radiosity {
+        check_radiosity(r, cx)?;
+    }
+    Ok(())
+}
+
+fn check_radiosity(r: &super::setup::RadiosityOptions, cx: &Context) -> Result<()> {
+    if !(r.tolerance.is_finite() && r.tolerance > 0.0 && r.tolerance < 1.0) {
+        return Err(cx.error("radiosity.tolerance", format!("must lie between 0 and 1, got {}", r.tolerance)));
+    }
+    if r.max_iterations == 0 {
+        return Err(cx.error("radiosity.max_iterations", "must be at least 1"));
+    }
+    for (key, res) in [
+        ("radiosity.resolution", r.resolution),
+        ("radiosity.lamp_resolution", r.lamp_resolution),
+        ("radiosity.receiver_resolution", r.receiver_resolution),
+    ] {
+        if !(2..=MAX_RESOLUTION).contains(&res) {
+            return Err(cx.error(key, format!("must be between 2 and {MAX_RESOLUTION}, got {res}")));
+        }
+    }
+    if !(r.memory_limit_gib.is_finite() && r.memory_limit_gib > 0.0) {
+        return Err(cx.error("radiosity.memory_limit_gib", format!("must be positive, got {}", r.memory_limit_gib)));
+    }
+    if r.storage == crate::radiosity::Storage::OnDemand && r.solver == crate::radiosity::Solver::GaussSeidel {
+        return Err(cx.error(
+            "radiosity.storage",
+            "on-demand form factors need solver = \"progressive\" (Gauss-Seidel sweeps need them stored)",
+        ));
+    }
+    Ok(())
 }
 
 /// `value` must be positive and finite.

@@ -6,6 +6,7 @@
 //! (tube reflectance and transmittance), and the point sources. Interreflection between the lamp and
 //! the other surfaces is not part of this study; every other surface only blocks.
 
+pub mod interreflection;
 pub mod output;
 mod pictures;
 pub mod report;
@@ -90,6 +91,9 @@ pub struct ReceiverResult {
     pub flux: f64,
     /// Flux received over the flux the lamp emits (surface emitters and point sources).
     pub utilisation: f64,
+    /// With interreflection: the figures of the direct light alone (the values above are direct
+    /// plus the light of every surface).
+    pub direct: Option<Box<ReceiverResult>>,
 }
 
 /// Near field against far field, and the intensity distribution's own flux.
@@ -112,6 +116,8 @@ pub struct Study {
     pub point_source_flux: f64,
     /// Seconds each stage took.
     pub timings: Vec<(String, f64)>,
+    /// The interreflection between all surfaces, when the scene asks for it.
+    pub interreflection: Option<interreflection::InterreflectionResult>,
 }
 
 /// Directions of the photometric-distance study: (C, γ), degrees.
@@ -267,6 +273,15 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
         }
     }
 
+    // Interreflection between all surfaces.
+    let mut inter = None;
+    if let Some(options) = &setup.radiosity {
+        let started = Instant::now();
+        // The emitters' own exitance (before the lamp's interreflection: the solve does that).
+        inter = Some(interreflection::solve_scene(&setup.surfaces, &exitances, options, observer)?);
+        timings.push(("radiosity".to_string(), started.elapsed().as_secs_f64()));
+    }
+
     // Receivers.
     let total_flux = lamp.as_ref().map_or(0.0, |l| l.flux) + point_source_flux;
     let mut receivers = Vec::new();
@@ -275,13 +290,32 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
         observer.stage(&format!("illuminance on {}", r.name), r.points.len() as u64);
         let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
         let e = illuminance(&scene, &points, &params, &progress)?;
-        receivers.push(receiver_result(r.name.clone(), r.kind, e, r.areas.clone(), total_flux)?);
+        let mut result = receiver_result(r.name.clone(), r.kind, e, r.areas.clone(), total_flux)?;
+        if let Some(inter) = &inter {
+            observer.stage(&format!("interreflected light on {}", r.name), r.points.len() as u64);
+            let indirect = interreflection::gather(inter, r, observer)?;
+            let total: Vec<f64> = result.illuminance.iter().zip(&indirect).map(|(d, i)| d + i).collect();
+            let direct = result;
+            result = receiver_result(r.name.clone(), r.kind, total, r.areas.clone(), total_flux)?;
+            result.direct = Some(Box::new(direct));
+        }
+        receivers.push(result);
         timings.push((format!("illuminance_{}", r.name), started.elapsed().as_secs_f64()));
     }
     if observer.cancelled() {
         return Err(Error::Cancelled);
     }
-    Ok(Study { setup, params, lamp, intensity, distance, receivers, point_source_flux, timings })
+    Ok(Study {
+        setup,
+        params,
+        lamp,
+        intensity,
+        distance,
+        receivers,
+        point_source_flux,
+        timings,
+        interreflection: inter,
+    })
 }
 
 fn receiver_result(
@@ -310,5 +344,6 @@ fn receiver_result(
         utilisation: if lamp_flux > 0.0 { flux / lamp_flux } else { 0.0 },
         illuminance,
         areas,
+        direct: None,
     })
 }

@@ -104,6 +104,24 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         write_ply_with_values(&folder.join("lamp.ply"), &lamp.mesh, &[("self_interception", &si), (&key, &exitance)])?;
         files.push("lamp.ply".into());
     }
+    if let (true, Some(inter)) = (out.ply, &study.interreflection) {
+        let (mesh, luminance, illuminance) = super::interreflection::room_mesh(inter);
+        let lum: Vec<f32> = luminance.iter().map(|&v| v as f32).collect();
+        let ill: Vec<f32> = illuminance.iter().map(|&v| v as f32).collect();
+        let (lkey, ikey) =
+            (format!("luminance_{}", u.luminance), format!("{}_{}", u.illuminance_name(), u.illuminance));
+        write_ply_with_values(&folder.join("room.ply"), &mesh, &[(&lkey, &lum), (&ikey, &ill)])?;
+        files.push("room.ply".into());
+        let high = illuminance.iter().copied().fold(0.0, f64::max).max(1e-12);
+        let colours = crate::radiosity::vertex::false_colours(&illuminance, 0.0, high);
+        crate::radiosity::vertex::write_glb(
+            &folder.join("room.glb"),
+            &mesh,
+            &colours,
+            &[(&lkey, &lum), (&ikey, &ill)],
+        )?;
+        files.push("room.glb".into());
+    }
     if out.png {
         files.extend(super::pictures::write_pictures(study, folder)?);
     }
@@ -119,18 +137,23 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
 /// The receiver's points and values as CSV.
 fn receiver_csv(r: &ReceiverResult, setup: &ReceiverSetup, u: &Units) -> String {
     let quantity = format!("{}_{}", u.illuminance_name(), u.illuminance);
+    // With interreflection, a last column holds the direct light alone.
+    let (direct_header, direct): (String, Vec<String>) = match &r.direct {
+        Some(d) => (format!(",direct_{quantity}"), d.illuminance.iter().map(|e| format!(",{e}")).collect()),
+        None => (String::new(), vec![String::new(); r.illuminance.len()]),
+    };
     let mut s = String::new();
     match &setup.grid {
         Some(g) => {
-            let _ = writeln!(s, "i,j,x_m,y_m,z_m,{quantity}");
+            let _ = writeln!(s, "i,j,x_m,y_m,z_m,{quantity}{direct_header}");
             for (k, (p, e)) in setup.points.iter().zip(&r.illuminance).enumerate() {
-                let _ = writeln!(s, "{},{},{},{},{},{}", k % g.nx, k / g.nx, p.x, p.y, p.z, e);
+                let _ = writeln!(s, "{},{},{},{},{},{}{}", k % g.nx, k / g.nx, p.x, p.y, p.z, e, direct[k]);
             }
         }
         None => {
-            let _ = writeln!(s, "k,x_m,y_m,z_m,nx,ny,nz,{quantity}");
+            let _ = writeln!(s, "k,x_m,y_m,z_m,nx,ny,nz,{quantity}{direct_header}");
             for (k, ((p, n), e)) in setup.points.iter().zip(&setup.normals).zip(&r.illuminance).enumerate() {
-                let _ = writeln!(s, "{k},{},{},{},{},{},{},{e}", p.x, p.y, p.z, n.x, n.y, n.z);
+                let _ = writeln!(s, "{k},{},{},{},{},{},{},{e}{}", p.x, p.y, p.z, n.x, n.y, n.z, direct[k]);
             }
         }
     }
@@ -139,17 +162,7 @@ fn receiver_csv(r: &ReceiverResult, setup: &ReceiverSetup, u: &Units) -> String 
 
 /// Area-weighted mean of the values of the triangles around each vertex, as f32.
 pub fn vertex_values(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f32> {
-    let mut sum = vec![0.0; mesh.vertices.len()];
-    let mut weight = vec![0.0; mesh.vertices.len()];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let [a, b, c] = mesh.triangle(t);
-        let area = crate::geometry::triangle_area(a, b, c).max(f64::MIN_POSITIVE);
-        for &v in tri {
-            sum[v as usize] += area * triangle_values[t];
-            weight[v as usize] += area;
-        }
-    }
-    sum.iter().zip(&weight).map(|(s, w)| if *w > 0.0 { (s / w) as f32 } else { 0.0 }).collect()
+    crate::radiosity::vertex::vertex_means(mesh, triangle_values).iter().map(|&v| v as f32).collect()
 }
 
 /// A mesh of the receiver with per-vertex values: the grid's cells as quadrilaterals (each vertex the

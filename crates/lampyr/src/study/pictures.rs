@@ -1,16 +1,18 @@
 //! PNG pictures of a study: a false-colour map of every grid receiver with iso-lux lines and a
 //! colour bar, the polar intensity diagram (C0–C180 and C90–C270, cd/klm), and a view of the lamp
-//! coloured by self-interception.
+//! coloured by self-interception; with interreflection, a cut-away view of the room coloured by
+//! illuminance.
 
 use std::path::Path;
 
 use super::output::file_stem;
 use super::report::Units;
 use super::Study;
+use crate::geometry::DVec3;
 use crate::render::{
-    illuminance_map, mesh_view, polar_curves_from, polar_intensity_plot, MapOpts, MeshViewOpts, PolarOpts,
+    illuminance_map, mesh_view, polar_curves_from, polar_intensity_plot, MapOpts, MeshViewOpts, PolarOpts, Projection,
 };
-use crate::Result;
+use crate::{Mesh, Result};
 
 /// Writes the study's pictures into `folder`; returns their names.
 pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
@@ -50,6 +52,40 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
         };
         polar_intensity_plot(&curves, &opts)?.save_png(folder.join("intensity_polar.png"))?;
         files.push("intensity_polar.png".into());
+    }
+
+    if let Some(inter) = &study.interreflection {
+        // A cut-away view: the triangles that face the eye (the far walls, the floor, the lamp).
+        let system = &inter.system;
+        let view = DVec3::new(1.0, -1.3, 0.9);
+        let mut mesh = Mesh { name: "room".into(), ..Default::default() };
+        let mut values = Vec::new();
+        for (t, tri) in system.scene.triangles.iter().enumerate() {
+            if system.scene.normals[t].dot(view) <= 0.0 {
+                continue;
+            }
+            let v0 = mesh.vertices.len() as u32;
+            mesh.vertices.extend(tri);
+            mesh.triangles.push([v0, v0 + 1, v0 + 2]);
+            mesh.triangle_face.push(mesh.triangle_face.len() as u32);
+            mesh.triangle_object.push(0);
+            mesh.triangle_material.push(crate::mesh::NO_MATERIAL);
+            values.push(inter.solution.irradiance[2 * system.triangle_patch[t] as usize]);
+        }
+        mesh.objects.push(crate::mesh::Object { name: "room".into() });
+        if !mesh.is_empty() {
+            let high = values.iter().copied().fold(0.0, f64::max).max(1e-12);
+            let opts = MeshViewOpts {
+                title: format!("{} on every surface, with interreflection", u.illuminance_name()),
+                value_label: e_unit.to_string(),
+                range: Some((0.0, high)),
+                view_direction: view,
+                projection: Projection::Perspective { field_of_view_deg: 50.0 },
+                ..Default::default()
+            };
+            mesh_view(&mesh, &values, &opts)?.save_png(folder.join("room.png"))?;
+            files.push("room.png".into());
+        }
     }
 
     if let Some(lamp) = &study.lamp {

@@ -61,7 +61,11 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             "resolution": study.params.resolution,
             "rays_per_patch": study.setup.analysis.rays_per_patch,
             "seed": study.setup.seed,
-            "light": "direct light of the lamp (after interreflection within the lamp) and point sources; other surfaces block",
+            "light": if study.interreflection.is_some() {
+                "direct light of the lamp (after interreflection within the lamp) and point sources, plus the light of every surface after interreflection between all of them"
+            } else {
+                "direct light of the lamp (after interreflection within the lamp) and point sources; other surfaces block"
+            },
         }),
     );
 
@@ -194,7 +198,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
         .receivers
         .iter()
         .map(|r| {
-            json!({
+            let mut v = json!({
                 "name": r.name,
                 "kind": format!("{:?}", r.kind).to_lowercase(),
                 "points": r.illuminance.len(),
@@ -203,10 +207,81 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 k(u.illuminance_name(), u.illuminance): { "min": num(r.min), "mean": num(r.mean), "max": num(r.max) },
                 "uniformity": num(r.uniformity),
                 "utilisation": num(r.utilisation),
-            })
+                "interreflection": r.direct.is_some(),
+            });
+            if let Some(d) = &r.direct {
+                v["direct"] = json!({
+                    k("flux", u.flux): num(d.flux),
+                    k(u.illuminance_name(), u.illuminance): { "min": num(d.min), "mean": num(d.mean), "max": num(d.max) },
+                    "uniformity": num(d.uniformity),
+                    "utilisation": num(d.utilisation),
+                });
+            }
+            v
         })
         .collect();
     root.insert("receivers".into(), Value::Array(receivers));
+
+    // Interreflection and the energy balance.
+    if let Some(inter) = &study.interreflection {
+        let r = &inter.solution;
+        let o = &inter.options;
+        let surfaces: Vec<Value> = r
+            .surfaces
+            .iter()
+            .zip(&inter.system.surfaces)
+            .map(|(e, s)| {
+                json!({
+                    "name": e.name,
+                    "kind": format!("{:?}", s.kind).to_lowercase(),
+                    "patches": s.patches.end - s.patches.start,
+                    "area_m2": num(e.area_m2),
+                    "reflectance": num(s.reflectance),
+                    "transmittance": num(s.transmittance),
+                    k("emitted", u.flux): num(e.emitted_lm),
+                    k("received", u.flux): num(e.received_lm),
+                    k("received_direct", u.flux): num(e.received_direct_lm),
+                    k("absorbed", u.flux): num(e.absorbed_lm),
+                    k(&format!("mean_{}", u.illuminance_name()), u.illuminance): num(e.mean_illuminance_lx),
+                    k(&format!("mean_direct_{}", u.illuminance_name()), u.illuminance): num(e.mean_direct_illuminance_lx),
+                })
+            })
+            .collect();
+        let balance = (r.emitted_lm - r.absorbed_lm - r.escaped_lm - r.unshot_lm) / r.emitted_lm;
+        root.insert(
+            "energy".into(),
+            json!({
+                k("emitted", u.flux): num(r.emitted_lm),
+                k("absorbed", u.flux): num(r.absorbed_lm),
+                k("escaped", u.flux): num(r.escaped_lm),
+                k("unshot", u.flux): num(r.unshot_lm),
+                "balance_relative_error": num(balance),
+                "note": "emitted = absorbed + escaped (through openings) + unshot (received, not yet passed on when the solve stopped)",
+                "surfaces": surfaces,
+            }),
+        );
+        root.insert(
+            "radiosity".into(),
+            json!({
+                "solver": o.solver.name(),
+                "storage": o.storage.name(),
+                "form_factors_stored": r.stored,
+                "form_factor_bytes": r.form_factor_bytes,
+                "hemicubes": r.hemicubes,
+                "resolution": o.resolution,
+                "lamp_resolution": o.lamp_resolution,
+                "receiver_resolution": o.receiver_resolution,
+                "patches": inter.system.patch_count(),
+                "tolerance": o.tolerance,
+                "residual": num(r.residual),
+                "iterations": r.iterations,
+                "converged": r.converged,
+                "warning": r.warning(o.tolerance),
+                "form_factor_s": num(r.form_factor_seconds),
+                "solve_s": num(r.solve_seconds),
+            }),
+        );
+    }
     let timings: Map<String, Value> = study.timings.iter().map(|(n, s)| (n.clone(), num(*s))).collect();
     root.insert("timings_s".into(), Value::Object(timings));
     root.insert("files".into(), json!(files));

@@ -1,0 +1,143 @@
+//! `lampyr room`: a spiral lamp hung in a box room, with interreflection between all surfaces, the
+//! work plane's illuminance with and without it, and the energy balance. It writes the scene file it
+//! runs (`--print-scene` shows it), so that the same study can be edited and rerun with `lampyr run`.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use lampyr::lamp::{SpiralCfl, TUBE_OBJECT};
+use lampyr::scene_file::SceneFile;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Length (x), width (y) and height (z) of the room, m.
+    #[arg(long, num_args = 3, value_names = ["L", "W", "H"], default_values_t = [4.0, 4.0, 3.0])]
+    pub size: Vec<f64>,
+    /// Reflectance of the ceiling.
+    #[arg(long, default_value_t = 0.7)]
+    pub ceiling: f64,
+    /// Reflectance of the walls.
+    #[arg(long, default_value_t = 0.5)]
+    pub walls: f64,
+    /// Reflectance of the floor.
+    #[arg(long, default_value_t = 0.2)]
+    pub floor: f64,
+    /// Largest patch edge of the room's surfaces, m.
+    #[arg(long, default_value_t = 0.25)]
+    pub patch_size: f64,
+    /// Spiral lamp preset (15W, 20W, 23W).
+    #[arg(long, default_value = "23W")]
+    pub lamp: String,
+    /// Quadrilaterals around the lamp's tube (its resolution).
+    #[arg(long, default_value_t = 12)]
+    pub segments_around: usize,
+    /// Luminous flux of the lamp's tube, lm.
+    #[arg(long, default_value_t = 1500.0)]
+    pub flux: f64,
+    /// Height of the middle of the lamp's tube above the floor, m (default: 0.6 m below the ceiling).
+    #[arg(long)]
+    pub mount_height: Option<f64>,
+    /// Height of the work plane, m.
+    #[arg(long, default_value_t = 0.75)]
+    pub work_plane: f64,
+    /// gauss-seidel or progressive.
+    #[arg(long, default_value = "gauss-seidel")]
+    pub solver: String,
+    /// Stop when the unshot flux is at most this share of the emitted flux.
+    #[arg(long, default_value_t = 1e-4)]
+    pub tolerance: f64,
+    /// Hemicube resolution at the patches and the lamp's triangles.
+    #[arg(long, default_value_t = 128)]
+    pub resolution: usize,
+    /// Folder for report.json and the other files (created if missing).
+    #[arg(long, short = 'o', default_value = "lampyr-room")]
+    pub out: PathBuf,
+    /// Print the scene file and exit.
+    #[arg(long)]
+    pub print_scene: bool,
+}
+
+/// The scene file of `args`.
+pub fn scene_toml(args: &Args) -> Result<String> {
+    let [l, w, h] = [args.size[0], args.size[1], args.size[2]];
+    let mount = args.mount_height.unwrap_or(h - 0.6);
+    anyhow::ensure!(
+        mount > 0.0 && mount < h,
+        "--mount-height {mount} m must lie between the floor and the ceiling ({h} m)"
+    );
+    // Hang the lamp base-up with the middle of its tube at the mount height.
+    let mut spiral = SpiralCfl::preset(&args.lamp)?;
+    spiral.resolution.segments_around = args.segments_around;
+    let mesh = spiral.mesh()?;
+    let tube = mesh.objects.iter().position(|o| o.name == TUBE_OBJECT).map(|o| o as u32);
+    let (low, high) = (0..mesh.len())
+        .filter(|&t| Some(mesh.triangle_object[t]) == tube)
+        .flat_map(|t| mesh.triangle(t))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.z), b.max(p.z)));
+    // Turned about x by 180°, z becomes −z: the tube's middle goes to −(low + high)/2.
+    let lift = mount + 0.5 * (low + high);
+    Ok(format!(
+        r#"# A {lamp} spiral lamp of {flux} lm in a {l} m x {w} m x {h} m room, the middle of its tube
+# {mount} m above the floor, with interreflection between all surfaces.
+
+[room]
+size_m = [{l}, {w}, {h}]
+ceiling_reflectance = {c}
+wall_reflectance = {wr}
+floor_reflectance = {f}
+patch_size_m = {p}
+
+[[surface]]
+name = "lamp"
+generator = {{ kind = "spiral", preset = "{lamp}", segments_around = {seg} }}
+transform = {{ rotate_deg = [180, 0, 0], translate_m = [{cx}, {cy}, {lift}] }}
+emit = {{ flux_lm = {flux} }}
+
+[[surface.part]]
+object = "base"
+reflectance = 0.2
+
+[[receiver]]
+name = "work-plane"
+kind = "grid"
+centre_m = [{cx}, {cy}, {wp}]
+normal = [0, 0, 1]
+size_m = [{l}, {w}]
+
+[analysis]
+intensity = false
+
+[radiosity]
+solver = "{solver}"
+tolerance = {tol:e}
+resolution = {res}
+lamp_resolution = {res}
+"#,
+        lamp = args.lamp,
+        flux = args.flux,
+        c = args.ceiling,
+        wr = args.walls,
+        f = args.floor,
+        p = args.patch_size,
+        seg = args.segments_around,
+        cx = l / 2.0,
+        cy = w / 2.0,
+        wp = args.work_plane,
+        solver = args.solver,
+        tol = args.tolerance,
+        res = args.resolution,
+    ))
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let text = scene_toml(&args)?;
+    if args.print_scene {
+        crate::outln!("{}", text.trim_end());
+        return Ok(());
+    }
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let path = args.out.join("room.toml");
+    lampyr::io::write_atomically(&path, text.as_bytes())?;
+    let setup = SceneFile::parse(&text, &path)?.build()?;
+    super::run::run_and_report(setup, &path.display().to_string(), &args.out)
+}

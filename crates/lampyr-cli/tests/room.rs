@@ -1,0 +1,108 @@
+//! End-to-end tests of `lampyr room` (interreflection in a box room) and of `[radiosity]` in scene
+//! files.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn lampyr(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lampyr")).args(args).current_dir(dir).output().expect("the binary runs")
+}
+
+fn report(args: &[&str], dir: &Path) -> serde_json::Value {
+    let out = lampyr(args, dir);
+    assert!(out.status.success(), "failed: {}", String::from_utf8_lossy(&out.stderr));
+    let folder = args.iter().position(|a| *a == "-o").map(|k| args[k + 1]).unwrap();
+    serde_json::from_str(&std::fs::read_to_string(dir.join(folder).join("report.json")).unwrap()).unwrap()
+}
+
+const SMALL: [&str; 8] = ["--size", "2", "2", "2", "--segments-around", "4", "--resolution", "32"];
+
+fn f(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn a_room_balances_its_energy_and_its_walls_add_to_the_work_plane() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args: Vec<&str> = vec!["room", "--patch-size", "0.5", "-o", "out"];
+    args.extend(SMALL);
+    let r = report(&args, dir.path());
+    let e = &r["energy"];
+    let (emitted, absorbed, escaped, unshot) =
+        (f(&e["emitted_lm"]), f(&e["absorbed_lm"]), f(&e["escaped_lm"]), f(&e["unshot_lm"]));
+    assert!((emitted - 1500.0).abs() < 1e-6);
+    assert!(f(&e["balance_relative_error"]).abs() < 1e-6);
+    assert!((emitted - absorbed - escaped - unshot).abs() < 1e-6 * emitted);
+    // A closed room: nothing escapes, and the solve stopped at its tolerance.
+    assert!(escaped.abs() < 1e-5 * emitted, "{escaped}");
+    assert!(unshot <= 1e-4 * emitted && r["radiosity"]["converged"] == true);
+    // Per surface: each absorbs (1 − ρ) of what it receives.
+    for s in e["surfaces"].as_array().unwrap() {
+        let (received, absorbed, rho) = (f(&s["received_lm"]), f(&s["absorbed_lm"]), f(&s["reflectance"]));
+        if s["kind"] == "opaque" {
+            assert!((absorbed - (1.0 - rho) * received).abs() < 1e-9 * received.max(1.0), "{s}");
+        }
+    }
+    // The work plane: more light with the walls than without; the indirect part is near the
+    // integrating-sphere estimate Φ₁ / (A (1 − ρ̄)), Φ₁ the first reflected flux.
+    let wp = &r["receivers"][0];
+    let total = f(&wp["illuminance_lx"]["mean"]);
+    let direct = f(&wp["direct"]["illuminance_lx"]["mean"]);
+    assert!(total > direct * 1.2, "{total} {direct}");
+    let (mut first, mut area, mut rho_area) = (0.0, 0.0, 0.0);
+    for s in e["surfaces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| ["ceiling", "walls", "floor"].contains(&s["name"].as_str().unwrap()))
+    {
+        first += f(&s["reflectance"]) * f(&s["received_direct_lm"]);
+        area += f(&s["area_m2"]);
+        rho_area += f(&s["reflectance"]) * f(&s["area_m2"]);
+    }
+    let sphere = first / (area * (1.0 - rho_area / area));
+    let indirect = total - direct;
+    assert!((indirect / sphere - 1.0).abs() < 0.35, "indirect {indirect} lx against the sphere estimate {sphere} lx");
+    for name in ["room.ply", "room.glb", "room.png", "room.toml", "illuminance_work-plane.csv"] {
+        assert!(dir.path().join("out").join(name).is_file(), "{name}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("out/illuminance_work-plane.csv")).unwrap();
+    assert!(csv.starts_with("i,j,x_m,y_m,z_m,illuminance_lx,direct_illuminance_lx"), "{csv}");
+}
+
+#[test]
+fn black_walls_add_nothing_and_a_window_lets_light_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args: Vec<&str> =
+        vec!["room", "--patch-size", "0.5", "--ceiling", "0", "--walls", "0", "--floor", "0", "-o", "black"];
+    args.extend(SMALL);
+    let r = report(&args, dir.path());
+    let wp = &r["receivers"][0];
+    let (total, direct) = (f(&wp["illuminance_lx"]["mean"]), f(&wp["direct"]["illuminance_lx"]["mean"]));
+    // Only the lamp reflects (its base, ρ = 0.2), and that is in the direct light already.
+    assert!((total - direct).abs() < 1e-9 * direct, "{total} {direct}");
+
+    // A window: the scene file with an opening, through lampyr run.
+    let mut print: Vec<&str> = vec!["room", "--print-scene", "--patch-size", "0.5"];
+    print.extend(SMALL);
+    let out = lampyr(&print, dir.path());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let text = text.replace(
+        "patch_size_m = 0.5\n",
+        "patch_size_m = 0.5\n\n[[room.opening]]\nside = \"south\"\nat_m = [0.5, 0.5]\nsize_m = [1, 1]\n",
+    );
+    std::fs::write(dir.path().join("window.toml"), &text).unwrap();
+    let r = report(&["run", "window.toml", "-o", "window"], dir.path());
+    let e = &r["energy"];
+    let (emitted, escaped) = (f(&e["emitted_lm"]), f(&e["escaped_lm"]));
+    assert!(escaped > 0.01 * emitted, "{escaped}");
+    assert!(f(&e["balance_relative_error"]).abs() < 1e-6);
+    let walls = e["surfaces"].as_array().unwrap().iter().find(|s| s["name"] == "walls").unwrap();
+    assert!((f(&walls["area_m2"]) - 15.0).abs() < 1e-9, "{walls}");
+
+    // Bad options name the key and the line.
+    std::fs::write(dir.path().join("bad.toml"), text.replace("tolerance = 1e-4", "tolerance = 0")).unwrap();
+    let out = lampyr(&["run", "bad.toml", "-o", "bad"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("radiosity.tolerance") && err.contains("bad.toml:"), "{err}");
+}

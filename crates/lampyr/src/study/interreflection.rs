@@ -1,0 +1,212 @@
+//! The radiosity stage of a study: every surface of the scene (the room's, the lamp's, the others')
+//! exchanges light ([`crate::radiosity`]), and each receiver gets, on top of the lamp's direct light,
+//! the light of every surface it sees.
+//!
+//! The scene's surfaces become radiosity surfaces: the emitting triangles of a surface a lamp shell
+//! ([`SurfaceKind::Lamp`]), its other triangles (the lamp's base) and every other surface opaque, or
+//! two-sided where they transmit; surfaces with a `patch_size_m` are subdivided to it.
+//!
+//! At a receiving point the light from the surfaces is gathered with a hemicube of
+//! `receiver_resolution`: Σ_e F_{p→e} B_e over the elements it sees, the lamps' surfaces (every
+//! triangle of a surface that emits: the tube and its base) left out, since their light reaches the
+//! point as direct light (computed exactly, with the lamp's self-shadowing and the interreflection
+//! within the lamp). What a lamp reflects of the room's light back into the room is in the solve (it
+//! lights the surfaces) but not gathered at the points from the lamp itself: a lamp covers well under
+//! 1e-3 of a point's hemisphere and reflects part of the little light that reaches it, so this
+//! leaves out far less than 1e-3 of the indirect light.
+
+use rayon::prelude::*;
+
+use super::Observer;
+use crate::formfactor::{Hemicube, Weighting};
+use crate::geometry::DVec3;
+use crate::radiosity::{self, Radiosity, RadiositySurface, SolveParams, SurfaceKind, System, SystemParams};
+use crate::scene_file::{RadiosityOptions, ReceiverSetup, SurfaceSetup};
+use crate::{Error, Mesh, Result};
+
+/// The solve and what it gave.
+pub struct InterreflectionResult {
+    pub options: RadiosityOptions,
+    pub system: System,
+    pub solution: Radiosity,
+    /// Source surface (index into the scene's surfaces) of each radiosity surface.
+    pub surface_of: Vec<usize>,
+    /// Whether each radiosity surface is part of a lamp (a scene surface that emits): its light
+    /// reaches the receivers as direct light.
+    pub part_of_lamp: Vec<bool>,
+}
+
+/// The radiosity surfaces of the scene's `surfaces`, with `exitance` per triangle (lm/m²), and for
+/// each the scene surface it came from.
+pub fn radiosity_surfaces(
+    surfaces: &[SurfaceSetup],
+    exitance: &[Vec<f64>],
+) -> Result<(Vec<RadiositySurface>, Vec<usize>)> {
+    let mut out = Vec::new();
+    let mut from = Vec::new();
+    for (k, s) in surfaces.iter().enumerate() {
+        // Groups of triangles alike in emission and material, in order of first appearance.
+        let mut keys: Vec<(u64, u64, u64)> = Vec::new();
+        let mut group = vec![0usize; s.mesh.len()];
+        for t in 0..s.mesh.len() {
+            let key = (exitance[k][t].to_bits(), s.reflectance[t].to_bits(), s.transmittance[t].to_bits());
+            group[t] = match keys.iter().position(|&x| x == key) {
+                Some(g) => g,
+                None => {
+                    keys.push(key);
+                    keys.len() - 1
+                }
+            };
+        }
+        for (g, &(m, rho, tau)) in keys.iter().enumerate() {
+            let (m, rho, tau) = (f64::from_bits(m), f64::from_bits(rho), f64::from_bits(tau));
+            let mut mesh = s.mesh.select(|t| group[t] == g);
+            let kind = if m > 0.0 {
+                SurfaceKind::Lamp
+            } else if tau > 0.0 {
+                SurfaceKind::TwoSided
+            } else {
+                SurfaceKind::Opaque
+            };
+            if kind != SurfaceKind::Lamp {
+                if let Some(size) = s.patch_size_m {
+                    mesh = crate::patch::subdivide(&mesh, size)
+                        .map_err(|e| Error::InvalidParameter(format!("surface {:?}: {e}", s.name)))?;
+                }
+            }
+            let name = if keys.len() == 1 {
+                s.name.clone()
+            } else {
+                let object = mesh
+                    .triangle_object
+                    .first()
+                    .and_then(|&o| mesh.objects.get(o as usize))
+                    .map(|o| o.name.clone())
+                    .unwrap_or_else(|| format!("part {g}"));
+                format!("{}/{object}", s.name)
+            };
+            mesh.name = name.clone();
+            out.push(RadiositySurface { name, mesh, kind, reflectance: rho, transmittance: tau, exitance: m });
+            from.push(k);
+        }
+    }
+    Ok((out, from))
+}
+
+/// Builds and solves the radiosity system of the scene.
+pub fn solve_scene(
+    surfaces: &[SurfaceSetup],
+    exitance: &[Vec<f64>],
+    options: &RadiosityOptions,
+    observer: &dyn Observer,
+) -> Result<InterreflectionResult> {
+    let (rsurfaces, surface_of) = radiosity_surfaces(surfaces, exitance)?;
+    observer.stage("radiosity patches", 0);
+    let system = radiosity::build_system(
+        &rsurfaces,
+        &SystemParams { resolution: options.resolution, lamp_resolution: options.lamp_resolution, lamp_cell: None },
+    )?;
+    let params = SolveParams {
+        solver: options.solver,
+        tolerance: options.tolerance,
+        max_iterations: options.max_iterations,
+        storage: options.storage,
+        memory_limit: (options.memory_limit_gib * (1u64 << 30) as f64) as u64,
+    };
+    let solution = radiosity::solve(&system, &params, observer)?;
+    let part_of_lamp = surface_of.iter().map(|&k| surfaces[k].emission.is_some()).collect();
+    Ok(InterreflectionResult { options: options.clone(), system, solution, surface_of, part_of_lamp })
+}
+
+/// The light of the surfaces (the lamps' own surfaces left out) at each point of `receiver`, lx.
+pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, observer: &dyn Observer) -> Result<Vec<f64>> {
+    let system = &result.system;
+    let b = &result.solution.radiosity;
+    let lamp: Vec<bool> = system.patch_surface.iter().map(|&s| result.part_of_lamp[s as usize]).collect();
+    let points: Vec<(DVec3, DVec3)> = receiver.points.iter().copied().zip(receiver.normals.iter().copied()).collect();
+    let resolution = result.options.receiver_resolution;
+    points
+        .par_chunks(64)
+        .map_init(
+            || Hemicube::new(resolution, Weighting::DeltaFormFactor),
+            |cube, chunk| {
+                if observer.cancelled() {
+                    return Err(Error::Cancelled);
+                }
+                let values: Vec<f64> = chunk
+                    .iter()
+                    .map(|&(p, n)| {
+                        let mut e = 0.0;
+                        cube.sided_factors(&system.scene, p, n, &mut |t, front, w| {
+                            let patch = system.triangle_patch[t as usize] as usize;
+                            if !lamp[patch] {
+                                e += w * b[2 * patch + usize::from(!front)];
+                            }
+                        });
+                        e
+                    })
+                    .collect();
+                observer.advance(chunk.len() as u64);
+                Ok(values)
+            },
+        )
+        .collect::<Result<Vec<Vec<f64>>>>()
+        .map(|v| v.concat())
+}
+
+/// Per-vertex values of every radiosity surface, merged into one mesh for files: (mesh, luminance
+/// of the front side cd/m², illuminance of the front side lx), per vertex.
+pub fn room_mesh(result: &InterreflectionResult) -> (Mesh, Vec<f64>, Vec<f64>) {
+    let system = &result.system;
+    let mut mesh = Mesh::default();
+    let mut luminance = Vec::new();
+    let mut illuminance = Vec::new();
+    for s in &system.surfaces {
+        let count = (s.triangles.end - s.triangles.start) as usize;
+        let tri = |t: usize| system.triangle_patch[s.triangles.start as usize + t] as usize;
+        // Rebuild this surface's mesh from the scene's triangles (corners shared within the surface).
+        let mut part = Mesh { name: s.name.clone(), ..Default::default() };
+        let mut lum = Vec::with_capacity(count);
+        let mut ill = Vec::with_capacity(count);
+        for t in 0..count {
+            let corners = system.scene.triangles[s.triangles.start as usize + t];
+            let v0 = part.vertices.len() as u32;
+            part.vertices.extend(corners);
+            part.triangles.push([v0, v0 + 1, v0 + 2]);
+            part.triangle_face.push(t as u32);
+            part.triangle_object.push(0);
+            part.triangle_material.push(crate::mesh::NO_MATERIAL);
+            let p = tri(t);
+            lum.push(result.solution.radiosity[2 * p] / std::f64::consts::PI);
+            ill.push(result.solution.irradiance[2 * p]);
+        }
+        part.objects.push(crate::mesh::Object { name: s.name.clone() });
+        let welded = weld(&part);
+        luminance.extend(crate::radiosity::vertex::vertex_means(&welded, &lum));
+        illuminance.extend(crate::radiosity::vertex::vertex_means(&welded, &ill));
+        mesh.append(&welded);
+    }
+    mesh.name = "room".into();
+    (mesh, luminance, illuminance)
+}
+
+/// Merges vertices at the same position (exactly), so that values average across patches.
+fn weld(mesh: &Mesh) -> Mesh {
+    let mut map: rustc_hash::FxHashMap<[u64; 3], u32> = rustc_hash::FxHashMap::default();
+    let mut out = Mesh { name: mesh.name.clone(), objects: mesh.objects.clone(), ..Default::default() };
+    let mut remap = Vec::with_capacity(mesh.vertices.len());
+    for v in &mesh.vertices {
+        let key = v.to_array().map(f64::to_bits);
+        let next = out.vertices.len() as u32;
+        let index = *map.entry(key).or_insert_with(|| {
+            out.vertices.push(*v);
+            next
+        });
+        remap.push(index);
+    }
+    out.triangles = mesh.triangles.iter().map(|t| t.map(|i| remap[i as usize])).collect();
+    out.triangle_face = mesh.triangle_face.clone();
+    out.triangle_object = mesh.triangle_object.clone();
+    out.triangle_material = mesh.triangle_material.clone();
+    out
+}
