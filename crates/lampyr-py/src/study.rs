@@ -273,6 +273,22 @@ impl PyReceiverReport {
         d.set_item("size_m", g.size_m)?;
         Ok(Some(d))
     }
+    /// With interreflection (`[radiosity]`): the direct light alone at each point, (N,) lx (the
+    /// other figures are direct plus the light of every surface); None without.
+    #[getter]
+    fn direct_lx<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.result().direct.as_ref().map(|d| PyArray1::from_slice(py, &d.illuminance))
+    }
+    /// With interreflection: the area-weighted mean of the direct light alone, lx; None without.
+    #[getter]
+    fn direct_mean_lx(&self) -> Option<f64> {
+        self.result().direct.as_ref().map(|d| d.mean)
+    }
+    /// With interreflection: the uniformity of the direct light alone; None without.
+    #[getter]
+    fn direct_uniformity(&self) -> Option<f64> {
+        self.result().direct.as_ref().map(|d| d.uniformity)
+    }
     /// The receiver's mesh (mesh and sphere receivers; None for grids).
     #[getter]
     fn mesh(&self) -> Option<PyMesh> {
@@ -298,6 +314,16 @@ impl PyReceiverReport {
 pub struct PyReport {
     study: Arc<Study>,
     files: Vec<String>,
+}
+
+impl PyReport {
+    fn section<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        if self.study.interreflection.is_none() {
+            return Ok(None);
+        }
+        let text = report(&self.study, &self.files)[key].to_string();
+        py.import("json")?.call_method1("loads", (text,)).map(Some)
+    }
 }
 
 #[pymethods]
@@ -368,6 +394,31 @@ impl PyReport {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text = report(&self.study, &self.files).to_string();
         py.import("json")?.call_method1("loads", (text,))
+    }
+    /// With interreflection (`[radiosity]`): the energy balance as in report.json, a dict with
+    /// emitted_lm, absorbed_lm, escaped_lm, unshot_lm, balance_relative_error and per surface its
+    /// fluxes and mean illuminance; None without.
+    #[getter]
+    fn energy<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.section(py, "energy")
+    }
+    /// With interreflection: the solve (solver, residual, iterations, converged, memory, timings), a
+    /// dict; None without.
+    #[getter]
+    fn radiosity<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.section(py, "radiosity")
+    }
+    /// With interreflection: the radiosity B (lm/m²) of every patch's front side, with the patch's
+    /// surface name and area (m²), as (names (P,), B (P,), area (P,)); None without.
+    fn patch_radiosity<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> Option<(Vec<String>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let inter = self.study.interreflection.as_ref()?;
+        let system = &inter.system;
+        let names = system.patch_surface.iter().map(|&s| system.surfaces[s as usize].name.clone()).collect();
+        let b: Vec<f64> = inter.solution.radiosity.iter().step_by(2).copied().collect();
+        Some((names, PyArray1::from_vec(py, b), PyArray1::from_slice(py, &system.patch_area)))
     }
     /// Writes the files of `lampyr run --out` into `folder` (created if missing); returns their names.
     fn write(&self, py: Python<'_>, folder: PathBuf) -> PyResult<Vec<String>> {

@@ -563,6 +563,13 @@ class ReceiverReport:
     @property
     def grid_frame(self) -> Optional[dict]: ...
     @property
+    def direct_lx(self) -> Optional[_Floats]:
+        """With interreflection: the direct light alone at each point, lx."""
+    @property
+    def direct_mean_lx(self) -> Optional[float]: ...
+    @property
+    def direct_uniformity(self) -> Optional[float]: ...
+    @property
     def mesh(self) -> Optional[Mesh]: ...
 
 class Report:
@@ -588,6 +595,14 @@ class Report:
     @property
     def files(self) -> list[str]: ...
     def to_dict(self) -> dict: ...
+    @property
+    def energy(self) -> Optional[dict]:
+        """With interreflection: emitted, absorbed, escaped and unshot flux (lm), per surface too."""
+    @property
+    def radiosity(self) -> Optional[dict]:
+        """With interreflection: the solver, residual, iterations, convergence, memory and timings."""
+    def patch_radiosity(self) -> Optional[Tuple[list[str], _Floats, _Floats]]:
+        """With interreflection: (surface name, B lm/m², area m²) of every patch's front side."""
     def write(self, folder: _Path) -> list[str]: ...
 
 def run(scene: Union[Scene, _Path, None] = None, out: Optional[_Path] = None, progress: _Progress = None) -> Report:
