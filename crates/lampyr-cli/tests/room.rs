@@ -106,3 +106,57 @@ fn black_walls_add_nothing_and_a_window_lets_light_out() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("radiosity.tolerance") && err.contains("bad.toml:"), "{err}");
 }
+
+#[test]
+fn a_point_source_lights_a_room_and_every_lumen_lands() {
+    // A uniform 100 cd source (4π · 100 lm) in the middle of a closed 3 m cube of walls ρ = 0.5
+    // everywhere: every lumen lands, and the work plane gains what the surfaces reflect.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = r#"
+[room]
+size_m = [3, 3, 3]
+ceiling_reflectance = 0.5
+wall_reflectance = 0.5
+floor_reflectance = 0.5
+patch_size_m = 0.5
+
+[[point_source]]
+name = "bulb"
+position_m = [1.5, 1.5, 1.5]
+intensity_cd = 100
+
+[[receiver]]
+name = "work-plane"
+kind = "grid"
+centre_m = [1.5, 1.5, 0.75]
+size_m = [3, 3]
+
+[radiosity]
+resolution = 64
+"#;
+    std::fs::write(dir.path().join("bulb.toml"), scene).unwrap();
+    let r = report(&["run", "bulb.toml", "-o", "bulb"], dir.path());
+    let e = &r["energy"];
+    let flux = 400.0 * std::f64::consts::PI;
+    assert!((f(&e["emitted_lm"]) - flux).abs() < 1e-6 * flux);
+    assert!((f(&e["emitted_by_point_sources_lm"]) - flux).abs() < 1e-6 * flux);
+    assert!(f(&e["escaped_lm"]).abs() < 1e-4 * flux, "{e}");
+    assert!(f(&e["balance_relative_error"]).abs() < 1e-6);
+    // Direct on the walls: the cube's six faces each take a sixth of the flux.
+    for s in e["surfaces"].as_array().unwrap() {
+        let share = f(&s["received_direct_lm"]) / flux;
+        let faces = if s["name"] == "walls" { 4.0 } else { 1.0 };
+        assert!((share - faces / 6.0).abs() < 1e-9, "{s}");
+    }
+    // In a closed room of uniform ρ the surfaces' mean radiosity is ρ/(1 − ρ) times their mean
+    // direct illuminance (every lumen is absorbed at last), and a point sees about that mean: a
+    // little more at the middle of a cube, whose walls are brightest at their centres (measured
+    // +8%).
+    let wp = &r["receivers"][0];
+    let indirect = f(&wp["illuminance_lx"]["mean"]) - f(&wp["direct"]["illuminance_lx"]["mean"]);
+    let mean_direct = flux / 54.0;
+    assert!(indirect > mean_direct && indirect < 1.15 * mean_direct, "{indirect} against {mean_direct}");
+    // What the surfaces absorb is all of it.
+    let absorbed: f64 = e["surfaces"].as_array().unwrap().iter().map(|s| f(&s["absorbed_lm"])).sum();
+    assert!((absorbed + f(&e["unshot_lm"]) - flux).abs() < 1e-6 * flux);
+}

@@ -451,7 +451,10 @@ pub struct Radiosity {
     /// Irradiance straight from the emitters, lx.
     pub direct_irradiance: Vec<f64>,
     pub surfaces: Vec<SurfaceEnergy>,
+    /// Flux emitted by the surfaces and the point sources, lm.
     pub emitted_lm: f64,
+    /// Of it, the point sources' (external light), lm.
+    pub point_source_lm: f64,
     pub absorbed_lm: f64,
     /// Light that met nothing (left through openings).
     pub escaped_lm: f64,
@@ -488,13 +491,106 @@ impl Radiosity {
     }
 }
 
-/// Solves `system`. `observer` sees the stages "form factors" (rows) and "solve" (iterations) and
+/// Light that reaches the patches from sources outside the system (point sources with their
+/// intensity distributions), before any reflection.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ExternalLight {
+    /// Irradiance of each element (two per patch), lx.
+    pub irradiance: Vec<f64>,
+    /// Flux the sources emit, lm; what does not reach a patch escapes.
+    pub flux: f64,
+}
+
+/// The irradiance of every element from point sources, and their flux. The flux a triangle gets
+/// from a source is ∫ I(ω) V(ω) dω over the solid angle it fills: its four halved-edge parts each
+/// with its exact solid angle (van Oosterom & Strackee 1983), the intensity I and the visibility V
+/// (a shadow ray) at its centroid. An isotropic source in full view is exact; the side of the
+/// triangle that faces the source receives.
+pub fn point_source_light(system: &System, sources: &[crate::lighting::PointSource]) -> ExternalLight {
+    use crate::bvh::{offset_ray_origin, Ray};
+    let n = system.element_count();
+    let flux = sources.iter().map(|s| s.distribution.total_flux()).sum();
+    if sources.is_empty() {
+        return ExternalLight { irradiance: vec![0.0; n], flux };
+    }
+    let scene = &system.scene;
+    let per_triangle: Vec<[f64; 2]> = (0..scene.len())
+        .into_par_iter()
+        .map(|t| {
+            let [a, b, c] = scene.triangles[t];
+            let normal = scene.normals[t];
+            let centroid = (a + b + c) / 3.0;
+            let (ab, bc, ca) = ((a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0);
+            let parts = [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]];
+            let mut sides = [0.0; 2];
+            for s in sources {
+                let facing = normal.dot(s.position - centroid);
+                if facing == 0.0 || !facing.is_finite() {
+                    continue;
+                }
+                let (side, n) = if facing > 0.0 { (0, normal) } else { (1, -normal) };
+                for part in &parts {
+                    let x = (part[0] + part[1] + part[2]) / 3.0;
+                    let towards = (x - s.position).normalize_or_zero();
+                    let local = match s.orientation {
+                        Some(rotation) => rotation.transpose() * towards,
+                        None => towards,
+                    };
+                    let intensity = s.distribution.intensity(local);
+                    if intensity <= 0.0 {
+                        continue;
+                    }
+                    let origin = offset_ray_origin(x, n);
+                    if scene.bvh.any_hit(&Ray { origin, dir: s.position - origin }, 1.0 - 1e-9) {
+                        continue;
+                    }
+                    sides[side] += intensity * solid_angle(part.map(|p| p - s.position));
+                }
+            }
+            sides
+        })
+        .collect();
+    let mut irradiance = vec![0.0; n];
+    for (t, sides) in per_triangle.iter().enumerate() {
+        let p = system.triangle_patch[t] as usize;
+        for side in 0..2 {
+            irradiance[2 * p + side] += sides[side];
+        }
+    }
+    for (e, h) in irradiance.iter_mut().enumerate() {
+        let a = system.element_area(e);
+        *h = if a > 0.0 { *h / a } else { 0.0 };
+    }
+    ExternalLight { irradiance, flux }
+}
+
+/// The solid angle (sr) of the triangle with corners `v` (relative to the eye): van Oosterom &
+/// Strackee, tan(Ω/2) = |a·(b×c)| / (abc + (a·b)c + (a·c)b + (b·c)a).
+fn solid_angle(v: [DVec3; 3]) -> f64 {
+    let [a, b, c] = v;
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let numerator = a.dot(b.cross(c)).abs();
+    let denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    2.0 * numerator.atan2(denominator)
+}
+
+/// Solves `system`; see [`solve_with`].
+pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> Result<Radiosity> {
+    solve_with(system, params, None, observer)
+}
+
+/// Solves `system` with the light of `external` sources added. `observer` sees the stages "form factors" (rows) and "solve" (iterations) and
 /// can cancel.
 ///
 /// Errors: a tolerance that is not positive, stored form factors above the memory limit (with
 /// [`Storage::Stored`], or Gauss–Seidel), on-demand storage with Gauss–Seidel, a scene that emits
 /// nothing, [`Error::Cancelled`].
-pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> Result<Radiosity> {
+pub fn solve_with(
+    system: &System,
+    params: &SolveParams,
+    external: Option<&ExternalLight>,
+    observer: &dyn Observer,
+) -> Result<Radiosity> {
     if !(params.tolerance.is_finite() && params.tolerance > 0.0) {
         return Err(Error::InvalidParameter(format!(
             "radiosity: tolerance must be positive, got {}",
@@ -504,9 +600,20 @@ pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> 
     if params.max_iterations == 0 {
         return Err(Error::InvalidParameter("radiosity: max_iterations must be at least 1".into()));
     }
-    let emitted = system.emitted_flux();
+    if let Some(x) = external {
+        if x.irradiance.len() != system.element_count() || !(x.flux.is_finite() && x.flux >= 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "radiosity: {} external irradiances for {} elements, flux {}",
+                x.irradiance.len(),
+                system.element_count(),
+                x.flux
+            )));
+        }
+    }
+    let external_flux = external.map_or(0.0, |x| x.flux);
+    let emitted = system.emitted_flux() + external_flux;
     if emitted <= 0.0 {
-        return Err(Error::InvalidParameter("radiosity: no surface emits light".into()));
+        return Err(Error::InvalidParameter("radiosity: nothing emits light".into()));
     }
     let stored = match (params.storage, params.solver) {
         (Storage::OnDemand, Solver::GaussSeidel) => {
@@ -538,6 +645,9 @@ pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> 
     let form_factor_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut state = State::new(system);
+    if let Some(x) = external {
+        state.receive_external(system, x);
+    }
     let mut renderer = rows::Renderer::default();
     let mut on_demand = Vec::new();
     let mut hemicubes_on_demand = 0usize;
@@ -659,6 +769,7 @@ pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> 
         direct_irradiance: state.direct,
         surfaces,
         emitted_lm: emitted,
+        point_source_lm: external_flux,
         absorbed_lm: absorbed_total,
         escaped_lm: state.escaped,
         unshot_lm: unshot,
@@ -705,6 +816,34 @@ impl State {
             absorbed: vec![0.0; n],
             escaped: 0.0,
         }
+    }
+
+    /// Light from outside the system arrives: each element absorbs, reflects and transmits it as
+    /// if shot; what reaches no element escapes.
+    fn receive_external(&mut self, system: &System, x: &ExternalLight) {
+        let mut landed = 0.0;
+        for (f, &h) in x.irradiance.iter().enumerate() {
+            if h <= 0.0 {
+                continue;
+            }
+            let a = self.area[f];
+            let phi = h * a;
+            landed += phi;
+            self.received[f] += phi;
+            self.direct[f] += h;
+            let reflected = system.reflectance[f] * phi;
+            let transmitted = system.transmittance[f] * phi;
+            self.absorbed[f] += phi - reflected - transmitted;
+            if reflected > 0.0 {
+                self.radiosity[f] += reflected / a;
+                self.unshot[f] += reflected / a;
+            }
+            if transmitted > 0.0 {
+                self.radiosity[f ^ 1] += transmitted / a;
+                self.unshot[f ^ 1] += transmitted / a;
+            }
+        }
+        self.escaped += x.flux - landed;
     }
 
     /// Flux received but not yet passed on, lm.

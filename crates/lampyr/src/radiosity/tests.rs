@@ -246,3 +246,42 @@ fn storage_and_solvers_agree_and_the_memory_limit_is_kept() {
     let p = plan(&system);
     assert!(p.rows == system.patch_count() && p.bytes > 0);
 }
+
+#[test]
+fn a_point_source_in_a_sphere_lights_it_as_an_integrating_sphere() {
+    // An isotropic source of Φ at the centre of a closed sphere of radius R reflecting ρ: the
+    // direct illuminance is Φ / (4π R²) everywhere, and with interreflection it is 1 / (1 − ρ)
+    // times that (the integrating sphere).
+    let mut mesh = primitives::geodesic_sphere(1.0, 3).unwrap();
+    mesh.flip();
+    let rho = 0.5;
+    let system =
+        build_system(&[opaque("sphere", mesh, rho, 0.0)], &SystemParams { resolution: 256, ..Default::default() })
+            .unwrap();
+    let intensity = 1000.0 / (4.0 * std::f64::consts::PI);
+    let source = crate::lighting::PointSource {
+        name: "bulb".into(),
+        position: DVec3::ZERO,
+        distribution: crate::photometry::IntensityDistribution::uniform(intensity).unwrap(),
+        orientation: None,
+    };
+    let light = point_source_light(&system, &[source]);
+    assert!((light.flux - 1000.0).abs() < 1e-6 * 1000.0, "{}", light.flux);
+    let r = solve_with(&system, &tight(), Some(&light), &Quiet).unwrap();
+    // The facets' solid angles close the sphere: all of Φ lands.
+    assert!(r.escaped_lm.abs() < 1e-9 * 1000.0, "{}", r.escaped_lm);
+    // An octant's triangle fills an eighth of the sphere.
+    let octant = super::solid_angle([DVec3::X, DVec3::Y, DVec3::Z]);
+    assert!((octant - std::f64::consts::PI / 2.0).abs() < 1e-14, "{octant}");
+    assert!(balance(&r) < 1e-12);
+    assert_eq!(r.point_source_lm, light.flux);
+    let direct_mean: f64 =
+        (0..system.patch_count()).map(|p| r.direct_irradiance[2 * p] * system.patch_area[p]).sum::<f64>()
+            / system.patch_area.iter().sum::<f64>();
+    for p in 0..system.patch_count() {
+        let (h, d) = (r.irradiance[2 * p], r.direct_irradiance[2 * p]);
+        // Each facet: direct plus the sphere's reflected light, ρ/(1 − ρ) of the mean direct.
+        let expected = d + rho / (1.0 - rho) * direct_mean;
+        assert!((h - expected).abs() < 2e-3 * expected, "patch {p}: {h} against {expected}");
+    }
+}

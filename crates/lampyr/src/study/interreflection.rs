@@ -93,10 +93,11 @@ pub fn radiosity_surfaces(
     Ok((out, from))
 }
 
-/// Builds and solves the radiosity system of the scene.
+/// Builds and solves the radiosity system of the scene, the point sources' light included.
 pub fn solve_scene(
     surfaces: &[SurfaceSetup],
     exitance: &[Vec<f64>],
+    point_sources: &[crate::lighting::PointSource],
     options: &RadiosityOptions,
     observer: &dyn Observer,
 ) -> Result<InterreflectionResult> {
@@ -113,7 +114,11 @@ pub fn solve_scene(
         storage: options.storage,
         memory_limit: (options.memory_limit_gib * (1u64 << 30) as f64) as u64,
     };
-    let solution = radiosity::solve(&system, &params, observer)?;
+    let external = (!point_sources.is_empty()).then(|| {
+        observer.stage("point sources on the patches", 0);
+        radiosity::point_source_light(&system, point_sources)
+    });
+    let solution = radiosity::solve_with(&system, &params, external.as_ref(), observer)?;
     let part_of_lamp = surface_of.iter().map(|&k| surfaces[k].emission.is_some()).collect();
     Ok(InterreflectionResult { options: options.clone(), system, solution, surface_of, part_of_lamp })
 }

@@ -278,7 +278,8 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
     if let Some(options) = &setup.radiosity {
         let started = Instant::now();
         // The emitters' own exitance (before the lamp's interreflection: the solve does that).
-        inter = Some(interreflection::solve_scene(&setup.surfaces, &exitances, options, observer)?);
+        inter =
+            Some(interreflection::solve_scene(&setup.surfaces, &exitances, &scene.point_sources, options, observer)?);
         timings.push(("radiosity".to_string(), started.elapsed().as_secs_f64()));
     }
 

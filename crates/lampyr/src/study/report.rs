@@ -252,6 +252,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             "energy".into(),
             json!({
                 k("emitted", u.flux): num(r.emitted_lm),
+                k("emitted_by_point_sources", u.flux): num(r.point_source_lm),
                 k("absorbed", u.flux): num(r.absorbed_lm),
                 k("escaped", u.flux): num(r.escaped_lm),
                 k("unshot", u.flux): num(r.unshot_lm),
