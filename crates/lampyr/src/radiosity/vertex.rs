@@ -116,15 +116,8 @@ pub fn false_colours(values: &[f64], low: f64, high: f64) -> Vec<[f32; 3]> {
         .iter()
         .map(|&v| {
             let c = colormap::colour(colormap::normalise(v, low, high));
-            // sRGB to linear, as glTF's COLOR_0 is linear.
-            c.map(|x| {
-                let s = x as f32 / 255.0;
-                if s <= 0.04045 {
-                    s / 12.92
-                } else {
-                    ((s + 0.055) / 1.055).powf(2.4)
-                }
-            })
+            // glTF's COLOR_0 is linear.
+            colormap::decode_srgb(c).map(|x| x as f32)
         })
         .collect()
 }
