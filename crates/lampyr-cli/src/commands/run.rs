@@ -59,6 +59,12 @@ impl Observer for Bars {
             bar.inc(done);
         }
     }
+    fn note(&self, message: &str) {
+        match self.bar.lock().expect("progress lock").as_ref() {
+            Some(bar) => bar.suspend(|| eprintln!("lampyr: {message}")),
+            None => eprintln!("lampyr: {message}"),
+        }
+    }
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -76,14 +82,6 @@ pub fn run(args: Args) -> Result<()> {
 
 /// Runs the study of `setup`, writes its files into `out` and prints the summary.
 pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> Result<()> {
-    if let Some(r) = &setup.radiosity {
-        let patches: usize = setup.surfaces.iter().map(|s| s.mesh.face_count()).sum();
-        eprintln!(
-            "lampyr: radiosity over about {patches} faces (before lamps are grouped and surfaces subdivided); \
-             the stored form factors are measured on a sample first and may take up to {:.1} GiB",
-            r.memory_limit_gib
-        );
-    }
     let bars = Bars { bar: Mutex::new(None) };
     let study = run_study(setup, &bars);
     bars.finish();
@@ -91,10 +89,10 @@ pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> 
     if let Some(inter) = &study.interreflection {
         let r = &inter.solution;
         eprintln!(
-            "lampyr: radiosity: {} patches, {} hemicubes, form factors {:.2} GiB {} ({:.1} s), {} {} {} to a residual of {:.2e} ({:.1} s)",
+            "lampyr: radiosity: {} patches, {} hemicubes, form factors {} {} ({:.1} s), {} {} {} to a residual of {:.2e} ({:.1} s)",
             inter.system.patch_count(),
             r.hemicubes,
-            r.form_factor_bytes as f64 / (1u64 << 30) as f64,
+            lampyr::radiosity::byte_size(r.form_factor_bytes),
             if r.stored { "stored" } else { "on demand" },
             r.form_factor_seconds,
             r.solver.name(),

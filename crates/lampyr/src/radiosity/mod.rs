@@ -625,6 +625,21 @@ pub fn solve_with(
         (storage, solver) => {
             let plan = plan(system);
             let fits = plan.bytes <= params.memory_limit;
+            observer.note(&format!(
+                "radiosity: {} patches, {} hemicubes; the stored form factors will take about {} \
+                 ({} rows of {:.0} entries; limit {}){}",
+                system.patch_count(),
+                plan.hemicubes,
+                byte_size(plan.bytes),
+                plan.rows,
+                plan.mean_entries,
+                byte_size(params.memory_limit),
+                if fits || solver == Solver::GaussSeidel || storage == Storage::Stored {
+                    ""
+                } else {
+                    ": above it, so they are computed on demand"
+                }
+            ));
             if !fits && (storage == Storage::Stored || solver == Solver::GaussSeidel) {
                 return Err(Error::Solver(format!(
                     "the stored form factors need about {:.2} GiB ({} rows of {:.0} entries), above the limit of {:.2} GiB: \
@@ -787,6 +802,15 @@ pub fn solve_with(
 
 fn gib(bytes: u64) -> f64 {
     bytes as f64 / (1u64 << 30) as f64
+}
+
+/// "12.3 MiB", "2.34 GiB".
+pub fn byte_size(bytes: u64) -> String {
+    if bytes >= 1 << 30 {
+        format!("{:.2} GiB", gib(bytes))
+    } else {
+        format!("{:.1} MiB", bytes as f64 / (1u64 << 20) as f64)
+    }
 }
 
 /// The shooting state, per element.

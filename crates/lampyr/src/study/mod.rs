@@ -33,6 +33,8 @@ pub trait Observer: Sync {
     fn cancelled(&self) -> bool {
         false
     }
+    /// Something the user should read before a long stage starts (the memory it will take).
+    fn note(&self, _message: &str) {}
 }
 
 /// No reports.
