@@ -1,0 +1,9 @@
+//! The STL reader on arbitrary bytes.
+#![no_main]
+
+mod common;
+
+use lampyr::io::Format;
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| common::check_mesh("fuzz.stl", Format::Stl, data));
