@@ -251,6 +251,8 @@ pub struct MeshBuilder {
     mesh: Mesh,
     object: u32,
     degenerate: usize,
+    /// Polygons whose ear clipping ran out of its budget and were fanned.
+    fanned: usize,
     next_face: u32,
     scratch: Vec<u32>,
 }
@@ -261,6 +263,7 @@ impl MeshBuilder {
             mesh: Mesh { name: name.into(), ..Default::default() },
             object: u32::MAX,
             degenerate: 0,
+            fanned: 0,
             next_face: 0,
             scratch: Vec::new(),
         }
@@ -333,7 +336,9 @@ impl MeshBuilder {
         }
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.clear();
-        triangulate(&self.mesh.vertices, corners, &mut scratch);
+        if !triangulate(&self.mesh.vertices, corners, &mut scratch) {
+            self.fanned += 1;
+        }
         let face = self.next_face;
         let mut added = 0;
         for tri in scratch.chunks_exact(3) {
@@ -357,8 +362,16 @@ impl MeshBuilder {
         Ok(added)
     }
 
-    /// Finishes the mesh, adding a warning that counts dropped degenerate triangles.
+    /// Finishes the mesh, adding warnings that count dropped degenerate triangles and polygons
+    /// fanned because ear clipping them would take too long.
     pub fn finish(mut self) -> Mesh {
+        if self.fanned > 0 {
+            self.mesh.warnings.push(format!(
+                "fanned {} non-convex polygon(s) with too many corners to ear-clip in time \
+                 (more than {EAR_TESTS_PER_CORNER} tests a corner)",
+                self.fanned
+            ));
+        }
         if self.degenerate > 0 {
             self.mesh.warnings.push(format!("dropped {} degenerate (zero-area) triangle(s)", self.degenerate));
         }
@@ -370,13 +383,20 @@ impl MeshBuilder {
     }
 }
 
+/// Corner-in-ear tests that ear clipping may spend per corner of a polygon. Ear clipping takes time
+/// quadratic in the corners (cubic at worst): past this budget the rest of the polygon is fanned, so
+/// that a file's reading time stays proportional to its size.
+pub const EAR_TESTS_PER_CORNER: usize = 1024;
+
 /// Triangulates polygon `corners` (indices into `vertices`) into `out` (three indices a triangle).
-/// Triangles and convex polygons are fanned; others are ear-clipped in the plane of Newell's normal.
-fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
+/// Triangles and convex polygons are fanned; others are ear-clipped in the plane of Newell's normal,
+/// within [`EAR_TESTS_PER_CORNER`] tests per corner. Returns false where that budget ran out and
+/// the rest was fanned.
+fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) -> bool {
     let n = corners.len();
     if n == 3 {
         out.extend_from_slice(corners);
-        return;
+        return true;
     }
     let pts: Vec<DVec3> = corners.iter().map(|&i| vertices[i as usize]).collect();
     let normal = newell_normal(&pts);
@@ -385,13 +405,14 @@ fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
         for i in 1..n - 1 {
             out.extend_from_slice(&[corners[0], corners[i], corners[i + 1]]);
         }
-        return;
+        return true;
     }
     // Ear clipping: repeatedly cut a convex corner whose triangle holds no other corner.
     let mut ring: Vec<usize> = (0..n).collect();
-    let mut guard = 0;
-    while ring.len() > 3 && guard < 2 * n * n {
-        guard += 1;
+    let budget = EAR_TESTS_PER_CORNER.saturating_mul(n);
+    let mut tests = 0usize;
+    let mut within_budget = true;
+    'clipping: while ring.len() > 3 {
         let m = ring.len();
         let mut cut = None;
         for k in 0..m {
@@ -399,6 +420,11 @@ fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
             let (a, b, c) = (pts[ia], pts[ib], pts[ic]);
             if triangle_cross(a, b, c).dot(normal) <= 0.0 {
                 continue;
+            }
+            tests += m;
+            if tests > budget {
+                within_budget = false;
+                break 'clipping;
             }
             // A corner that coincides with one of the ear's (a polygon bridged to its hole repeats
             // corners) does not block the ear.
@@ -424,6 +450,7 @@ fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
     for i in 1..ring.len() - 1 {
         out.extend_from_slice(&[corners[ring[0]], corners[ring[i]], corners[ring[i + 1]]]);
     }
+    within_budget
 }
 
 #[cfg(test)]

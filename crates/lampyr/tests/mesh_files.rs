@@ -345,7 +345,7 @@ fn truncated_files_are_errors_that_say_where() {
     let ply = bytes("ply/cube_binary.ply");
     let e = err_of("c.ply", &ply[..ply.len() - 3]);
     assert!(
-        e.starts_with("c.ply: list 'vertex_indices' says 3 entries, more than the bytes that remain (byte 435)"),
+        e.starts_with("c.ply: list 'vertex_indices' says 3 entries, more than the bytes that remain (byte 434)"),
         "{e}"
     );
     let ascii = bytes("ply/cube.ply");

@@ -109,24 +109,13 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Writes to `path` through a temporary file in the same folder, renamed at the end.
+/// Writes to `path` through a temporary file in the same folder, renamed at the end
+/// ([`lampyr::io::write_atomically_with`]).
 fn write_atomic(
     path: &Path,
     write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
 ) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let tmp =
-        dir.join(format!(".{}.tmp{}", path.file_name().unwrap_or_default().to_string_lossy(), std::process::id()));
-    let result = (|| -> std::io::Result<()> {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        write(&mut w)?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("cannot write {}", path.display()))
+    lampyr::io::write_atomically_with(path, write).with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn write_csv(path: &Path, m: &ViewFactorMatrix, labels: &[String]) -> Result<()> {

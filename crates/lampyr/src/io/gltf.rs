@@ -9,8 +9,13 @@
 //! TRIANGLE_STRIP and TRIANGLE_FAN are read, indexed or not, each triangle one face; POINTS and
 //! LINES primitives are skipped with a warning. Materials: name and `baseColorFactor` (RGB) as the
 //! diffuse colour. Skins and morph targets are not applied (the bind pose is read); cameras and
-//! lights are ignored. Coordinates are in the file's unit (glTF specifies metres). A scene that
-//! instances more than [`MAX_SCENE_VERTICES`] vertices in all is refused.
+//! lights are ignored. Coordinates are in the file's unit (glTF specifies metres).
+//!
+//! Memory: a node graph can instance one mesh many times, so a small file could otherwise ask for
+//! any amount of memory. A scene may instance at most [`MAX_INSTANCED_VERTICES`] vertices plus one
+//! per 12 bytes of the file, and [`MAX_INSTANCED_TRIANGLES`] triangles plus one per byte: the counts
+//! are added up from the accessors over the node graph before anything is read, and a scene past
+//! them is refused with the memory it would take.
 //!
 //! The JSON is parsed and validated by the `gltf` crate; the GLB container, buffers and accessors
 //! are read here, with every offset, stride and count checked against the bytes that hold them.
@@ -24,9 +29,15 @@ use gltf::mesh::Mode;
 
 /// Deepest node nesting read.
 pub const MAX_NODE_DEPTH: usize = 256;
-/// Most vertices the whole scene may instance: a small file whose nodes all reuse one big mesh would
-/// otherwise grow without bound.
-pub const MAX_SCENE_VERTICES: usize = 1 << 27;
+/// Vertices any scene may instance beyond one per 12 bytes of its file (what the file could hold
+/// itself): a small file whose nodes all reuse one big mesh would otherwise grow without bound.
+/// 2^24 vertices take 384 MiB.
+pub const MAX_INSTANCED_VERTICES: usize = 1 << 24;
+/// Triangles any scene may instance beyond one per byte of its file. 2^24 triangles take 384 MiB.
+pub const MAX_INSTANCED_TRIANGLES: usize = 1 << 24;
+/// Bytes a vertex (its position) and a triangle (corners, face, object, material) take in a mesh.
+const VERTEX_BYTES: usize = 24;
+const TRIANGLE_BYTES: usize = 24;
 /// Most elements of an accessor that has no buffer view (its values are zeros, or sparse).
 const MAX_VIEWLESS_COUNT: usize = 1 << 20;
 
@@ -45,7 +56,14 @@ pub(crate) fn read(source: &Source, bytes: &[u8]) -> Result<Mesh> {
     validate(source, &root)?;
     let document = gltf::Document::from_json_without_validation(root);
     let buffers = load_buffers(source, &document, blob)?;
-    let mut reader = Reader { source, buffers, builder: MeshBuilder::new(source.stem()), materials: Vec::new() };
+    let mut reader = Reader {
+        source,
+        buffers,
+        builder: MeshBuilder::new(source.stem()),
+        materials: Vec::new(),
+        max_vertices: MAX_INSTANCED_VERTICES.saturating_add(bytes.len() / 12),
+        max_triangles: MAX_INSTANCED_TRIANGLES.saturating_add(bytes.len()),
+    };
     reader.materials = vec![None; document.materials().len()];
     reader.walk(&document)?;
     Ok(reader.builder.finish())
@@ -54,7 +72,22 @@ pub(crate) fn read(source: &Source, bytes: &[u8]) -> Result<Mesh> {
 /// Validates the document (every index in range, required fields present, ...), tolerating the
 /// missing POSITION `min`/`max` that some exporters leave out.
 fn validate(source: &Source, root: &gltf::json::Root) -> Result<()> {
-    use gltf::json::validation::{Error as Invalid, Validate};
+    use gltf::json::validation::{Checked, Error as Invalid, Validate};
+    // The `gltf` crate's check of a POSITION accessor's bounds indexes the accessors before their
+    // indices are checked: check those first.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if let Some(index) = primitive.attributes.get(&Checked::Valid(gltf::json::mesh::Semantic::Positions)) {
+                if index.value() >= root.accessors.len() {
+                    return Err(source.error(format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} of {}",
+                        index.value(),
+                        root.accessors.len()
+                    )));
+                }
+            }
+        }
+    }
     let mut errors = Vec::new();
     root.validate(root, gltf::json::Path::new, &mut |path, error| {
         let path = path().to_string();
@@ -188,6 +221,9 @@ struct Reader<'a> {
     builder: MeshBuilder,
     /// Builder index of each glTF material, once used.
     materials: Vec<Option<u32>>,
+    /// Most vertices and triangles the scene may instance (see the module's notes on memory).
+    max_vertices: usize,
+    max_triangles: usize,
 }
 
 impl Reader<'_> {
@@ -206,6 +242,8 @@ impl Reader<'_> {
         let mut visited = vec![false; nodes.len()];
         let mut skipped: Vec<(Mode, usize)> = Vec::new();
         let mut stack: Vec<(usize, DMat4, usize)> = Vec::new();
+        // The nodes with a mesh and their world transforms, in the order they are read.
+        let mut placed: Vec<(usize, DMat4)> = Vec::new();
         for &root in &roots {
             if visited[root] {
                 continue; // a root listed twice, or shared by two scenes
@@ -215,8 +253,8 @@ impl Reader<'_> {
             while let Some((index, parent, depth)) = stack.pop() {
                 let node = &nodes[index];
                 let world = parent * DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
-                if let Some(mesh) = node.mesh() {
-                    self.read_mesh(node, &mesh, world, &mut skipped)?;
+                if node.mesh().is_some() {
+                    placed.push((index, world));
                 }
                 let children: Vec<usize> = node.children().map(|c| c.index()).collect();
                 for &child in children.iter().rev() {
@@ -235,10 +273,63 @@ impl Reader<'_> {
                 }
             }
         }
+        self.check_allowance(&nodes, &placed)?;
+        for &(index, world) in &placed {
+            let node = &nodes[index];
+            if let Some(mesh) = node.mesh() {
+                self.read_mesh(node, &mesh, world, &mut skipped)?;
+            }
+        }
         for (mode, count) in skipped {
             self.builder.warn(format!("skipped {count} primitive(s) of mode {mode:?} (not triangles)"));
         }
         Ok(())
+    }
+
+    /// Adds up the vertices and triangles the placed meshes instance (from the accessors' counts,
+    /// each checked against the bytes that hold it) and refuses, stating the memory it would take,
+    /// a scene past [`Reader::max_vertices`] or [`Reader::max_triangles`]; before anything is read.
+    fn check_allowance(&self, nodes: &[gltf::Node], placed: &[(usize, DMat4)]) -> Result<()> {
+        let (mut vertices, mut triangles) = (0usize, 0usize);
+        for &(index, _) in placed {
+            let Some(mesh) = nodes[index].mesh() else { continue };
+            for primitive in mesh.primitives().filter(|p| is_triangles(p.mode())) {
+                let here = format!("mesh {} primitive {}", mesh.index(), primitive.index());
+                let Some(positions) = primitive.get(&gltf::Semantic::Positions) else { continue };
+                self.check_accessor(&positions, &here)?;
+                let mut count = positions.count();
+                vertices = vertices.saturating_add(count);
+                if let Some(accessor) = primitive.indices() {
+                    self.check_accessor(&accessor, &here)?;
+                    count = accessor.count();
+                }
+                let added = if primitive.mode() == Mode::Triangles { count / 3 } else { count.saturating_sub(2) };
+                triangles = triangles.saturating_add(added);
+            }
+        }
+        if vertices > self.max_vertices || triangles > self.max_triangles {
+            let bytes = vertices.saturating_mul(VERTEX_BYTES).saturating_add(triangles.saturating_mul(TRIANGLE_BYTES));
+            return Err(self.source.error(format!(
+                "the scene instances {vertices} vertices and {triangles} triangles ({} MiB), more than this \
+                 file may ({} vertices, {} triangles)",
+                bytes >> 20,
+                self.max_vertices,
+                self.max_triangles
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks that an accessor's elements lie within its buffer view (or, without a view, that it
+    /// has at most [`MAX_VIEWLESS_COUNT`] elements).
+    fn check_accessor(&self, accessor: &gltf::Accessor, here: &str) -> Result<()> {
+        let count = accessor.count();
+        let err = |what: String| self.source.error(format!("{here}: accessor {} {what}", accessor.index()));
+        match accessor.view() {
+            Some(view) => self.view_data(&view, accessor.offset(), count, accessor.size()).map(drop).map_err(err),
+            None if count <= MAX_VIEWLESS_COUNT => Ok(()),
+            None => Err(err(format!("has {count} elements and no buffer view (at most {MAX_VIEWLESS_COUNT})"))),
+        }
     }
 
     fn read_mesh(
@@ -253,7 +344,7 @@ impl Reader<'_> {
         let mirrored = world.determinant() < 0.0;
         for primitive in mesh.primitives() {
             let mode = primitive.mode();
-            if matches!(mode, Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
+            if !is_triangles(mode) {
                 match skipped.iter_mut().find(|(m, _)| *m == mode) {
                     Some(entry) => entry.1 += 1,
                     None => skipped.push((mode, 1)),
@@ -265,11 +356,15 @@ impl Reader<'_> {
                 .get(&gltf::Semantic::Positions)
                 .ok_or_else(|| self.source.error(format!("{here} has no POSITION")))?;
             let points = self.read_positions(&positions, &here)?;
-            if self.builder.vertex_count().saturating_add(points.len()) > MAX_SCENE_VERTICES {
-                return Err(self
-                    .source
-                    .error(format!("node {} would take the scene past {MAX_SCENE_VERTICES} vertices", node.index())));
-            }
+            let n = points.len();
+            let indices = match primitive.indices() {
+                Some(accessor) => self.read_indices(&accessor, &here)?,
+                None => (0..n as u32).collect(),
+            };
+            let triangles = match mode {
+                Mode::Triangles => indices.len() / 3,
+                _ => indices.len().saturating_sub(2),
+            };
             let first = self.builder.vertex_count() as u32;
             for (v, p) in points.iter().enumerate() {
                 let q = world.transform_point3(DVec3::from_array(*p));
@@ -280,18 +375,9 @@ impl Reader<'_> {
                 }
                 self.builder.add_vertex(q);
             }
-            let n = points.len();
-            let indices = match primitive.indices() {
-                Some(accessor) => self.read_indices(&accessor, &here)?,
-                None => (0..n as u32).collect(),
-            };
             let material = match primitive.material().index() {
                 None => NO_MATERIAL,
                 Some(m) => self.material(&primitive.material(), m),
-            };
-            let triangles = match mode {
-                Mode::Triangles => indices.len() / 3,
-                _ => indices.len().saturating_sub(2),
             };
             if mode == Mode::Triangles && indices.len() % 3 != 0 {
                 self.builder.warn(format!("{here}: ignored {} index(es) after the last triangle", indices.len() % 3));
@@ -412,6 +498,19 @@ impl Reader<'_> {
         count: usize,
         size: usize,
     ) -> std::result::Result<impl Iterator<Item = &'b [u8]> + 'b, String> {
+        let (data, stride) = self.view_data(view, offset, count, size)?;
+        Ok((0..count).map(move |k| &data[offset + k * stride..offset + k * stride + size]))
+    }
+
+    /// The bytes of a buffer view and its stride, checked to hold `count` elements of `size` bytes
+    /// from byte `offset`.
+    fn view_data(
+        &self,
+        view: &gltf::buffer::View,
+        offset: usize,
+        count: usize,
+        size: usize,
+    ) -> std::result::Result<(&[u8], usize), String> {
         let buffer = &self.buffers[view.buffer().index()];
         let data = view.offset().checked_add(view.length()).and_then(|end| buffer.get(view.offset()..end)).ok_or_else(
             || format!("uses buffer view {}, which runs past its buffer of {} bytes", view.index(), buffer.len()),
@@ -434,8 +533,13 @@ impl Reader<'_> {
                 ))
             }
         }
-        Ok((0..count).map(move |k| &data[offset + k * stride..offset + k * stride + size]))
+        Ok((data, stride))
     }
+}
+
+/// Whether primitives of `mode` are read (triangles, strips and fans; not points or lines).
+fn is_triangles(mode: Mode) -> bool {
+    matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan)
 }
 
 fn le_uint(bytes: &[u8]) -> u32 {

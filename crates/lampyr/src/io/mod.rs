@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use crate::{Error, Mesh, Result, Unit};
 
+pub mod atomic;
 mod bytes;
 pub mod gltf;
 pub mod obj;
@@ -20,7 +21,8 @@ pub mod tds;
 mod text;
 pub mod write;
 
-pub use write::{save_mesh, write_atomically, write_ply_with_values};
+pub use atomic::{write_atomically, write_atomically_with};
+pub use write::{save_mesh, write_ply_with_values};
 
 /// Options for reading a mesh file.
 #[derive(Clone, Copy, Debug, Default)]

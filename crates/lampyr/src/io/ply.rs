@@ -210,9 +210,23 @@ enum Values<'a> {
 
 impl Values<'_> {
     fn at(&self, source: &Source, what: String) -> crate::Error {
+        self.at_byte(source, what, self.offset())
+    }
+
+    /// An error at the current line (ASCII) or at byte `offset` (binary: where the element or value
+    /// at fault starts, as [`Values::offset`] gave it before reading).
+    fn at_byte(&self, source: &Source, what: String, offset: usize) -> crate::Error {
         match self {
             Values::Ascii { line, .. } => source.error_at_line(*line, what),
-            Values::Binary(c) => source.error(format!("{what} (byte {})", c.pos())),
+            Values::Binary(_) => source.error(format!("{what} (byte {offset})")),
+        }
+    }
+
+    /// Byte offset of the next read.
+    fn offset(&self) -> usize {
+        match self {
+            Values::Ascii { pos, .. } => *pos,
+            Values::Binary(c) => c.pos(),
         }
     }
 
@@ -323,10 +337,11 @@ pub(crate) fn read(source: &Source, bytes: &[u8]) -> Result<Mesh> {
                 };
                 vertices.reserve(count);
                 for v in 0..count {
+                    let start = values.offset();
                     read_row(source, &mut values, element, &mut row, |_, _| Ok(()))?;
                     let p = [row[x], row[y], row[z]];
                     if let Some(bad) = non_finite(p) {
-                        return Err(values.at(source, format!("vertex {v} has coordinate {bad}")));
+                        return Err(values.at_byte(source, format!("vertex {v} has coordinate {bad}"), start));
                     }
                     vertices.push(DVec3::from_array(p));
                 }
@@ -341,30 +356,35 @@ pub(crate) fn read(source: &Source, bytes: &[u8]) -> Result<Mesh> {
                 let material = element.scalar("material");
                 faces.reserve(count);
                 for f in 0..count {
+                    let start = values.offset();
                     read_row(source, &mut values, element, &mut row, |p, index| {
                         if p != list {
                             return Ok(());
                         }
-                        if index < 0.0 || index >= vertex_count as f64 {
+                        // A float index that is NaN or not whole is as wrong as one out of range.
+                        if index.is_nan() || index < 0.0 || index >= vertex_count as f64 || index.fract() != 0.0 {
                             return Err(format!("face {f} uses vertex {index} of {vertex_count}"));
                         }
                         corners.push(index as u32);
                         Ok(())
                     })?;
-                    let start = faces.last().map_or(0, |l| l.0);
-                    if corners.len() - start < 3 {
-                        return Err(values.at(
+                    let first = faces.last().map_or(0, |l| l.0);
+                    if corners.len() - first < 3 {
+                        return Err(values.at_byte(
                             source,
-                            format!("face {f} has {} corners (at least 3 needed)", corners.len() - start),
+                            format!("face {f} has {} corners (at least 3 needed)", corners.len() - first),
+                            start,
                         ));
                     }
                     let object = match object.map(|o| row[o]) {
                         None => 0,
                         Some(o) if o >= 0.0 && (o as usize) < header.objects.len() => o as u32,
                         Some(o) => {
-                            return Err(
-                                values.at(source, format!("face {f} names object {o} of {}", header.objects.len()))
-                            )
+                            return Err(values.at_byte(
+                                source,
+                                format!("face {f} names object {o} of {}", header.objects.len()),
+                                start,
+                            ))
                         }
                     };
                     let material = match material.map(|m| row[m]) {
@@ -372,9 +392,11 @@ pub(crate) fn read(source: &Source, bytes: &[u8]) -> Result<Mesh> {
                         Some(m) if m < 0.0 => NO_MATERIAL,
                         Some(m) if (m as usize) < header.materials.len() => m as u32,
                         Some(m) => {
-                            return Err(
-                                values.at(source, format!("face {f} names material {m} of {}", header.materials.len()))
-                            )
+                            return Err(values.at_byte(
+                                source,
+                                format!("face {f} names material {m} of {}", header.materials.len()),
+                                start,
+                            ))
                         }
                     };
                     faces.push((corners.len(), object, material));
@@ -431,14 +453,20 @@ fn read_row(
             row.push(values.read(source, property.value)?);
             continue;
         };
+        let at = values.offset();
         let n = values.read(source, count_type)?;
+        if n.is_nan() || n.fract() != 0.0 {
+            let what = format!("list '{}' says {n} entries, not a whole number", property.name);
+            return Err(values.at_byte(source, what, at));
+        }
         if n < 0.0 || (n as u64).saturating_mul(values.min_size(property.value)) > values.remaining() as u64 {
-            return Err(values
-                .at(source, format!("list '{}' says {n} entries, more than the bytes that remain", property.name)));
+            let what = format!("list '{}' says {n} entries, more than the bytes that remain", property.name);
+            return Err(values.at_byte(source, what, at));
         }
         for _ in 0..n as u64 {
+            let at = values.offset();
             let v = values.read(source, property.value)?;
-            list_entry(p, v).map_err(|m| values.at(source, m))?;
+            list_entry(p, v).map_err(|m| values.at_byte(source, m, at))?;
         }
         row.push(n);
     }
@@ -518,8 +546,8 @@ mod tests {
             (ascii("0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n"), "scan.ply:13: '1.5' is not an integer".into()),
             (ascii("0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), "scan.ply:13: face 0 uses vertex -1 of 3".into()),
             (binary_square(false, 4_000_000_000).0, "scan.ply: element 'face' says 4000000000 items but only 6 bytes remain (at least 8000000000 needed) (byte".into()),
-            (long_list, format!("scan.ply: list 'vertex_index' says 60000 entries, more than the bytes that remain (byte {})", faces_at + 2)),
-            (bad_index, format!("scan.ply: face 0 uses vertex 4 of 4 (byte {})", faces_at + 5)),
+            (long_list, format!("scan.ply: list 'vertex_index' says 60000 entries, more than the bytes that remain (byte {faces_at})")),
+            (bad_index, format!("scan.ply: face 0 uses vertex 4 of 4 (byte {})", faces_at + 4)),
             (square[..header + 106].to_vec(), truncated),
             (square[..header + 48].to_vec(), short),
             (b"ply\nformat ascii 1.0\nelement vertex 3\n".to_vec(), "scan.ply: the header has no 'end_header' line".into()),

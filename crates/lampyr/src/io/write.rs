@@ -12,9 +12,9 @@
 //! and materials, f32.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use super::atomic::write_atomically;
 use super::Format;
 use crate::geometry::triangle_normal;
 use crate::mesh::NO_MATERIAL;
@@ -57,24 +57,6 @@ pub fn write_ply_with_values(path: &Path, mesh: &Mesh, vertex_values: &[(&str, &
         }
     }
     write_atomically(path, &ply_bytes(mesh, vertex_values))
-}
-
-/// Writes `bytes` to a temporary file beside `path` and renames it over `path`, so that an interrupted
-/// write never leaves a half-written file.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path.file_name().ok_or_else(|| Error::InvalidParameter(format!("{}: no file name", path.display())))?;
-    let temporary: PathBuf = path.with_file_name(format!(".{}.{}.partial", name.to_string_lossy(), std::process::id()));
-    let written = (|| {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(bytes)?;
-        file.sync_all()
-    })();
-    let result = written.and_then(|()| std::fs::rename(&temporary, path));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(Error::io(path, e));
-    }
-    Ok(())
 }
 
 /// The mesh's faces as polygons: for each face, its corners and its first triangle. A face whose

@@ -371,7 +371,7 @@ impl LdtFile {
     pub fn write(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
         let text = self.to_ldt_string()?;
-        std::fs::write(path, text).map_err(|e| Error::io(path, e))
+        crate::io::write_atomically(path, text.as_bytes())
     }
 }
 

@@ -480,7 +480,7 @@ impl IesFile {
     pub fn write(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
         let text = self.to_lm63_2019()?;
-        std::fs::write(path, text).map_err(|e| Error::io(path, e))
+        crate::io::write_atomically(path, text.as_bytes())
     }
 }
 

@@ -7,9 +7,7 @@
 //! the largest coverage of its pieces at each pixel, so joints of a polyline are not drawn twice.
 //! Text is the bitmap [`font`], scaled by whole pixels and never blended.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use super::font;
 use crate::{Error, Result};
@@ -283,17 +281,7 @@ impl Image {
     /// renamed over `path`, so that an interrupted run never leaves a half-written picture.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
-        let bytes = self.to_png_bytes()?;
-        let temporary = temporary_path(path);
-        let written = std::fs::File::create(&temporary).and_then(|mut file| {
-            file.write_all(&bytes)?;
-            file.sync_all()
-        });
-        let renamed = written.and_then(|()| std::fs::rename(&temporary, path));
-        renamed.map_err(|error| {
-            let _ = std::fs::remove_file(&temporary);
-            Error::io(path, error)
-        })
+        crate::io::write_atomically(path, &self.to_png_bytes()?)
     }
 }
 
@@ -312,15 +300,6 @@ pub fn text_box(x: i64, y: i64, text: &str, scale: usize, h: HAlign, v: VAlign) 
         VAlign::Bottom => y - height,
     };
     (left, top, w, height)
-}
-
-/// A name for the temporary file beside `path`, `.NAME.PID-N.tmp` (hidden on Unix), with N counting
-/// the writes of this process so that threads writing the same picture do not share one.
-fn temporary_path(path: &Path) -> PathBuf {
-    static WRITES: AtomicU64 = AtomicU64::new(0);
-    let n = WRITES.fetch_add(1, Ordering::Relaxed);
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "image.png".into());
-    path.with_file_name(format!(".{name}.{}-{n}.tmp", std::process::id()))
 }
 
 /// Appends the drawn pieces of segment a–b under `dash`, starting `phase` pixels into the pattern;

@@ -1,7 +1,9 @@
-//! The files of a study, in one folder; each is written to a temporary name and renamed, so an
-//! interrupted run leaves no half-written file:
+//! The files of a study, in one folder; each is written to a temporary name and renamed
+//! ([`crate::io::atomic`]), so an interrupted run leaves no half-written file:
 //!
-//! - `report.json` ([`super::report`]), written last;
+//! - `report.json` ([`super::report`]), written last: a report from an earlier run is removed
+//!   before the first file is written, so a folder that holds `report.json` holds the files of a run
+//!   that finished writing (those it lists);
 //! - `lamp.ies` (LM-63-2019) and `lamp.ldt` (EULUMDAT): the intensity distribution;
 //! - `illuminance_NAME.csv` for every receiver: its points and their illuminance;
 //! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (per-vertex
@@ -14,6 +16,7 @@ use std::path::Path;
 use super::report::{report, Units};
 use super::{ReceiverResult, Study};
 use crate::geometry::DVec3;
+use crate::io::atomic::remove_stale_temporaries;
 use crate::io::{write_atomically, write_ply_with_values};
 use crate::photometry::eulumdat::{LampSet, LdtFile};
 use crate::photometry::ies::{file_generation_type, IesFile, LuminousOpening};
@@ -36,6 +39,12 @@ pub fn file_stem(name: &str) -> String {
 pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
     std::fs::create_dir_all(folder).map_err(|e| Error::io(folder, e))?;
     let out = &study.setup.output;
+    // Leftovers of a run that was killed while writing here, and the report of an earlier run.
+    remove_stale_temporaries(folder)?;
+    let old_report = folder.join("report.json");
+    if out.report && old_report.is_file() {
+        std::fs::remove_file(&old_report).map_err(|e| Error::io(&old_report, e))?;
+    }
     let u = Units::of(study.setup.radiometric);
     let mut files = Vec::new();
 

@@ -1,0 +1,163 @@
+//! A `lampyr run` stopped part-way (SIGKILL, or SIGINT as Ctrl-C sends) leaves no half-written file:
+//! every file under a real name is the complete file of an uninterrupted run, byte for byte; what
+//! else is left has a temporary name (`.NAME.PID-N.partial`), and the next run into the folder
+//! removes it. `report.json`, written last, is there only when the run finished writing.
+#![cfg(unix)]
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use lampyr::io::atomic::parse_temporary_name;
+
+/// A globe lamp and three receivers, every output on: 14 files, written in about a third of a
+/// second after about a second of computing.
+const SCENE: &str = r#"
+[[surface]]
+name = "lamp"
+generator = { kind = "globe", diameter_mm = 60, base = false, segments_along = 4 }
+emit = { flux_lm = 800 }
+
+[[receiver]]
+name = "floor"
+kind = "grid"
+centre_m = [0, 0, -1]
+size_m = [2, 2]
+cells = [6, 6]
+
+[[receiver]]
+name = "wall-a"
+kind = "grid"
+centre_m = [1, 0, 0]
+normal = [-1, 0, 0]
+u_axis = [0, 1, 0]
+size_m = [2, 2]
+cells = [6, 6]
+
+[[receiver]]
+name = "wall-b"
+kind = "grid"
+centre_m = [-1, 0, 0]
+normal = [1, 0, 0]
+u_axis = [0, 1, 0]
+size_m = [2, 2]
+cells = [6, 6]
+
+[analysis]
+self_interception = false
+intensity = true
+c_step_deg = 30
+gamma_step_deg = 10
+photometric_distance = false
+
+[output]
+report = true
+ies = true
+ldt = true
+png = true
+csv = true
+ply = true
+"#;
+
+fn start(dir: &Path, out: &str) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_lampyr"))
+        .args(["run", "scene.toml", "--out", out])
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the binary starts")
+}
+
+/// The files of a folder by name, with their bytes.
+fn files(folder: &Path) -> BTreeMap<String, Vec<u8>> {
+    let Ok(entries) = std::fs::read_dir(folder) else { return BTreeMap::new() };
+    entries
+        .map(|e| {
+            let e = e.unwrap();
+            (e.file_name().into_string().unwrap(), std::fs::read(e.path()).unwrap_or_default())
+        })
+        .collect()
+}
+
+/// How a stopped run left its folder.
+struct Stopped {
+    /// The run was still going when it was signalled.
+    signalled_while_running: bool,
+    /// Files under real names, and temporary files.
+    complete: usize,
+    temporary: Vec<String>,
+}
+
+/// Runs into `out`, stops the run with `signal` once the folder holds `entries` names (real or
+/// temporary), and checks what is left against `reference`.
+fn stop_and_check(dir: &Path, out: &str, entries: usize, signal: &str, reference: &BTreeMap<String, Vec<u8>>) -> Stopped {
+    let folder = dir.join(out);
+    let mut child = start(dir, out);
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let mut signalled_while_running = false;
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        let seen = std::fs::read_dir(&folder).map(|d| d.count()).unwrap_or(0);
+        if seen >= entries || Instant::now() > deadline {
+            let status = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
+            signalled_while_running = status.success();
+            break;
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    child.wait().unwrap();
+    let mut stopped = Stopped { signalled_while_running, complete: 0, temporary: Vec::new() };
+    for (name, bytes) in files(&folder) {
+        if let Some((file, _)) = parse_temporary_name(&name) {
+            assert!(reference.contains_key(file), "{out}: temporary {name} of a file the run does not write");
+            stopped.temporary.push(name);
+            continue;
+        }
+        let want = reference.get(&name).unwrap_or_else(|| panic!("{out}: unexpected file {name}"));
+        assert!(bytes == *want, "{out}: {name} has {} bytes, not the {} of the complete file", bytes.len(), want.len());
+        stopped.complete += 1;
+    }
+    if stopped.signalled_while_running {
+        assert!(!folder.join("report.json").exists() || stopped.complete == reference.len(), "{out}: report.json of an unfinished run");
+    }
+    stopped
+}
+
+#[test]
+fn killed_runs_leave_only_complete_files_and_clearly_temporary_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
+    let status = start(dir.path(), "reference").wait().unwrap();
+    assert!(status.success());
+    let reference = files(&dir.path().join("reference"));
+    assert_eq!(reference.len(), 14, "{:?}", reference.keys());
+    assert!(reference.keys().all(|n| parse_temporary_name(n).is_none()));
+
+    // Stop runs as their folders fill: after the first name appears, and further on; by kill and
+    // by SIGINT (what Ctrl-C sends).
+    let mut mid_write = 0;
+    let mut leftovers = None;
+    for (k, entries) in [1, 2, 4, 7, 10, 13].into_iter().enumerate() {
+        let signal = if k % 2 == 0 { "-KILL" } else { "-INT" };
+        let out = format!("stopped-{k}");
+        let stopped = stop_and_check(dir.path(), &out, entries, signal, &reference);
+        if stopped.signalled_while_running && stopped.complete < reference.len() {
+            mid_write += 1;
+        }
+        if !stopped.temporary.is_empty() {
+            leftovers = Some(out);
+        }
+    }
+    assert!(mid_write >= 3, "only {mid_write} of 6 runs were stopped while writing");
+
+    // A later run into a folder a stopped run left: its temporary files are gone, every file complete.
+    // One more leftover, as a kill at just the wrong moment leaves it, makes sure there is one.
+    let folder = leftovers.unwrap_or_else(|| "stopped-0".to_string());
+    std::fs::write(dir.path().join(&folder).join(".lamp.ies.4000000-0.partial"), b"IES:LM-63-2019\r\n[TE").unwrap();
+    assert!(start(dir.path(), &folder).wait().unwrap().success());
+    assert_eq!(files(&dir.path().join(&folder)), reference);
+}
