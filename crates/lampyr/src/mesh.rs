@@ -510,6 +510,44 @@ mod tests {
         }
     }
 
+    /// A comb of `teeth` teeth (counter-clockwise): a base 2·teeth × 1 with its top-left corner cut
+    /// off (area 2·teeth − 1/2) and triangular teeth of base 1 and height 2 on it; area 3·teeth − 1/2.
+    fn comb(teeth: usize) -> (MeshBuilder, Vec<u32>) {
+        let mut points = vec![(0.0, 0.0, 0.0), (2.0 * teeth as f64, 0.0, 0.0)];
+        for i in (0..teeth).rev() {
+            let x = 2.0 * i as f64;
+            points.extend([(x + 2.0, 1.0, 0.0), (x + 1.5, 3.0, 0.0), (x + 1.0, 1.0, 0.0)]);
+        }
+        let corners = (0..points.len() as u32).collect();
+        (builder_with(&points), corners)
+    }
+
+    #[test]
+    fn non_convex_polygons_are_ear_clipped_within_their_budget() {
+        // 602 corners: ear clipping takes about n²/2 tests, within 1024 n.
+        let (mut b, corners) = comb(200);
+        b.add_polygon(&corners, NO_MATERIAL).unwrap();
+        let m = b.finish();
+        assert_eq!(m.len(), 600);
+        assert!((m.area() - 599.5).abs() < 1e-9, "{}", m.area());
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        for t in 0..m.len() {
+            let [a, b, c] = m.triangle(t);
+            assert!(triangle_cross(a, b, c).z > 0.0, "triangle {t} flipped");
+        }
+    }
+
+    #[test]
+    fn huge_non_convex_polygons_are_fanned_past_the_budget() {
+        // 15,002 corners would take about 10^8 tests (minutes at worst for such a polygon): past
+        // 1024 tests a corner the rest is fanned, and the mesh says so.
+        let (mut b, corners) = comb(5000);
+        let added = b.add_polygon(&corners, NO_MATERIAL).unwrap();
+        let m = b.finish();
+        assert!(added > 14_000 && added <= 15_000, "{added}");
+        assert_eq!(m.warnings, ["fanned 1 non-convex polygon(s) with too many corners to ear-clip in time (more than 1024 tests a corner)"]);
+    }
+
     #[test]
     fn degenerate_triangles_are_dropped_and_counted() {
         let mut b = builder_with(&[(0., 0., 0.), (1., 0., 0.), (2., 0., 0.), (0., 1., 0.)]);

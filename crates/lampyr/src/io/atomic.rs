@@ -134,7 +134,9 @@ mod tests {
         let mut left: Vec<String> =
             std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
         left.sort();
-        assert_eq!(left, [".c.partial", own.as_str(), ".hidden", "keep.txt"].map(String::from));
+        let mut want = [".c.partial", own.as_str(), ".hidden", "keep.txt"].map(String::from);
+        want.sort();
+        assert_eq!(left, want);
         assert_eq!(remove_stale_temporaries(&dir.path().join("missing")).unwrap(), Vec::<String>::new());
     }
 }
