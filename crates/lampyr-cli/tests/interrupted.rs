@@ -81,6 +81,21 @@ fn files(folder: &Path) -> BTreeMap<String, Vec<u8>> {
         .collect()
 }
 
+/// Whether `bytes` are the complete file `name` of the uninterrupted run: the same bytes, or for
+/// `report.json` (which holds timings) the same JSON but for `timings_s`.
+fn is_complete(name: &str, bytes: &[u8], reference: &BTreeMap<String, Vec<u8>>) -> bool {
+    let Some(want) = reference.get(name) else { return false };
+    if name != "report.json" {
+        return bytes == want;
+    }
+    let without_timings = |b: &[u8]| {
+        let mut v: serde_json::Value = serde_json::from_slice(b).ok()?;
+        v.as_object_mut()?.remove("timings_s")?;
+        Some(v)
+    };
+    without_timings(bytes).is_some_and(|v| Some(v) == without_timings(want))
+}
+
 /// How a stopped run left its folder.
 struct Stopped {
     /// The run was still going when it was signalled.
@@ -117,8 +132,8 @@ fn stop_and_check(dir: &Path, out: &str, entries: usize, signal: &str, reference
             stopped.temporary.push(name);
             continue;
         }
-        let want = reference.get(&name).unwrap_or_else(|| panic!("{out}: unexpected file {name}"));
-        assert!(bytes == *want, "{out}: {name} has {} bytes, not the {} of the complete file", bytes.len(), want.len());
+        let want = reference.get(&name).map_or(0, Vec::len);
+        assert!(is_complete(&name, &bytes, reference), "{out}: {name} ({} bytes) is not the complete file ({want} bytes)", bytes.len());
         stopped.complete += 1;
     }
     if stopped.signalled_while_running {
@@ -145,6 +160,7 @@ fn killed_runs_leave_only_complete_files_and_clearly_temporary_ones() {
         let signal = if k % 2 == 0 { "-KILL" } else { "-INT" };
         let out = format!("stopped-{k}");
         let stopped = stop_and_check(dir.path(), &out, entries, signal, &reference);
+        eprintln!("{out}: {signal} at {entries} names: running {}, {} complete, temporary {:?}", stopped.signalled_while_running, stopped.complete, stopped.temporary);
         if stopped.signalled_while_running && stopped.complete < reference.len() {
             mid_write += 1;
         }
@@ -159,5 +175,7 @@ fn killed_runs_leave_only_complete_files_and_clearly_temporary_ones() {
     let folder = leftovers.unwrap_or_else(|| "stopped-0".to_string());
     std::fs::write(dir.path().join(&folder).join(".lamp.ies.4000000-0.partial"), b"IES:LM-63-2019\r\n[TE").unwrap();
     assert!(start(dir.path(), &folder).wait().unwrap().success());
-    assert_eq!(files(&dir.path().join(&folder)), reference);
+    let after = files(&dir.path().join(&folder));
+    assert!(after.keys().eq(reference.keys()), "{:?}", after.keys());
+    assert!(after.iter().all(|(name, bytes)| is_complete(name, bytes, &reference)));
 }
