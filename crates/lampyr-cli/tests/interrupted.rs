@@ -107,7 +107,13 @@ struct Stopped {
 
 /// Runs into `out`, stops the run with `signal` once the folder holds `entries` names (real or
 /// temporary), and checks what is left against `reference`.
-fn stop_and_check(dir: &Path, out: &str, entries: usize, signal: &str, reference: &BTreeMap<String, Vec<u8>>) -> Stopped {
+fn stop_and_check(
+    dir: &Path,
+    out: &str,
+    entries: usize,
+    signal: &str,
+    reference: &BTreeMap<String, Vec<u8>>,
+) -> Stopped {
     let folder = dir.join(out);
     let mut child = start(dir, out);
     let deadline = Instant::now() + Duration::from_secs(120);
@@ -133,11 +139,18 @@ fn stop_and_check(dir: &Path, out: &str, entries: usize, signal: &str, reference
             continue;
         }
         let want = reference.get(&name).map_or(0, Vec::len);
-        assert!(is_complete(&name, &bytes, reference), "{out}: {name} ({} bytes) is not the complete file ({want} bytes)", bytes.len());
+        assert!(
+            is_complete(&name, &bytes, reference),
+            "{out}: {name} ({} bytes) is not the complete file ({want} bytes)",
+            bytes.len()
+        );
         stopped.complete += 1;
     }
     if stopped.signalled_while_running {
-        assert!(!folder.join("report.json").exists() || stopped.complete == reference.len(), "{out}: report.json of an unfinished run");
+        assert!(
+            !folder.join("report.json").exists() || stopped.complete == reference.len(),
+            "{out}: report.json of an unfinished run"
+        );
     }
     stopped
 }
@@ -160,7 +173,10 @@ fn killed_runs_leave_only_complete_files_and_clearly_temporary_ones() {
         let signal = if k % 2 == 0 { "-KILL" } else { "-INT" };
         let out = format!("stopped-{k}");
         let stopped = stop_and_check(dir.path(), &out, entries, signal, &reference);
-        eprintln!("{out}: {signal} at {entries} names: running {}, {} complete, temporary {:?}", stopped.signalled_while_running, stopped.complete, stopped.temporary);
+        eprintln!(
+            "{out}: {signal} at {entries} names: running {}, {} complete, temporary {:?}",
+            stopped.signalled_while_running, stopped.complete, stopped.temporary
+        );
         if stopped.signalled_while_running && stopped.complete < reference.len() {
             mid_write += 1;
         }

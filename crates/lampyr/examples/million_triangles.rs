@@ -39,7 +39,12 @@ fn memory_mib(field: &str) -> Option<f64> {
 
 fn step(name: &str, start: Instant) {
     let mib = |f| memory_mib(f).map_or("?".to_string(), |m| format!("{m:.0}"));
-    println!("{name:44} {:7.2} s   RSS {:>5} MiB   peak {:>5} MiB", start.elapsed().as_secs_f64(), mib("VmRSS:"), mib("VmHWM:"));
+    println!(
+        "{name:44} {:7.2} s   RSS {:>5} MiB   peak {:>5} MiB",
+        start.elapsed().as_secs_f64(),
+        mib("VmRSS:"),
+        mib("VmHWM:")
+    );
 }
 
 fn write(dir: &Path) -> Result<()> {
@@ -92,9 +97,8 @@ fn read(file: &Path, points: usize) -> Result<()> {
     let lights = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![])?;
     step("prepare the ceiling as a light source", start);
     let start = Instant::now();
-    let floor: Vec<(DVec3, DVec3)> = (0..points)
-        .map(|k| (DVec3::new(-0.75 + 1.5 * k as f64 / points.max(2) as f64, 0.3, 0.0), DVec3::Z))
-        .collect();
+    let floor: Vec<(DVec3, DVec3)> =
+        (0..points).map(|k| (DVec3::new(-0.75 + 1.5 * k as f64 / points.max(2) as f64, 0.3, 0.0), DVec3::Z)).collect();
     let lux = illuminance(&lights, &floor, &IlluminanceParams::default(), &Silent)?;
     let mut worst: f64 = 0.0;
     for (&(p, _), &e) in floor.iter().zip(&lux) {

@@ -18,8 +18,10 @@ pub fn check_mesh(name: &str, format: Format, data: &[u8]) {
         }
         Err(e) => {
             let message = e.to_string();
-            assert!(message.starts_with(&format!("{name}: ")) || message.starts_with(&format!("{name}:")),
-                "the error does not name the file: {message}");
+            assert!(
+                message.starts_with(&format!("{name}: ")) || message.starts_with(&format!("{name}:")),
+                "the error does not name the file: {message}"
+            );
         }
     }
 }

@@ -7,7 +7,7 @@ use std::sync::Mutex;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use lampyr::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
-use lampyr::study::{output::write_outputs, run as run_study, Observer};
+use lampyr::study::{memory_need, output::write_outputs, run as run_study, Observer};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -70,6 +70,13 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => SceneFile::read(path)?.build()?,
         None => SceneSetup::default_scene(),
     };
+    let need = memory_need(&setup);
+    eprintln!(
+        "lampyr: {} triangles, {} receiver points; the run needs about {:.0} MiB",
+        need.triangles,
+        need.points,
+        need.bytes as f64 / (1 << 20) as f64
+    );
     let title = args.scene.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string());
     let bars = Bars { bar: Mutex::new(None) };
     let study = run_study(setup, &bars);

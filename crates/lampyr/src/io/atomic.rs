@@ -97,7 +97,9 @@ mod tests {
         assert!(name.starts_with(".lamp.ies.") && name.ends_with(".partial"), "{name}");
         assert_eq!(parse_temporary_name(name), Some(("lamp.ies", std::process::id())));
         assert_eq!(parse_temporary_name(".report.json.12-0.partial"), Some(("report.json", 12)));
-        for other in ["lamp.ies", ".lamp.ies.partial", ".x.12.partial", ".x.a-1.partial", "..1-2.partial", ".x.1-2.part"] {
+        for other in
+            ["lamp.ies", ".lamp.ies.partial", ".x.12.partial", ".x.a-1.partial", "..1-2.partial", ".x.1-2.part"]
+        {
             assert_eq!(parse_temporary_name(other), None, "{other}");
         }
         assert!(temporary_path(Path::new("/")).is_err());

@@ -42,7 +42,7 @@ pub use setup::{
     AnalysisOptions, Emission, GridShape, IlluminanceMethod, OutputOptions, PointSourceSetup, ReceiverKind,
     ReceiverSetup, SceneSetup, SurfaceSetup, MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
-pub use validate::MAX_GENERATED_CELLS;
+pub use validate::{MAX_GENERATED_CELLS, MAX_SCENE_CELLS, MAX_SCENE_POINTS};
 
 use crate::{Error, Result};
 use locate::Context;

@@ -10,6 +10,11 @@ use crate::Result;
 
 /// Most cells (quadrilaterals or triangles) one primitive generator may make.
 pub const MAX_GENERATED_CELLS: usize = 10_000_000;
+/// Most cells the primitive generators of a scene may make in all, and most points its grid and
+/// sphere receivers may have in all: a scene file of a few lines must not ask for unbounded memory
+/// (a cell takes about 0.5 kB once traced, a point about 0.2 kB with its results and files).
+pub const MAX_SCENE_CELLS: usize = 20_000_000;
+pub const MAX_SCENE_POINTS: usize = 20_000_000;
 
 /// Checks everything that can be checked before any file is read or mesh made.
 pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
@@ -25,11 +30,53 @@ pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
         check_receiver(receiver, &format!("receiver[{i}]"), cx)?;
     }
     unique_names(cx, "receiver", scene.receiver.iter().map(|s| s.name.as_str()))?;
+    check_totals(scene, cx)?;
     check_emission_kind(scene, cx)?;
     if scene.point_source.is_empty() && scene.surface.iter().all(|s| s.emit.is_none()) {
         return Err(cx.file_error("nothing emits: give a surface an emit table, or add a point_source"));
     }
     check_analysis(&scene.analysis, cx)
+}
+
+/// The scene's generated cells and receiver points in all, each within its limit; the error names
+/// the surface or receiver that takes the total past it.
+fn check_totals(scene: &RawScene, cx: &Context) -> Result<()> {
+    let shapes = scene.surface.iter().enumerate().map(|(i, s)| (format!("surface[{i}]"), s.shape()));
+    let receiver_shapes = scene.receiver.iter().enumerate().map(|(i, r)| (format!("receiver[{i}]"), r.shape()));
+    let mut cells = 0usize;
+    for (key, shape) in shapes.chain(receiver_shapes) {
+        let Some(Some(n)) = shape.generator.and_then(generator_cells) else { continue };
+        cells = cells.saturating_add(n);
+        if cells > MAX_SCENE_CELLS {
+            return Err(cx.error(
+                &format!("{key}.generator"),
+                format!(
+                    "takes the scene's generated cells to {cells}, more than the {MAX_SCENE_CELLS} a scene may have"
+                ),
+            ));
+        }
+    }
+    let mut points = 0usize;
+    for (i, r) in scene.receiver.iter().enumerate() {
+        let n = match r.kind {
+            ReceiverKind::Grid => {
+                let [nx, ny] = grid_cells(r.size_m.unwrap_or([1.0; 2]), r.cells, r.spacing_m);
+                nx.saturating_mul(ny)
+            }
+            ReceiverKind::Sphere => r.subdivisions.unwrap_or(DEFAULT_RECEIVER_SUBDIVISIONS).saturating_pow(2) * 20,
+            ReceiverKind::Mesh => 0,
+        };
+        points = points.saturating_add(n);
+        if points > MAX_SCENE_POINTS {
+            return Err(cx.error(
+                &format!("receiver[{i}]"),
+                format!(
+                    "takes the scene's receivers to {points} points, more than the {MAX_SCENE_POINTS} a scene may have"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `value` must be positive and finite.
@@ -293,7 +340,21 @@ fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
             at_least(cx, &format!("{key}.cells[{i}]"), *c, 1)?;
         }
     }
-    let cells = match g.kind {
+    match generator_cells(g) {
+        Some(Some(n)) if n > MAX_GENERATED_CELLS => {
+            Err(cx.error(key, format!("asks for {n} cells, more than the {MAX_GENERATED_CELLS} a generator may make")))
+        }
+        Some(None) => {
+            Err(cx.error(key, format!("asks for more cells than the {MAX_GENERATED_CELLS} a generator may make")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Cells a primitive generator makes (`Some(None)` past `usize`), or `None` for a lamp's.
+fn generator_cells(g: &RawGenerator) -> Option<Option<usize>> {
+    use GeneratorKind::*;
+    match g.kind {
         Rectangle => Some(g.nx.unwrap_or(1).checked_mul(g.ny.unwrap_or(1))),
         Disk => Some(g.rings.unwrap_or(1).checked_mul(g.segments.unwrap_or(DEFAULT_SEGMENTS))),
         Sphere => Some(g.subdivisions.unwrap_or(DEFAULT_SUBDIVISIONS).checked_pow(2).and_then(|n| n.checked_mul(20))),
@@ -303,15 +364,6 @@ fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
         }
         Cylinder => Some(g.segments.unwrap_or(DEFAULT_SEGMENTS).checked_mul(g.rings.unwrap_or(1).saturating_add(2))),
         Spiral | UTube | Straight | Globe => None,
-    };
-    match cells {
-        Some(Some(n)) if n > MAX_GENERATED_CELLS => {
-            Err(cx.error(key, format!("asks for {n} cells, more than the {MAX_GENERATED_CELLS} a generator may make")))
-        }
-        Some(None) => {
-            Err(cx.error(key, format!("asks for more cells than the {MAX_GENERATED_CELLS} a generator may make")))
-        }
-        _ => Ok(()),
     }
 }
 

@@ -118,8 +118,56 @@ pub struct Study {
 const DISTANCE_DIRECTIONS: [(f64, f64); 6] =
     [(0.0, 0.0), (0.0, 45.0), (0.0, 90.0), (90.0, 90.0), (0.0, 135.0), (0.0, 180.0)];
 
-/// Runs the study of `setup`.
+/// Memory a study takes per triangle of its surfaces and mesh receivers: the mesh, the traced scene
+/// with its BVH and, for an emitter, its source geometry (750 bytes a triangle measured on an emitter
+/// of a million triangles, docs/robustness.md), bytes.
+pub const BYTES_PER_TRIANGLE: u64 = 768;
+/// Memory a study takes per receiver point: its position, normal, area and result, and its lines of
+/// the CSV and PLY files, bytes.
+pub const BYTES_PER_POINT: u64 = 256;
+/// Most memory a study may take; past it [`run`] refuses before any work.
+pub const MAX_STUDY_BYTES: u64 = 16 << 30;
+
+/// What a study will hold, known before it runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MemoryNeed {
+    /// Triangles of the surfaces and of the mesh receivers.
+    pub triangles: usize,
+    /// Measuring points of every receiver.
+    pub points: usize,
+    /// Memory they take, by [`BYTES_PER_TRIANGLE`] and [`BYTES_PER_POINT`], bytes.
+    pub bytes: u64,
+}
+
+/// The memory a study of `setup` needs.
+pub fn memory_need(setup: &SceneSetup) -> MemoryNeed {
+    let surfaces: usize = setup.surfaces.iter().map(|s| s.mesh.len()).sum();
+    let receivers: usize = setup.receivers.iter().filter_map(|r| r.mesh.as_ref()).map(Mesh::len).sum();
+    let triangles = surfaces + receivers;
+    let points: usize = setup.receivers.iter().map(|r| r.points.len()).sum();
+    let bytes = (triangles as u64).saturating_mul(BYTES_PER_TRIANGLE) + (points as u64).saturating_mul(BYTES_PER_POINT);
+    MemoryNeed { triangles, points, bytes }
+}
+
+impl MemoryNeed {
+    /// An error, stating the need, where it is past [`MAX_STUDY_BYTES`].
+    pub fn check(&self) -> Result<()> {
+        if self.bytes <= MAX_STUDY_BYTES {
+            return Ok(());
+        }
+        Err(Error::InvalidParameter(format!(
+            "the study needs about {:.1} GiB ({} triangles, {} receiver points), more than the {} GiB it may take",
+            self.bytes as f64 / (1u64 << 30) as f64,
+            self.triangles,
+            self.points,
+            MAX_STUDY_BYTES >> 30
+        )))
+    }
+}
+
+/// Runs the study of `setup`; refuses one whose [`memory_need`] is past [`MAX_STUDY_BYTES`].
 pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
+    memory_need(&setup).check()?;
     let progress = Forward(observer);
     let mut timings = Vec::new();
     let analysis = &setup.analysis;
@@ -311,4 +359,25 @@ fn receiver_result(
         illuminance,
         areas,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn memory_need_counts_triangles_and_points_and_refuses_past_the_limit() {
+        let setup = SceneSetup::default_scene();
+        let need = memory_need(&setup);
+        let triangles: usize = setup.surfaces.iter().map(|s| s.mesh.len()).sum();
+        assert_eq!((need.triangles, need.points), (triangles, 625));
+        assert_eq!(need.bytes, triangles as u64 * BYTES_PER_TRIANGLE + 625 * BYTES_PER_POINT);
+        assert!(need.check().is_ok());
+        let big = MemoryNeed { triangles: 20_000_000, points: 10_000_000, bytes: 20_000_000 * 768 + 10_000_000 * 256 };
+        let err = big.check().unwrap_err().to_string();
+        assert!(
+            err.contains("needs about 16.7 GiB (20000000 triangles, 10000000 receiver points), more than the 16 GiB"),
+            "{err}"
+        );
+    }
 }

@@ -211,3 +211,9 @@ put("scene/missing-mesh.toml", '[[surface]]\nname = "lamp"\nmesh = "no-such-lamp
 put("scene/broken-mesh.toml", '[[surface]]\nname = "lamp"\nmesh = "../obj/nan-vertex.obj"\nemit = { flux_lm = 800 }\n')
 put("scene/garbage.toml", GARBAGE)
 put("scene/empty.toml", b"")
+# Each grid, each generator within its own limit; together past the scene's.
+put("scene/too-many-points.toml", LAMP + "".join(
+    f'\n[[receiver]]\nname = "floor-{k}"\nkind = "grid"\nsize_m = [2, 2]\ncells = [3000, 3000]\n' for k in range(3)))
+put("scene/too-many-cells.toml", LAMP + "".join(
+    f'\n[[surface]]\nname = "wall-{k}"\ngenerator = {{ kind = "rectangle", width_m = 2, height_m = 2, nx = 3000, ny = 3000 }}\n'
+    for k in range(3)))
