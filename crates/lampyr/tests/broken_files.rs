@@ -107,7 +107,7 @@ const BROKEN: &[(&str, &str)] = &[
     ("scene/huge-grid.toml", ":10: receiver[0].cells: asks for 100000 × 100000 points, more than the 10000000 a receiver may have"),
     ("scene/missing-mesh.toml", ":3: surface[0].mesh: …no-such-lamp.obj: No such file or directory (os error 2)"),
     ("scene/broken-mesh.toml", ":3: surface[0].mesh: …nan-vertex.obj:3: vertex coordinate NaN is not finite"),
-    ("scene/too-many-points.toml", ":17: receiver[2]: takes the scene's receivers to 27000000 points, more than the 20000000 a scene may have"),
+    ("scene/too-many-points.toml", ":18: receiver[2]: takes the scene's receivers to 27000000 points, more than the 20000000 a scene may have"),
     ("scene/too-many-cells.toml", ":16: surface[3].generator: takes the scene's generated cells to 27000000, more than the 20000000 a scene may have"),
     ("scene/garbage.toml", ": is not UTF-8 text (byte 1 is not)"),
     ("scene/empty.toml", ": nothing emits: give a surface an emit table, or add a point_source"),
