@@ -251,6 +251,8 @@ pub struct MeshBuilder {
     mesh: Mesh,
     object: u32,
     degenerate: usize,
+    /// Polygons whose ear clipping ran out of its budget and were fanned.
+    fanned: usize,
     next_face: u32,
     scratch: Vec<u32>,
 }
@@ -261,6 +263,7 @@ impl MeshBuilder {
             mesh: Mesh { name: name.into(), ..Default::default() },
             object: u32::MAX,
             degenerate: 0,
+            fanned: 0,
             next_face: 0,
             scratch: Vec::new(),
         }
@@ -333,7 +336,9 @@ impl MeshBuilder {
         }
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.clear();
-        triangulate(&self.mesh.vertices, corners, &mut scratch);
+        if !triangulate(&self.mesh.vertices, corners, &mut scratch) {
+            self.fanned += 1;
+        }
         let face = self.next_face;
         let mut added = 0;
         for tri in scratch.chunks_exact(3) {
@@ -357,8 +362,16 @@ impl MeshBuilder {
         Ok(added)
     }
 
-    /// Finishes the mesh, adding a warning that counts dropped degenerate triangles.
+    /// Finishes the mesh, adding warnings that count dropped degenerate triangles and polygons
+    /// fanned because ear clipping them would take too long.
     pub fn finish(mut self) -> Mesh {
+        if self.fanned > 0 {
+            self.mesh.warnings.push(format!(
+                "fanned {} non-convex polygon(s) with too many corners to ear-clip in time \
+                 (more than {EAR_TESTS_PER_CORNER} tests a corner)",
+                self.fanned
+            ));
+        }
         if self.degenerate > 0 {
             self.mesh.warnings.push(format!("dropped {} degenerate (zero-area) triangle(s)", self.degenerate));
         }
@@ -370,13 +383,20 @@ impl MeshBuilder {
     }
 }
 
+/// Corner-in-ear tests that ear clipping may spend per corner of a polygon. Ear clipping takes time
+/// quadratic in the corners (cubic at worst): past this budget the rest of the polygon is fanned, so
+/// that a file's reading time stays proportional to its size.
+pub const EAR_TESTS_PER_CORNER: usize = 1024;
+
 /// Triangulates polygon `corners` (indices into `vertices`) into `out` (three indices a triangle).
-/// Triangles and convex polygons are fanned; others are ear-clipped in the plane of Newell's normal.
-fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
+/// Triangles and convex polygons are fanned; others are ear-clipped in the plane of Newell's normal,
+/// within [`EAR_TESTS_PER_CORNER`] tests per corner. Returns false where that budget ran out and
+/// the rest was fanned.
+fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) -> bool {
     let n = corners.len();
     if n == 3 {
         out.extend_from_slice(corners);
-        return;
+        return true;
     }
     let pts: Vec<DVec3> = corners.iter().map(|&i| vertices[i as usize]).collect();
     let normal = newell_normal(&pts);
@@ -385,13 +405,14 @@ fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
         for i in 1..n - 1 {
             out.extend_from_slice(&[corners[0], corners[i], corners[i + 1]]);
         }
-        return;
+        return true;
     }
     // Ear clipping: repeatedly cut a convex corner whose triangle holds no other corner.
     let mut ring: Vec<usize> = (0..n).collect();
-    let mut guard = 0;
-    while ring.len() > 3 && guard < 2 * n * n {
-        guard += 1;
+    let budget = EAR_TESTS_PER_CORNER.saturating_mul(n);
+    let mut tests = 0usize;
+    let mut within_budget = true;
+    'clipping: while ring.len() > 3 {
         let m = ring.len();
         let mut cut = None;
         for k in 0..m {
@@ -399,6 +420,11 @@ fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
             let (a, b, c) = (pts[ia], pts[ib], pts[ic]);
             if triangle_cross(a, b, c).dot(normal) <= 0.0 {
                 continue;
+            }
+            tests += m;
+            if tests > budget {
+                within_budget = false;
+                break 'clipping;
             }
             // A corner that coincides with one of the ear's (a polygon bridged to its hole repeats
             // corners) does not block the ear.
@@ -424,6 +450,7 @@ fn triangulate(vertices: &[DVec3], corners: &[u32], out: &mut Vec<u32>) {
     for i in 1..ring.len() - 1 {
         out.extend_from_slice(&[corners[ring[0]], corners[ring[i]], corners[ring[i + 1]]]);
     }
+    within_budget
 }
 
 #[cfg(test)]
@@ -481,6 +508,44 @@ mod tests {
             let [a, b, c] = m.triangle(t);
             assert!(triangle_cross(a, b, c).z > 0.0, "triangle {t} flipped");
         }
+    }
+
+    /// A comb of `teeth` teeth (counter-clockwise): a base 2·teeth × 1 with its top-left corner cut
+    /// off (area 2·teeth − 1/2) and triangular teeth of base 1 and height 2 on it; area 3·teeth − 1/2.
+    fn comb(teeth: usize) -> (MeshBuilder, Vec<u32>) {
+        let mut points = vec![(0.0, 0.0, 0.0), (2.0 * teeth as f64, 0.0, 0.0)];
+        for i in (0..teeth).rev() {
+            let x = 2.0 * i as f64;
+            points.extend([(x + 2.0, 1.0, 0.0), (x + 1.5, 3.0, 0.0), (x + 1.0, 1.0, 0.0)]);
+        }
+        let corners = (0..points.len() as u32).collect();
+        (builder_with(&points), corners)
+    }
+
+    #[test]
+    fn non_convex_polygons_are_ear_clipped_within_their_budget() {
+        // 602 corners: ear clipping takes about n²/2 tests, within 1024 n.
+        let (mut b, corners) = comb(200);
+        b.add_polygon(&corners, NO_MATERIAL).unwrap();
+        let m = b.finish();
+        assert_eq!(m.len(), 600);
+        assert!((m.area() - 599.5).abs() < 1e-9, "{}", m.area());
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        for t in 0..m.len() {
+            let [a, b, c] = m.triangle(t);
+            assert!(triangle_cross(a, b, c).z > 0.0, "triangle {t} flipped");
+        }
+    }
+
+    #[test]
+    fn huge_non_convex_polygons_are_fanned_past_the_budget() {
+        // 15,002 corners would take about 10^8 tests (minutes at worst for such a polygon): past
+        // 1024 tests a corner the rest is fanned, and the mesh says so.
+        let (mut b, corners) = comb(5000);
+        let added = b.add_polygon(&corners, NO_MATERIAL).unwrap();
+        let m = b.finish();
+        assert!(added > 14_000 && added <= 15_000, "{added}");
+        assert_eq!(m.warnings, ["fanned 1 non-convex polygon(s) with too many corners to ear-clip in time (more than 1024 tests a corner)"]);
     }
 
     #[test]
