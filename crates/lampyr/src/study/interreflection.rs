@@ -159,6 +159,17 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, observer
         .map(|v| v.concat())
 }
 
+/// The largest front-side illuminance of the surfaces that are not part of a lamp (the top of a
+/// colour scale: a lamp's own tube is far brighter than anything it lights), lx; at least 1e-12.
+pub fn room_illuminance_max(result: &InterreflectionResult) -> f64 {
+    let system = &result.system;
+    (0..system.patch_count())
+        .filter(|&p| !result.part_of_lamp[system.patch_surface[p] as usize])
+        .map(|p| result.solution.irradiance[2 * p])
+        .fold(0.0, f64::max)
+        .max(1e-12)
+}
+
 /// Per-vertex values of every radiosity surface, merged into one mesh for files: (mesh, luminance
 /// of the front side cd/m², illuminance of the front side lx), per vertex.
 pub fn room_mesh(result: &InterreflectionResult) -> (Mesh, Vec<f64>, Vec<f64>) {

@@ -121,7 +121,7 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
             (format!("luminance_{}", u.luminance), format!("{}_{}", u.illuminance_name(), u.illuminance));
         write_ply_with_values(&folder.join("room.ply"), &mesh, &[(&lkey, &lum), (&ikey, &ill)])?;
         files.push("room.ply".into());
-        let high = illuminance.iter().copied().fold(0.0, f64::max).max(1e-12);
+        let high = super::interreflection::room_illuminance_max(inter);
         let colours = crate::radiosity::vertex::false_colours(&illuminance, 0.0, high);
         crate::radiosity::vertex::write_glb(
             &folder.join("room.glb"),

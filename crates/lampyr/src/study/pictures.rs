@@ -74,9 +74,9 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
         }
         mesh.objects.push(crate::mesh::Object { name: "room".into() });
         if !mesh.is_empty() {
-            let high = values.iter().copied().fold(0.0, f64::max).max(1e-12);
+            let high = super::interreflection::room_illuminance_max(inter);
             let opts = MeshViewOpts {
-                title: format!("{} on every surface, with interreflection", u.illuminance_name()),
+                title: format!("{} with interreflection", u.illuminance_name()),
                 value_label: e_unit.to_string(),
                 range: Some((0.0, high)),
                 view_direction: view,
