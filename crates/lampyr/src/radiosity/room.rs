@@ -7,8 +7,8 @@
 //! Work planes are grid receivers of scene files, whose default spacing is EN 12464-1's.
 
 use super::{RadiositySurface, SurfaceKind};
-use crate::geometry::DVec3;
-use crate::mesh::{MeshBuilder, NO_MATERIAL};
+use crate::geometry::{DMat4, DVec3};
+use crate::primitives::{self, Facing};
 use crate::{Error, Result};
 
 /// A side of the room.
@@ -106,23 +106,26 @@ impl Room {
         }
     }
 
-    /// The point of side `side` at (u, v), m.
-    fn point(&self, side: Side, u: f64, v: f64) -> DVec3 {
+    /// The side's coordinates (u, v) of the room point `p`, m.
+    fn uv(side: Side, p: DVec3) -> (f64, f64) {
         match side {
-            Side::Floor => DVec3::new(u, v, 0.0),
-            Side::Ceiling => DVec3::new(u, v, self.height),
-            Side::South => DVec3::new(u, 0.0, v),
-            Side::North => DVec3::new(u, self.width, v),
-            Side::West => DVec3::new(0.0, u, v),
-            Side::East => DVec3::new(self.length, u, v),
+            Side::Floor | Side::Ceiling => (p.x, p.y),
+            Side::South | Side::North => (p.x, p.z),
+            Side::West | Side::East => (p.y, p.z),
         }
     }
 
-    /// Whether (u, v) × (u, v) counter-clockwise faces into the room for `side`.
-    fn uv_faces_in(side: Side) -> bool {
-        // u × v: floor +z (in), ceiling +z (out), south and north x × z = −y (out at y = 0, in at
-        // y = W), west and east y × z = +x (in at x = 0, out at x = L).
-        matches!(side, Side::Floor | Side::North | Side::West)
+    /// The side that a face of [`primitives::box_mesh`] named `object` lies on.
+    fn side_of(object: &str) -> Option<Side> {
+        Some(match object {
+            "z-" => Side::Floor,
+            "z+" => Side::Ceiling,
+            "y-" => Side::South,
+            "y+" => Side::North,
+            "x-" => Side::West,
+            "x+" => Side::East,
+            _ => return None,
+        })
     }
 
     /// Number of patches along u and v of `side`.
@@ -186,60 +189,55 @@ impl Room {
         Ok(())
     }
 
-    /// The room's surfaces, "ceiling", "walls" and "floor", opaque, facing in, each face one patch.
-    /// Patches whose centre lies in an opening are left out.
+    /// The room's surfaces, "ceiling", "walls" and "floor", opaque, facing in, each face one patch:
+    /// an inward [`primitives::box_mesh`] with a corner at the origin, its patches whose centre lies
+    /// in an opening left out.
     pub fn surfaces(&self) -> Result<Vec<RadiositySurface>> {
         self.check()?;
+        let size = DVec3::new(self.length, self.width, self.height);
+        let cells = [self.cells(Side::Floor).0, self.cells(Side::Floor).1, self.cells(Side::South).1];
+        let mut mesh = primitives::box_mesh(size, cells, Facing::Inward)?;
+        mesh.transform(DMat4::from_translation(size / 2.0));
+        // The side and centre of each face.
+        let faces = mesh.face_count();
+        let mut centre = vec![DVec3::ZERO; faces];
+        let mut corners = vec![0usize; faces];
+        for t in 0..mesh.len() {
+            let f = mesh.triangle_face[t] as usize;
+            centre[f] += mesh.triangle(t).iter().sum::<DVec3>();
+            corners[f] += 3;
+        }
+        let side = |t: usize| Self::side_of(&mesh.objects[mesh.triangle_object[t] as usize].name);
+        let open = |t: usize| {
+            let f = mesh.triangle_face[t] as usize;
+            let c = centre[f] / corners[f] as f64;
+            side(t).is_some_and(|s| {
+                let (u, v) = Self::uv(s, c);
+                self.openings
+                    .iter()
+                    .any(|o| o.side == s && u > o.u && u < o.u + o.width && v > o.v && v < o.v + o.height)
+            })
+        };
         let groups: [(&str, &[Side], f64); 3] = [
             ("ceiling", &[Side::Ceiling], self.ceiling_reflectance),
             ("walls", &[Side::South, Side::North, Side::West, Side::East], self.wall_reflectance),
             ("floor", &[Side::Floor], self.floor_reflectance),
         ];
-        let mut out = Vec::new();
-        for (name, sides, reflectance) in groups {
-            let mut b = MeshBuilder::new(name);
-            for &side in sides {
-                b.begin_object(side.name());
-                let (a, c) = self.extent(side);
-                let (nu, nv) = self.cells(side);
-                let mut index = vec![0u32; (nu + 1) * (nv + 1)];
-                for j in 0..=nv {
-                    for i in 0..=nu {
-                        let (u, v) = (a * i as f64 / nu as f64, c * j as f64 / nv as f64);
-                        index[j * (nu + 1) + i] = b.add_vertex(self.point(side, u, v));
-                    }
+        Ok(groups
+            .into_iter()
+            .map(|(name, sides, reflectance)| {
+                let mut part = mesh.select(|t| side(t).is_some_and(|s| sides.contains(&s)) && !open(t));
+                part.name = name.into();
+                RadiositySurface {
+                    name: name.into(),
+                    mesh: part,
+                    kind: SurfaceKind::Opaque,
+                    reflectance,
+                    transmittance: 0.0,
+                    exitance: 0.0,
                 }
-                for j in 0..nv {
-                    for i in 0..nu {
-                        let (u, v) = (a * (i as f64 + 0.5) / nu as f64, c * (j as f64 + 0.5) / nv as f64);
-                        let open = self
-                            .openings
-                            .iter()
-                            .any(|o| o.side == side && u > o.u && u < o.u + o.width && v > o.v && v < o.v + o.height);
-                        if open {
-                            continue;
-                        }
-                        let at = |di: usize, dj: usize| index[(j + dj) * (nu + 1) + i + di];
-                        let mut quad = [at(0, 0), at(1, 0), at(1, 1), at(0, 1)];
-                        if !Self::uv_faces_in(side) {
-                            quad.reverse();
-                        }
-                        b.add_polygon(&quad, NO_MATERIAL).map_err(|e| {
-                            Error::InvalidParameter(format!("room: {} patch ({i}, {j}): {e:?}", side.name()))
-                        })?;
-                    }
-                }
-            }
-            out.push(RadiositySurface {
-                name: name.into(),
-                mesh: b.finish(),
-                kind: SurfaceKind::Opaque,
-                reflectance,
-                transmittance: 0.0,
-                exitance: 0.0,
-            });
-        }
-        Ok(out)
+            })
+            .collect())
     }
 }
 

@@ -34,6 +34,8 @@ pub struct InterreflectionResult {
     /// Whether each radiosity surface is part of a lamp (a scene surface that emits): its light
     /// reaches the receivers as direct light.
     pub part_of_lamp: Vec<bool>,
+    /// The mesh of each radiosity surface (its triangles are the system's, in order).
+    pub meshes: Vec<Mesh>,
 }
 
 /// The radiosity surfaces of the scene's `surfaces`, with `exitance` per triangle (lm/m²), and for
@@ -120,7 +122,8 @@ pub fn solve_scene(
     });
     let solution = radiosity::solve_with(&system, &params, external.as_ref(), observer)?;
     let part_of_lamp = surface_of.iter().map(|&k| surfaces[k].emission.is_some()).collect();
-    Ok(InterreflectionResult { options: options.clone(), system, solution, surface_of, part_of_lamp })
+    let meshes = rsurfaces.into_iter().map(|s| s.mesh).collect();
+    Ok(InterreflectionResult { options: options.clone(), system, solution, surface_of, part_of_lamp, meshes })
 }
 
 /// The light of the surfaces (the lamps' own surfaces left out) at each point of `receiver`, lx.
@@ -171,58 +174,22 @@ pub fn room_illuminance_max(result: &InterreflectionResult) -> f64 {
 }
 
 /// Per-vertex values of every radiosity surface, merged into one mesh for files: (mesh, luminance
-/// of the front side cd/m², illuminance of the front side lx), per vertex.
+/// of the front side cd/m², illuminance of the front side lx), per vertex (area-weighted means of
+/// the patches around it, within each surface).
 pub fn room_mesh(result: &InterreflectionResult) -> (Mesh, Vec<f64>, Vec<f64>) {
     let system = &result.system;
     let mut mesh = Mesh::default();
     let mut luminance = Vec::new();
     let mut illuminance = Vec::new();
-    for s in &system.surfaces {
-        let count = (s.triangles.end - s.triangles.start) as usize;
-        let tri = |t: usize| system.triangle_patch[s.triangles.start as usize + t] as usize;
-        // Rebuild this surface's mesh from the scene's triangles (corners shared within the surface).
-        let mut part = Mesh { name: s.name.clone(), ..Default::default() };
-        let mut lum = Vec::with_capacity(count);
-        let mut ill = Vec::with_capacity(count);
-        for t in 0..count {
-            let corners = system.scene.triangles[s.triangles.start as usize + t];
-            let v0 = part.vertices.len() as u32;
-            part.vertices.extend(corners);
-            part.triangles.push([v0, v0 + 1, v0 + 2]);
-            part.triangle_face.push(t as u32);
-            part.triangle_object.push(0);
-            part.triangle_material.push(crate::mesh::NO_MATERIAL);
-            let p = tri(t);
-            lum.push(result.solution.radiosity[2 * p] / std::f64::consts::PI);
-            ill.push(result.solution.irradiance[2 * p]);
-        }
-        part.objects.push(crate::mesh::Object { name: s.name.clone() });
-        let welded = weld(&part);
-        luminance.extend(crate::radiosity::vertex::vertex_means(&welded, &lum));
-        illuminance.extend(crate::radiosity::vertex::vertex_means(&welded, &ill));
-        mesh.append(&welded);
+    for (s, part) in system.surfaces.iter().zip(&result.meshes) {
+        let patch = |t: usize| 2 * system.triangle_patch[s.triangles.start as usize + t] as usize;
+        let lum: Vec<f64> =
+            (0..part.len()).map(|t| result.solution.radiosity[patch(t)] / std::f64::consts::PI).collect();
+        let ill: Vec<f64> = (0..part.len()).map(|t| result.solution.irradiance[patch(t)]).collect();
+        luminance.extend(crate::radiosity::vertex::vertex_means(part, &lum));
+        illuminance.extend(crate::radiosity::vertex::vertex_means(part, &ill));
+        mesh.append(part);
     }
     mesh.name = "room".into();
     (mesh, luminance, illuminance)
-}
-
-/// Merges vertices at the same position (exactly), so that values average across patches.
-fn weld(mesh: &Mesh) -> Mesh {
-    let mut map: rustc_hash::FxHashMap<[u64; 3], u32> = rustc_hash::FxHashMap::default();
-    let mut out = Mesh { name: mesh.name.clone(), objects: mesh.objects.clone(), ..Default::default() };
-    let mut remap = Vec::with_capacity(mesh.vertices.len());
-    for v in &mesh.vertices {
-        let key = v.to_array().map(f64::to_bits);
-        let next = out.vertices.len() as u32;
-        let index = *map.entry(key).or_insert_with(|| {
-            out.vertices.push(*v);
-            next
-        });
-        remap.push(index);
-    }
-    out.triangles = mesh.triangles.iter().map(|t| t.map(|i| remap[i as usize])).collect();
-    out.triangle_face = mesh.triangle_face.clone();
-    out.triangle_object = mesh.triangle_object.clone();
-    out.triangle_material = mesh.triangle_material.clone();
-    out
 }
