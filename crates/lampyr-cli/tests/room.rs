@@ -24,7 +24,7 @@ fn f(v: &serde_json::Value) -> f64 {
 #[test]
 fn a_room_balances_its_energy_and_its_walls_add_to_the_work_plane() {
     let dir = tempfile::tempdir().unwrap();
-    let mut args: Vec<&str> = vec!["room", "--patch-size", "0.5", "-o", "out"];
+    let mut args: Vec<&str> = vec!["room", "--patch-size", "0.5", "--maintenance-factor", "0.8", "-o", "out"];
     args.extend(SMALL);
     let r = report(&args, dir.path());
     let e = &r["energy"];
@@ -49,6 +49,9 @@ fn a_room_balances_its_energy_and_its_walls_add_to_the_work_plane() {
     let total = f(&wp["illuminance_lx"]["mean"]);
     let direct = f(&wp["direct"]["illuminance_lx"]["mean"]);
     assert!(total > direct * 1.2, "{total} {direct}");
+    let maintained = &wp["maintained"];
+    assert_eq!(f(&maintained["maintenance_factor"]), 0.8);
+    assert!((f(&maintained["illuminance_lx"]["mean"]) - 0.8 * total).abs() < 1e-12 * total);
     let (mut first, mut area, mut rho_area) = (0.0, 0.0, 0.0);
     for s in e["surfaces"]
         .as_array()

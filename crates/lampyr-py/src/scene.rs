@@ -139,7 +139,7 @@ impl PyScene {
     }
 
     /// A copy with the analysis options given changed (the keys of a scene file's `[analysis]`).
-    #[pyo3(signature = (*, self_interception = None, intensity = None, c_step_deg = None, gamma_step_deg = None, photometric_distance = None, illuminance_method = None, resolution = None, rays_per_patch = None))]
+    #[pyo3(signature = (*, self_interception = None, intensity = None, c_step_deg = None, gamma_step_deg = None, photometric_distance = None, illuminance_method = None, resolution = None, rays_per_patch = None, maintenance_factor = None))]
     #[allow(clippy::too_many_arguments)]
     fn with_analysis(
         &self,
@@ -152,6 +152,7 @@ impl PyScene {
         illuminance_method: Option<&str>,
         resolution: Option<usize>,
         rays_per_patch: Option<usize>,
+        maintenance_factor: Option<f64>,
     ) -> PyResult<Self> {
         let mut a: AnalysisOptions = self.setup.analysis.clone();
         let bad = |m: String| Err(errors::parameter(py, m));
@@ -196,6 +197,12 @@ impl PyScene {
                 return bad(format!("rays_per_patch must be between 1 and {MAX_RAYS_PER_PATCH}, got {v}"));
             }
             a.rays_per_patch = v;
+        }
+        if let Some(v) = maintenance_factor {
+            if !(v > 0.0 && v <= 1.0) {
+                return bad(format!("maintenance_factor must lie in (0, 1], got {v}"));
+            }
+            a.maintenance_factor = v;
         }
         let mut setup = self.setup.clone();
         setup.analysis = a;

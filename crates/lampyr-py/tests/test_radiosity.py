@@ -60,3 +60,12 @@ def test_a_room_without_radiosity_has_no_energy(tmp_path, cli):
     report = lampyr.parse_scene(text, tmp_path / "plain.toml").run()
     assert report.energy is None and report.radiosity is None and report.patch_radiosity() is None
     assert report.receiver("work-plane").direct_lx is None
+
+
+def test_the_maintained_illuminance_is_the_maintenance_factor_times_the_new(room_scene):
+    report = lampyr.load_scene(room_scene).with_analysis(maintenance_factor=0.8).run()
+    wp = report.to_dict()["receivers"][0]
+    assert wp["maintained"]["maintenance_factor"] == 0.8
+    assert wp["maintained"]["illuminance_lx"]["mean"] == pytest.approx(0.8 * wp["illuminance_lx"]["mean"], rel=1e-12)
+    with pytest.raises(lampyr.ParameterError, match="maintenance_factor"):
+        lampyr.load_scene(room_scene).with_analysis(maintenance_factor=1.5)

@@ -40,6 +40,9 @@ pub struct Args {
     /// Height of the work plane, m.
     #[arg(long, default_value_t = 0.75)]
     pub work_plane: f64,
+    /// Maintenance factor (0 to 1): the report's maintained illuminance is this times the new one.
+    #[arg(long, default_value_t = 1.0)]
+    pub maintenance_factor: f64,
     /// gauss-seidel or progressive.
     #[arg(long, default_value = "gauss-seidel")]
     pub solver: String,
@@ -106,6 +109,7 @@ size_m = [{l}, {w}]
 
 [analysis]
 intensity = false
+maintenance_factor = {mf}
 
 [radiosity]
 solver = "{solver}"
@@ -126,6 +130,7 @@ lamp_resolution = {res}
         solver = args.solver,
         tol = args.tolerance,
         res = args.resolution,
+        mf = args.maintenance_factor,
     ))
 }
 

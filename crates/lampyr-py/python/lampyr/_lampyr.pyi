@@ -483,6 +483,7 @@ class Scene:
         illuminance_method: Optional[str] = None,
         resolution: Optional[int] = None,
         rays_per_patch: Optional[int] = None,
+        maintenance_factor: Optional[float] = None,
     ) -> "Scene": ...
     def with_output(
         self,

@@ -259,6 +259,9 @@ pub struct AnalysisOptions {
     pub resolution: usize,
     /// Rays a patch for self-interception (default 4096), 1 to [`MAX_RAYS_PER_PATCH`].
     pub rays_per_patch: usize,
+    /// Maintenance factor MF in (0, 1] (default 1): the report's maintained illuminance is MF times
+    /// the computed (new) one, as EN 12464-1 asks.
+    pub maintenance_factor: f64,
 }
 
 impl Default for AnalysisOptions {
@@ -272,6 +275,7 @@ impl Default for AnalysisOptions {
             illuminance_method: IlluminanceMethod::Focused,
             resolution: 256,
             rays_per_patch: 4096,
+            maintenance_factor: 1.0,
         }
     }
 }

@@ -595,6 +595,11 @@ fn check_analysis(a: &AnalysisOptions, cx: &Context) -> Result<()> {
             cx.error("analysis.resolution", format!("must be between 1 and {MAX_RESOLUTION}, got {}", a.resolution))
         );
     }
+    if !(a.maintenance_factor > 0.0 && a.maintenance_factor <= 1.0) {
+        return Err(
+            cx.error("analysis.maintenance_factor", format!("must lie in (0, 1], got {}", a.maintenance_factor))
+        );
+    }
     if !(1..=MAX_RAYS_PER_PATCH).contains(&a.rays_per_patch) {
         return Err(cx.error(
             "analysis.rays_per_patch",

@@ -194,6 +194,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
     }
 
     // Receivers.
+    let mf = study.setup.analysis.maintenance_factor;
     let receivers: Vec<Value> = study
         .receivers
         .iter()
@@ -208,6 +209,12 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 "uniformity": num(r.uniformity),
                 "utilisation": num(r.utilisation),
                 "interreflection": r.direct.is_some(),
+                "maintained": {
+                    "maintenance_factor": study.setup.analysis.maintenance_factor,
+                    k(u.illuminance_name(), u.illuminance): {
+                        "min": num(mf * r.min), "mean": num(mf * r.mean), "max": num(mf * r.max)
+                    },
+                },
             });
             if let Some(d) = &r.direct {
                 v["direct"] = json!({
