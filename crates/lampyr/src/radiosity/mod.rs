@@ -663,29 +663,19 @@ pub fn solve_with(
     if let Some(x) = external {
         state.receive_external(system, x);
     }
-    let mut renderer = rows::Renderer::default();
-    let mut on_demand = Vec::new();
-    let mut hemicubes_on_demand = 0usize;
-    let row_of = |e: usize, renderer: &mut rows::Renderer, buffer: &mut Vec<(u32, f32)>| -> usize {
-        match &rows {
-            Some(r) => {
-                buffer.clear();
-                buffer.extend_from_slice(r.row(e));
-                0
-            }
-            None => {
-                *buffer = renderer.row(system, e);
-                (system.sample_start[e / 2 + 1] - system.sample_start[e / 2]) as usize
-            }
-        }
+    let mut source = RowSource {
+        system,
+        stored: rows.as_ref(),
+        renderer: rows::Renderer::default(),
+        buffer: Vec::new(),
+        hemicubes: 0,
     };
 
     // Light straight from the emitters.
     for e in 0..system.element_count() {
         if system.exitance[e] > 0.0 && system.active[e] {
-            hemicubes_on_demand += row_of(e, &mut renderer, &mut on_demand);
             let flux = system.exitance[e] * system.element_area(e);
-            for &(f, factor) in &on_demand {
+            for &(f, factor) in source.row(e) {
                 state.direct[f as usize] += flux * factor as f64 / system.element_area(f as usize);
             }
         }
@@ -702,8 +692,7 @@ pub fn solve_with(
                 }
                 for e in 0..system.element_count() {
                     if state.unshot[e] > 0.0 && system.active[e] {
-                        hemicubes_on_demand += row_of(e, &mut renderer, &mut on_demand);
-                        state.shoot(system, e, &on_demand);
+                        state.shoot(system, e, source.row(e));
                     }
                 }
                 iterations += 1;
@@ -725,8 +714,7 @@ pub fn solve_with(
                     .enumerate()
                     .map(|(e, (u, a))| (e, u * a))
                     .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
-                hemicubes_on_demand += row_of(e, &mut renderer, &mut on_demand);
-                state.shoot(system, e, &on_demand);
+                state.shoot(system, e, source.row(e));
                 iterations += 1;
                 if iterations % 64 == 0 {
                     observer.advance(64);
@@ -776,7 +764,7 @@ pub fn solve_with(
     let irradiance = (0..system.element_count()).map(|e| state.received[e] / system.element_area(e)).collect();
     let hemicubes = match &rows {
         Some(r) => r.hemicubes,
-        None => hemicubes_on_demand,
+        None => source.hemicubes,
     };
     Ok(Radiosity {
         radiosity: state.radiosity,
@@ -810,6 +798,30 @@ pub fn byte_size(bytes: u64) -> String {
         format!("{:.2} GiB", gib(bytes))
     } else {
         format!("{:.1} MiB", bytes as f64 / (1u64 << 20) as f64)
+    }
+}
+
+/// Each shooter's row: the stored one, or one rendered on demand.
+struct RowSource<'a> {
+    system: &'a System,
+    stored: Option<&'a Rows>,
+    renderer: rows::Renderer,
+    buffer: Vec<(u32, f32)>,
+    /// Hemicubes rendered on demand.
+    hemicubes: usize,
+}
+
+impl RowSource<'_> {
+    fn row(&mut self, e: usize) -> &[(u32, f32)] {
+        match self.stored {
+            Some(rows) => rows.row(e),
+            None => {
+                self.buffer = self.renderer.row(self.system, e);
+                let p = e / 2;
+                self.hemicubes += (self.system.sample_start[p + 1] - self.system.sample_start[p]) as usize;
+                &self.buffer
+            }
+        }
     }
 }
 
