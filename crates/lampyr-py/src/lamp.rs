@@ -95,15 +95,8 @@ impl Options {
         Ok(())
     }
 
-    fn resolution(&self, mut resolution: Resolution) -> Resolution {
-        set(&mut resolution.segments_around, self.segments_around);
-        if let Some(n) = self.segments_along {
-            resolution.along = Along::Segments(n);
-        }
-        if let Some(h) = metres(self.edge_length_mm) {
-            resolution.along = Along::EdgeLength(h);
-        }
-        resolution
+    fn resolution(&self, resolution: Resolution) -> Resolution {
+        resolution.with_options(self.segments_around, self.segments_along, metres(self.edge_length_mm))
     }
 
     /// The preset's base with the base options applied: `base=False` removes it; `base=True` or a

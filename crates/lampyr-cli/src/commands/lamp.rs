@@ -5,8 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use lampyr::lamp::{
-    check, t_number_diameter, Along, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl,
-    Winding,
+    check, t_number_diameter, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl, Winding,
 };
 
 /// The kind of lamp.
@@ -186,15 +185,8 @@ impl Args {
         Ok(())
     }
 
-    fn resolution(&self, mut resolution: Resolution) -> Resolution {
-        set(&mut resolution.segments_around, self.segments_around);
-        if let Some(n) = self.segments_along {
-            resolution.along = Along::Segments(n);
-        }
-        if let Some(h) = metres(self.edge_length_mm) {
-            resolution.along = Along::EdgeLength(h);
-        }
-        resolution
+    fn resolution(&self, resolution: Resolution) -> Resolution {
+        resolution.with_options(self.segments_around, self.segments_along, metres(self.edge_length_mm))
     }
 
     /// The preset's base with the base options applied; a preset without one (a two-pin lamp)

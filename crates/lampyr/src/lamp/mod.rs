@@ -105,6 +105,26 @@ impl Resolution {
         Resolution { segments_around, along: Along::Square }
     }
 
+    /// This resolution with the options given replacing its parts: quadrilaterals around, then
+    /// steps along the centre-line or their length (m), the last given winning.
+    pub fn with_options(
+        mut self,
+        segments_around: Option<usize>,
+        segments_along: Option<usize>,
+        edge_length: Option<f64>,
+    ) -> Resolution {
+        if let Some(n) = segments_around {
+            self.segments_around = n;
+        }
+        if let Some(n) = segments_along {
+            self.along = Along::Segments(n);
+        }
+        if let Some(h) = edge_length {
+            self.along = Along::EdgeLength(h);
+        }
+        self
+    }
+
     pub(crate) fn validate(&self) -> Result<()> {
         if !(3..=MAX_SEGMENTS_AROUND).contains(&self.segments_around) {
             return Err(Error::InvalidParameter(format!(

@@ -5,8 +5,8 @@ use super::raw::{GeneratorKind, RawFacing, RawGenerator, RawLayout, RawWinding};
 use super::validate::{DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS};
 use crate::geometry::DVec3;
 use crate::lamp::{
-    t_number_diameter, Along, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl,
-    Winding, GLOBE_OBJECT, TUBE_OBJECT,
+    t_number_diameter, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl, Winding,
+    GLOBE_OBJECT, TUBE_OBJECT,
 };
 use crate::primitives::{box_mesh, cylinder, disk, geodesic_sphere, rectangle, Facing};
 use crate::{Error, Mesh, Result};
@@ -24,15 +24,8 @@ fn set<T>(target: &mut T, value: Option<T>) {
 }
 
 /// The resolution with the generator's options applied.
-fn resolution(g: &RawGenerator, mut resolution: Resolution) -> Resolution {
-    set(&mut resolution.segments_around, g.segments_around);
-    if let Some(n) = g.segments_along {
-        resolution.along = Along::Segments(n);
-    }
-    if let Some(h) = metres(g.edge_length_mm) {
-        resolution.along = Along::EdgeLength(h);
-    }
-    resolution
+fn resolution(g: &RawGenerator, resolution: Resolution) -> Resolution {
+    resolution.with_options(g.segments_around, g.segments_along, metres(g.edge_length_mm))
 }
 
 /// The preset's base with the base options applied: `base = false` removes it, `base = true` (or a
