@@ -24,6 +24,7 @@ pub fn to_py(py: Python<'_>, e: lampyr::Error) -> PyErr {
         lampyr::Error::Io { .. } => raise(py, "FileError", message),
         lampyr::Error::Mesh { .. } | lampyr::Error::UnsupportedFormat { .. } => raise(py, "MeshError", message),
         lampyr::Error::Solver(_) => raise(py, "SolverError", message),
+        lampyr::Error::Device(_) => raise(py, "DeviceError", message),
         lampyr::Error::InvalidParameter(_) => raise(py, "ParameterError", message),
         lampyr::Error::Photometry { .. } => raise(py, "PhotometryError", message),
         lampyr::Error::Scene { .. } => raise(py, "SceneError", message),

@@ -33,6 +33,9 @@ pub enum Error {
     /// options contradict each other. The message says what to change.
     #[error("{0}")]
     Solver(String),
+    /// The graphics device is missing, lacks what the GPU back end needs, or failed.
+    #[error("{0}")]
+    Device(String),
     /// The caller asked a long computation to stop.
     #[error("cancelled")]
     Cancelled,

@@ -15,9 +15,12 @@
 //! illuminances in lx.
 
 pub mod bvh;
+pub mod device;
 pub mod error;
 pub mod formfactor;
 pub mod geometry;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod io;
 pub mod lamp;
 pub mod lighting;

@@ -27,6 +27,7 @@ from .errors import (
     PhotometryError,
     SceneError,
     SolverError,
+    DeviceError,
 )
 from ._lampyr import (
     DEFAULT_SCENE_TOML,
@@ -102,6 +103,7 @@ __all__ = [
     "Scene",
     "SceneError",
     "SolverError",
+    "DeviceError",
     "__version__",
     "box_mesh",
     "cylinder",

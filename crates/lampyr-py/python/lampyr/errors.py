@@ -35,6 +35,10 @@ class SolverError(LampyrError, RuntimeError):
     reflectance + transmittance is near 1, or too few iterations for the tolerance)."""
 
 
+class DeviceError(LampyrError, RuntimeError):
+    """The graphics device is missing, lacks what the GPU back end needs, or failed."""
+
+
 class InternalError(LampyrError, RuntimeError):
     """The engine failed where it should not: a bug, worth reporting with the input that caused it."""
 
@@ -47,5 +51,6 @@ __all__ = [
     "PhotometryError",
     "SceneError",
     "SolverError",
+    "DeviceError",
     "InternalError",
 ]

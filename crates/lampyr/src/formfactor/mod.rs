@@ -14,9 +14,9 @@ pub mod matrix;
 pub mod occlusion;
 pub mod point;
 pub mod quadrature;
-mod raster;
+pub(crate) mod raster;
 #[cfg(test)]
-mod test_scenes;
+pub(crate) mod test_scenes;
 pub mod tetrahedron;
 
 pub use hemicube::{Hemicube, Weighting};
