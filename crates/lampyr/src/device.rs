@@ -8,7 +8,7 @@
 use crate::{Error, Result};
 
 /// The device that renders hemicubes and cubic tetrahedra.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Device {
     /// The CPU rasteriser, on every core.

@@ -16,7 +16,9 @@
 //!
 //! Coordinates are sent in single precision, relative to the centre of the scene's bounding box:
 //! about 6e-8 of the scene's size. Geometry nearer the eye than a millionth of the scene's diagonal
-//! is clipped (the CPU clips at 1e-9 of each triangle's extent).
+//! is clipped (the CPU clips at 1e-9 of each triangle's extent), and a triangle whose plane passes
+//! that near the eye is dropped as seen edge-on (the CPU finds it covers nothing, or culls it in the
+//! tangent plane; drawn, rounding would smear it over the horizon's pixels).
 
 mod projector;
 #[cfg(test)]

@@ -4,6 +4,12 @@
 // batch's atlas. The clip position of a corner p (relative to the scene's origin, as the eye is) is
 // (X·d, Y·d, near, W·d) with d = p − eye: W·d is the distance w along the face's axis, so that the
 // depth near/w is the CPU rasteriser's 1/w up to the constant near, and nearer is larger.
+//
+// A triangle whose plane passes within `near` of the eye is seen edge-on and covers nothing (the
+// CPU finds its determinant zero, or culls it in the tangent plane); drawn, the rounding of its
+// corners would smear it over the horizon's pixels, the more the nearer it comes to the eye (the
+// patch's own triangle, its coplanar neighbours). So it is dropped, by the same test at its three
+// corners: its unit normal and the offset n·p of its plane are attributes of each corner.
 
 struct FaceView {
     x: vec4<f32>,
@@ -17,21 +23,32 @@ struct FaceView {
 
 struct Corner {
     @builtin(position) clip: vec4<f32>,
-    @location(0) @interpolate(flat) id: u32,
+    // The triangle's id, with BACK set where the eye is behind its plane.
+    @location(0) @interpolate(flat) item: u32,
 };
 
 const BACK: u32 = 0x80000000u;
 
 @vertex
-fn corner(@location(0) position: vec3<f32>, @location(1) id: u32) -> Corner {
+fn corner(
+    @location(0) position: vec3<f32>,
+    @location(1) id: u32,
+    @location(2) plane: vec4<f32>,
+) -> Corner {
     let d = position - view.eye.xyz;
     var out: Corner;
     out.clip = vec4<f32>(dot(view.x.xyz, d), dot(view.y.xyz, d), view.eye.w, dot(view.w.xyz, d));
-    out.id = id;
+    let height = dot(plane.xyz, view.eye.xyz) - plane.w;
+    if abs(height) <= view.eye.w {
+        out.clip = vec4<f32>(0.0, 0.0, -1.0, 1.0); // outside the depth range: clipped
+    }
+    // The side seen, from the eye's side of the plane as on the CPU: the winding on the screen
+    // can turn over where the rasteriser snaps the corners of a triangle smaller than a pixel.
+    out.item = select(id | BACK, id, height > 0.0);
     return out;
 }
 
 @fragment
-fn item(corner: Corner, @builtin(front_facing) front: bool) -> @location(0) u32 {
-    return select(corner.id | BACK, corner.id, front);
+fn item(corner: Corner) -> @location(0) u32 {
+    return corner.item;
 }

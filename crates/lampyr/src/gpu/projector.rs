@@ -48,6 +48,8 @@ const ATLAS_PIXELS: u64 = 1 << 24;
 const BUFFER_BYTES: u64 = 1 << 29;
 /// Solids in one batch at most.
 const BATCH: usize = 256;
+/// Bytes of one corner in the vertex buffer: position, triangle id, the triangle's plane.
+const CORNER_BYTES: u64 = 32;
 /// Bytes of one face's view in the uniform buffer (four vec4 of f32).
 const VIEW_BYTES: u64 = 64;
 
@@ -155,15 +157,21 @@ impl<'g> Projector<'g> {
         let memory_scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation_scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
 
-        // The corners, relative to the centre of the scene's box, three a triangle with its id.
+        // The corners, relative to the centre of the scene's box, three a triangle with its id and
+        // its plane (unit normal, offset).
         let bounds = Aabb::from_points(scene.triangles.iter().flatten().copied());
         let origin = if scene.is_empty() { DVec3::ZERO } else { bounds.center() };
         let diagonal = if scene.is_empty() { 1.0 } else { bounds.extent().length().max(f64::MIN_POSITIVE) };
-        let mut corner_bytes = Vec::with_capacity(scene.len() * 48);
+        let mut corner_bytes = Vec::with_capacity(scene.len() * 3 * CORNER_BYTES as usize);
         for (id, tri) in scene.triangles.iter().enumerate() {
+            let n = scene.normals[id];
+            let offset = n.dot(tri[0] - origin) as f32;
+            let n = n.as_vec3();
             for &c in tri {
                 let p = (c - origin).as_vec3();
-                for x in [p.x.to_bits(), p.y.to_bits(), p.z.to_bits(), id as u32] {
+                let words = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits(), id as u32];
+                let plane = [n.x.to_bits(), n.y.to_bits(), n.z.to_bits(), offset.to_bits()];
+                for x in words.into_iter().chain(plane) {
                     corner_bytes.extend_from_slice(&x.to_le_bytes());
                 }
             }
@@ -258,16 +266,14 @@ impl<'g> Projector<'g> {
                 entry_point: Some("corner"),
                 compilation_options: Default::default(),
                 buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: 16,
+                    array_stride: CORNER_BYTES,
                     step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Uint32],
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Uint32, 2 => Float32x4],
                 })],
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
-                // Counter-clockwise on the face (u right, v up, looking along w) is the back side;
-                // the atlas's rows run down in v, so the front is counter-clockwise on the screen.
-                front_face: wgpu::FrontFace::Ccw,
+                // Both sides are drawn; the side seen comes from the eye's side of the plane.
                 cull_mode: None,
                 ..Default::default()
             },

@@ -334,3 +334,4 @@ fn batches_give_each_point_what_it_gets_alone_and_runs_repeat_bit_for_bit() {
     }
 }
 
+

@@ -36,6 +36,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::device::Device;
 use crate::geometry::{triangle_area, triangle_cross, DVec3};
 use crate::mesh::Mesh;
 use crate::study::Observer;
@@ -155,6 +156,9 @@ pub struct SolveParams {
     pub storage: Storage,
     /// Most bytes the stored form factors may take.
     pub memory_limit: u64,
+    /// Where the stored form factors' hemicubes are rendered (those computed on demand always are
+    /// on the CPU).
+    pub device: Device,
 }
 
 impl Default for SolveParams {
@@ -165,6 +169,7 @@ impl Default for SolveParams {
             max_iterations: 10_000,
             storage: Storage::Auto,
             memory_limit: 8 << 30,
+            device: Device::Cpu,
         }
     }
 }
@@ -656,7 +661,7 @@ pub fn solve_with(
     };
 
     let t0 = Instant::now();
-    let rows = if stored { Some(Rows::compute(system, observer)?) } else { None };
+    let rows = if stored { Some(Rows::compute(system, params.device, observer)?) } else { None };
     let form_factor_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut state = State::new(system);

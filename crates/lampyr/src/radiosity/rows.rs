@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::System;
+use crate::device::Device;
 use crate::formfactor::{Hemicube, Weighting};
 use crate::study::Observer;
 use crate::{Error, Result};
@@ -69,11 +70,22 @@ pub struct Rows {
 }
 
 impl Rows {
-    /// Computes the rows of every active element of `system` in parallel; `observer` sees the stage
-    /// "form factors" with one unit per row.
-    pub fn compute(system: &System, observer: &dyn Observer) -> Result<Rows> {
+    /// Computes the rows of every active element of `system` in parallel, on `device`; `observer`
+    /// sees the stage "form factors" with one unit per row, and a note where the GPU was asked for
+    /// and the CPU does the work instead (no GPU support in the build, or no adapter).
+    pub fn compute(system: &System, device: Device, observer: &dyn Observer) -> Result<Rows> {
         let n = system.element_count();
         let active: Vec<usize> = (0..n).filter(|&e| system.active[e]).collect();
+        if device == Device::Gpu {
+            match gpu_rows::open() {
+                Ok(gpu) => {
+                    observer.note(&format!("radiosity: form factors on the GPU, {}", gpu_rows::describe(gpu)));
+                    observer.stage("form factors", active.len() as u64);
+                    return gpu_rows::compute(gpu, system, &active, observer);
+                }
+                Err(e) => observer.note(&format!("radiosity: {e}; the form factors are computed on the CPU")),
+            }
+        }
         observer.stage("form factors", active.len() as u64);
         let mut offsets = vec![0u64; n + 1];
         let mut entries: Vec<(u32, f32)> = Vec::new();
@@ -101,12 +113,17 @@ impl Rows {
                 hemicubes += (system.sample_start[p + 1] - system.sample_start[p]) as usize;
             }
         }
-        while filled <= n {
+        Ok(Rows::finish(offsets, entries, filled, hemicubes))
+    }
+
+    /// Sets the offsets of the elements from `filled` on (which have no rows) and trims.
+    fn finish(mut offsets: Vec<u64>, mut entries: Vec<(u32, f32)>, mut filled: usize, hemicubes: usize) -> Rows {
+        while filled < offsets.len() {
             offsets[filled] = entries.len() as u64;
             filled += 1;
         }
         entries.shrink_to_fit();
-        Ok(Rows { offsets, entries, hemicubes })
+        Rows { offsets, entries, hemicubes }
     }
 
     /// The entries of element `e`'s row.
@@ -125,5 +142,126 @@ impl Rows {
     }
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
+    }
+}
+
+/// The rows on the graphics card: the hemicubes of a chunk of elements in batches, the element's
+/// row summed on the host from the factors each of its hemicubes reports.
+#[cfg(feature = "gpu")]
+mod gpu_rows {
+    use super::{Rows, System};
+    use crate::formfactor::Weighting;
+    use crate::geometry::DVec3;
+    use crate::gpu::{Gpu, Projector, Solid};
+    use crate::study::Observer;
+    use crate::{Error, Result};
+
+    pub fn open() -> Result<&'static Gpu> {
+        Gpu::shared()
+    }
+
+    pub fn describe(gpu: &Gpu) -> String {
+        gpu.description()
+    }
+
+    pub fn compute(gpu: &Gpu, system: &System, active: &[usize], observer: &dyn Observer) -> Result<Rows> {
+        let n = system.element_count();
+        let mut resolutions: Vec<usize> =
+            active.iter().map(|&e| system.resolution_of(e / 2).max(2).next_multiple_of(2)).collect();
+        resolutions.sort_unstable();
+        resolutions.dedup();
+        let mut projectors = resolutions
+            .iter()
+            .map(|&resolution| {
+                let solid = Solid::Hemicube { resolution, weighting: Weighting::DeltaFormFactor };
+                Projector::new(gpu, &system.scene, solid, true).map(|p| (resolution, p))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let mut offsets = vec![0u64; n + 1];
+        let mut entries: Vec<(u32, f32)> = Vec::new();
+        let mut hemicubes = 0;
+        let mut filled = 0;
+        let mut sums = vec![0.0f64; n];
+        let mut touched: Vec<u32> = Vec::new();
+        for chunk in active.chunks(4096) {
+            if observer.cancelled() {
+                return Err(Error::Cancelled);
+            }
+            let mut rows: Vec<Vec<(u32, f32)>> = vec![Vec::new(); chunk.len()];
+            for (resolution, projector) in &mut projectors {
+                // The hemicubes of this chunk's elements at this resolution, an element's together.
+                let mut points: Vec<(DVec3, DVec3)> = Vec::new();
+                let mut owner: Vec<(usize, f64)> = Vec::new(); // (slot in the chunk, weight)
+                for (slot, &e) in chunk.iter().enumerate() {
+                    let p = e / 2;
+                    if system.resolution_of(p).max(2).next_multiple_of(2) != *resolution {
+                        continue;
+                    }
+                    let back = e % 2 == 1;
+                    let samples = &system.samples[system.sample_start[p] as usize..system.sample_start[p + 1] as usize];
+                    for &(point, normal, weight) in samples {
+                        points.push((point, if back { -normal } else { normal }));
+                        owner.push((slot, weight));
+                    }
+                }
+                hemicubes += points.len();
+                let mut current: Option<usize> = None;
+                let mut flush = |slot: usize, sums: &mut Vec<f64>, touched: &mut Vec<u32>| {
+                    touched.sort_unstable();
+                    rows[slot] = touched.iter().map(|&f| (f, std::mem::take(&mut sums[f as usize]) as f32)).collect();
+                    touched.clear();
+                };
+                // The factors come point by point, so an element's rows are done when the next begins.
+                projector.factors(&points, &mut |k, t, front, w| {
+                    let (slot, weight) = owner[k];
+                    if current != Some(slot) {
+                        if let Some(done) = current {
+                            flush(done, &mut sums, &mut touched);
+                        }
+                        current = Some(slot);
+                    }
+                    let target = 2 * system.triangle_patch[t as usize] as usize + usize::from(!front);
+                    let s = &mut sums[target];
+                    if *s == 0.0 {
+                        touched.push(target as u32);
+                    }
+                    *s += weight * w;
+                })?;
+                if let Some(done) = current {
+                    flush(done, &mut sums, &mut touched);
+                }
+            }
+            for (&e, row) in chunk.iter().zip(rows) {
+                while filled <= e {
+                    offsets[filled] = entries.len() as u64;
+                    filled += 1;
+                }
+                entries.extend_from_slice(&row);
+                observer.advance(1);
+            }
+        }
+        Ok(Rows::finish(offsets, entries, filled, hemicubes))
+    }
+}
+
+/// Without the `gpu` feature: the reason there is no GPU.
+#[cfg(not(feature = "gpu"))]
+mod gpu_rows {
+    use super::{Rows, System};
+    use crate::study::Observer;
+    use crate::Result;
+
+    pub enum Never {}
+
+    pub fn open() -> Result<&'static Never> {
+        Err(crate::device::no_gpu_support())
+    }
+
+    pub fn describe(gpu: &Never) -> String {
+        match *gpu {}
+    }
+
+    pub fn compute(gpu: &Never, _: &System, _: &[usize], _: &dyn Observer) -> Result<Rows> {
+        match *gpu {}
     }
 }

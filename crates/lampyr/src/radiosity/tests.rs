@@ -285,3 +285,100 @@ fn a_point_source_in_a_sphere_lights_it_as_an_integrating_sphere() {
         assert!((h - expected).abs() < 2e-3 * expected, "patch {p}: {h} against {expected}");
     }
 }
+
+/// Records the observer's notes.
+#[derive(Default)]
+struct Notes(std::sync::Mutex<Vec<String>>);
+impl Observer for Notes {
+    fn note(&self, message: &str) {
+        self.0.lock().unwrap().push(message.to_string());
+    }
+}
+
+#[test]
+fn the_gpu_rows_match_the_cpu_rows_and_so_does_the_solution() {
+    // A translucent spiral lamp (sided hemicubes at its triangles, mirrored for the inner side)
+    // in a box of two resolutions' patches.
+    let lamp = SpiralCfl { resolution: Resolution::around(8), base: None, ..SpiralCfl::default() };
+    let lamp_mesh = lamp.mesh().unwrap();
+    let m = 1500.0 / lamp_mesh.area();
+    let room = primitives::box_mesh(DVec3::new(2.0, 2.0, 2.0), [4, 4, 4], Facing::Inward).unwrap();
+    let surfaces = [
+        RadiositySurface {
+            name: "lamp".into(),
+            mesh: lamp_mesh,
+            kind: SurfaceKind::Lamp,
+            reflectance: 0.3,
+            transmittance: 0.4,
+            exitance: m,
+        },
+        opaque("room", room, 0.6, 0.0),
+    ];
+    let system =
+        build_system(&surfaces, &SystemParams { resolution: 64, lamp_resolution: 96, lamp_cell: None }).unwrap();
+    let notes = Notes::default();
+    let gpu = Rows::compute(&system, Device::Gpu, &notes).unwrap();
+    let notes = notes.0.into_inner().unwrap();
+    if !notes.iter().any(|n| n.contains("on the GPU")) {
+        assert!(std::env::var_os("LAMPYR_REQUIRE_GPU").is_none(), "LAMPYR_REQUIRE_GPU is set: {notes:?}");
+        eprintln!("skipping the GPU comparison: {notes:?}");
+        assert!(notes.iter().any(|n| n.contains("computed on the CPU")), "{notes:?}");
+        return;
+    }
+    let cpu = Rows::compute(&system, Device::Cpu, &Quiet).unwrap();
+    assert_eq!(cpu.hemicubes, gpu.hemicubes);
+    // Each row: the factors that differ come from pixels at edges, among them the box's patch edges
+    // that run exactly through lines of pixel centres (ties, which either side may take: up to 0.5%
+    // of a row at resolution 64). The sum of a row, what the element sees at all, is the same.
+    let mut worst = 0.0f64;
+    for e in 0..system.element_count() {
+        let (a, b) = (cpu.row(e), gpu.row(e));
+        let mut diff = 0.0;
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() || j < b.len() {
+            match (a.get(i), b.get(j)) {
+                (Some(x), Some(y)) if x.0 == y.0 => {
+                    diff += (x.1 - y.1).abs() as f64;
+                    i += 1;
+                    j += 1;
+                }
+                (Some(x), y) if y.is_none_or(|y| x.0 < y.0) => {
+                    diff += x.1 as f64;
+                    i += 1;
+                }
+                (_, Some(y)) => {
+                    diff += y.1 as f64;
+                    j += 1;
+                }
+                _ => unreachable!(),
+            }
+        }
+        let (sa, sb): (f64, f64) = (a.iter().map(|x| x.1 as f64).sum(), b.iter().map(|x| x.1 as f64).sum());
+        assert!((sa - sb).abs() < 1e-5, "element {e}: the row sums {sa} (CPU) and {sb} (GPU)");
+        worst = worst.max(diff);
+    }
+    assert!(worst < 1e-2, "largest total difference of a row: {worst}");
+    let solve = |device| {
+        solve(&system, &SolveParams { device, tolerance: 1e-8, ..Default::default() }, &Quiet).unwrap()
+    };
+    let (c, g) = (solve(Device::Cpu), solve(Device::Gpu));
+    assert!(balance(&g) < 1e-12);
+    for r in [&c, &g] {
+        assert!(r.escaped_lm.abs() < 1e-6 * r.emitted_lm, "closed box: nothing escapes, got {} lm", r.escaped_lm);
+    }
+    // The room's patches agree; a lamp patch, a few millimetres across, takes its light from the
+    // room's hemicubes through the pixels whose centres fall on it, a lottery that the snapping of
+    // corners redraws: only what the lamp receives in all is compared.
+    let lamp_received = |r: &Radiosity| -> f64 {
+        (0..system.patch_count())
+            .filter(|&p| system.patch_surface[p] == 0)
+            .map(|p| (r.irradiance[2 * p] + r.irradiance[2 * p + 1]) * system.element_area(2 * p))
+            .sum()
+    };
+    let (lc, lg) = (lamp_received(&c), lamp_received(&g));
+    assert!((lc - lg).abs() < 2e-3 * lc, "the lamp receives {lc} lm (CPU) and {lg} lm (GPU)");
+    for p in (0..system.patch_count()).filter(|&p| system.patch_surface[p] == 1) {
+        let (x, y) = (c.irradiance[2 * p], g.irradiance[2 * p]);
+        assert!((x - y).abs() <= 2e-3 * x, "patch {p}: CPU {x} lx, GPU {y} lx");
+    }
+}

@@ -60,6 +60,8 @@ pub struct RadiosityOptions {
     pub storage: crate::radiosity::Storage,
     /// Most memory the stored form factors may take, GiB (default 8).
     pub memory_limit_gib: f64,
+    /// Where the stored form factors' hemicubes are rendered: "cpu" (default) or "gpu".
+    pub device: crate::device::Device,
 }
 
 impl Default for RadiosityOptions {
@@ -73,6 +75,7 @@ impl Default for RadiosityOptions {
             receiver_resolution: 256,
             storage: crate::radiosity::Storage::Auto,
             memory_limit_gib: 8.0,
+            device: crate::device::Device::Cpu,
         }
     }
 }

@@ -115,6 +115,7 @@ pub fn solve_scene(
         max_iterations: options.max_iterations,
         storage: options.storage,
         memory_limit: (options.memory_limit_gib * (1u64 << 30) as f64) as u64,
+        device: options.device,
     };
     let external = (!point_sources.is_empty()).then(|| {
         observer.stage("point sources on the patches", 0);
