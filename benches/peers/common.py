@@ -52,7 +52,7 @@ def run(command, log: Log, stdin_path: Path | None = None, stdout_path: Path | N
     stdout = stdout_path.open("wb") if stdout_path else subprocess.PIPE
     try:
         cpu0, t0 = children_cpu_seconds(), time.perf_counter()
-        done = subprocess.run(command, stdin=stdin, stdout=stdout, stderr=subprocess.PIPE, env=env)
+        done = subprocess.run(command, check=False, stdin=stdin, stdout=stdout, stderr=subprocess.PIPE, env=env)
         wall, cpu = time.perf_counter() - t0, children_cpu_seconds() - cpu0
     finally:
         for f, path in ((stdin, stdin_path), (stdout, stdout_path)):

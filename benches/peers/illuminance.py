@@ -238,7 +238,7 @@ def build_cases(lampyr: Path, out: Path, grid_flat: int, grid_spiral: int, refer
     vertices = np.c_[vertices[:, 0], -vertices[:, 1], 1.0 - vertices[:, 2]]  # rotation by π about x, +1 m
     write_obj(out / "spiral.obj", vertices, groups)
     write_obj(out / "spiral_mm.obj", vertices, groups, MM)
-    tube = [g for g in groups if g[0] == "tube"][0]
+    tube = next(g for g in groups if g[0] == "tube")
     tube_exitance = SPIRAL_FLUX / triangle_area(vertices, tube[2])
     spiral_pts = grid_points(grid_spiral)
     write_points(out / "spiral_points.txt", spiral_pts)
@@ -333,8 +333,9 @@ def measure(case: Case, lampyr: Path, rounds: int, log: Log) -> list[Config]:
         for config in rotated(configs, r):
             mm = config.tool == "rtrace"
             _, one = run_config(config, case, lampyr, log, env, case.one_point_mm if mm else case.one_point)
-            values, timed = run_config(config, case, lampyr, log, env, case.points_mm if mm else case.points)
-            config.values, config.walls, config.cpus = values, config.walls + [timed.wall_s], config.cpus + [timed.cpu_s]
+            config.values, timed = run_config(config, case, lampyr, log, env, case.points_mm if mm else case.points)
+            config.walls.append(timed.wall_s)
+            config.cpus.append(timed.cpu_s)
             config.startups.append(one.wall_s)
     if case.metres_octree is not None:
         metres = Config("rtrace", "scene in metres, -dj 0 -dt 0 -dc 1 (not timed)", "metres",
@@ -371,4 +372,4 @@ def summarise(case: Case, configs: list[Config], points: int) -> dict:
             "timed": bool(c.walls),
         })
     return {"name": case.name, "title": case.title, "reference": case.reference_name, "points": points,
-            "reference_points": int(len(case.reference_subset)), "rows": rows}
+            "reference_points": len(case.reference_subset), "rows": rows}

@@ -30,7 +30,7 @@ PYVIEWFACTOR_LIMIT_S = 60.0
 
 def versions(root: Path) -> dict:
     env = illuminance.radiance_env()
-    rtrace = subprocess.run(["rtrace", "-version"], capture_output=True, text=True, env=env)
+    rtrace = subprocess.run(["rtrace", "-version"], check=False, capture_output=True, text=True, env=env)
     return {
         "lampyr": git_commit(root),
         "radiance": (rtrace.stdout or rtrace.stderr).strip().splitlines()[0],
@@ -45,16 +45,19 @@ def versions(root: Path) -> dict:
 
 
 def check_illuminance(summary: dict):
-    """Stops the run when lampyr's exact method strays from the closed form, or a tool from the
-    reference by more than any setting should."""
+    """Stops the run when lampyr's exact method strays from the closed form, its focused view by more
+    than 1 %, or a peer's mean error passes 5 % (as a broken set-up's would: the Radiance scene in
+    metres loses 20 % of the spiral's light)."""
     for row in summary["rows"]:
-        exact = row["tool"] == "lampyr" and row["settings"].startswith("analytic")
-        limit = 1e-9 if exact else 0.5
-        if "metres" in row["settings"]:
+        if not row["timed"]:
             continue
-        if not row["largest_error"] <= limit:
+        if row["tool"] == "lampyr":
+            limit, error = (1e-9 if row["short"] == "analytic" else 0.01), row["largest_error"]
+        else:
+            limit, error = 0.05, row["mean_error"]
+        if not error <= limit:
             raise SystemExit(f"{summary['name']}: {row['tool']} {row['settings']} is off the reference by "
-                             f"{100 * row['largest_error']:.3g} % (limit {100 * limit:.3g} %)")
+                             f"{100 * error:.3g} % (limit {100 * limit:.3g} %)")
 
 
 def main():

@@ -23,14 +23,13 @@ from pathlib import Path
 import numpy as np
 
 from common import Log, median, rotated, run
+from illuminance import triangulated_groups
 
 SPIRAL_RAY_SEED = 20904
 
 
 def spiral_rays(obj: Path, count: int, out: Path):
     """Writes the spiral lamp's mesh and `count` rays from the grid of z = 0 towards its tube."""
-    from illuminance import triangulated_groups
-
     vertices, groups = triangulated_groups(obj.read_text())
     triangles = np.array([t for _, _, tris in groups for t in tris])
     tube = np.concatenate([np.full(len(tris), name == "tube") for name, _, tris in groups])
