@@ -296,6 +296,7 @@ def configs_for(case: Case, ncpu: int) -> list[Config]:
             ("defaults: -ds 0.2 -dj 0 -dt 0.03 -dc 0.75", ["-ds", "0.2", "-dj", "0", "-dt", "0.03", "-dc", "0.75"]),
             ("-dj 0 -dt 0 -dc 1", ["-ds", "0.2", "-dj", "0"] + exact),
             ("-ds 0.002 -dj 0.7 -dt 0 -dc 1", ["-ds", "0.002", "-dj", "0.7"] + exact),
+            ("-dj 0 -dt 0.1 -dc 0.75", ["-ds", "0.2", "-dj", "0", "-dt", "0.1", "-dc", "0.75"]),
         ]
     else:
         settings = [

@@ -21,7 +21,7 @@ import rays
 import report
 from common import Log, git_commit, machine, machine_slug, package_version, write_json
 
-FULL = {"flat_grid": 200, "spiral_grid": 32, "reference_points": 40, "cubes": [4, 8, 16, 24],
+FULL = {"flat_grid": 300, "spiral_grid": 32, "reference_points": 40, "cubes": [4, 8, 16, 24],
         "rays": 1_000_000, "rounds": 5}
 QUICK = {"flat_grid": 100, "spiral_grid": 16, "reference_points": 8, "cubes": [4, 8, 16],
          "rays": 200_000, "rounds": 1}
