@@ -26,12 +26,14 @@ class Log:
     """Appends every command and its timing to the raw log of the run, and echoes a line to the
     terminal."""
 
-    def __init__(self, path: Path):
-        self.path = path
+    def __init__(self, path: Path, root: Path):
+        self.path, self.root = path, f"{root}/"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text("")
 
     def write(self, text: str, echo: bool = False):
+        """Appends `text`, with the repository's path left out of file names."""
+        text = text.replace(self.root, "")
         with self.path.open("a") as f:
             f.write(text.rstrip("\n") + "\n")
         if echo:
@@ -135,8 +137,10 @@ def git_commit(root: Path) -> str:
         commit = subprocess.run(
             ["git", "rev-parse", "--short=12", "HEAD"], cwd=root, capture_output=True, text=True, check=True
         ).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
-                               capture_output=True, text=True, check=True).stdout.strip()
+        # The benchmark rewrites docs/benchmarks.md itself: changes there do not count.
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
+                                ":!docs/benchmarks.md"], cwd=root, capture_output=True, text=True,
+                               check=True).stdout.strip()
         return commit + (" (with uncommitted changes)" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"

@@ -76,7 +76,7 @@ def main():
     today = datetime.date.today().isoformat()
     raw_rel = Path("benches/runs") / f"{today}-{machine_slug()}" / ("peers-quick" if args.quick else "peers")
     raw = root / raw_rel
-    log = Log(raw / "log.txt")
+    log = Log(raw / "log.txt", root)
     lampyr = root / "target/release/lampyr"
     examples = root / "target/release/examples"
     started = time.perf_counter()

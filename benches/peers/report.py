@@ -130,7 +130,8 @@ def rays_targets(results):
         embree = next(r for r in res["rows"] if r["engine"] == "embreex")
         best = max((r for r in res["rows"] if r["engine"] != "embreex"), key=lambda r: r["rays_per_s"])
         out.append(("rays", f"rays, {res['name']}: faster than embreex", best["rays_per_s"] > embree["rays_per_s"],
-                    (f"{best['rays_per_s'] / embree['rays_per_s']:.2f}× on {best['threads']} threads; "
+                    (f"{best['rays_per_s'] / embree['rays_per_s']:.2f}× on {best['threads']} "
+                     f"thread{'s' if best['threads'] > 1 else ''}; "
                      f"per core {best['rays_per_cpu_s'] / embree['rays_per_cpu_s']:.2f}×")))
     return out
 
