@@ -137,10 +137,10 @@ def git_commit(root: Path) -> str:
         commit = subprocess.run(
             ["git", "rev-parse", "--short=12", "HEAD"], cwd=root, capture_output=True, text=True, check=True
         ).stdout.strip()
-        # The benchmark rewrites docs/benchmarks.md itself: changes there do not count.
+        # The benchmark writes docs/benchmarks.md and benches/runs itself: changes there do not count.
         dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
-                                ":!docs/benchmarks.md"], cwd=root, capture_output=True, text=True,
-                               check=True).stdout.strip()
+                                ":!docs/benchmarks.md", ":!benches/runs"], cwd=root, capture_output=True,
+                               text=True, check=True).stdout.strip()
         return commit + (" (with uncommitted changes)" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
