@@ -137,10 +137,12 @@ def rays_targets(results):
 
 
 WHY = {
-    "flat": "The focused view (the default) renders the emitter into 192² pixels at every point, "
-            "however simple the emitter; for a few large triangles in full view the exact `analytic` "
-            "method is the fast one, and the table rates lampyr by its fastest method at the peer's error.",
-    "blocker": "As for the flat emitter: the default focused view pays for its pixels at every point.",
+    "flat": "lampyr's fastest method here is `analytic` (exact). Against rtrace's coarsest settings both "
+            "spend much of a run parsing and printing text (lampyr makes one write call per point), and at "
+            "small point counts a run lasts tens of milliseconds, so the ratio moves with the machine's load. "
+            "The default focused view renders 192² pixels at every point, 100 to 300 times slower than "
+            "`analytic` on an emitter of two triangles.",
+    "blocker": "As for the flat emitter; `analytic` also clips the emitter by the blocker at every point.",
     "rays": "lampyr traces one ray at a time through four-wide f32 nodes with exact f64 triangle tests; "
             "Embree's kernels are hand-vectorised, so per core it traces more rays. lampyr is ahead only "
             "where it uses both cores and embreex (one thread under the GIL) cannot.",
