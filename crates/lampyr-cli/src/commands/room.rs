@@ -52,6 +52,10 @@ pub struct Args {
     /// Hemicube resolution at the patches and the lamp's triangles.
     #[arg(long, default_value_t = 128)]
     pub resolution: usize,
+    /// Where the hemicubes of the form factors are rendered: cpu, or gpu (a graphics card; the CPU,
+    /// with a note, where there is none).
+    #[arg(long, default_value = "cpu")]
+    pub device: lampyr::device::Device,
     /// Folder for report.json and the other files (created if missing).
     #[arg(long, short = 'o', default_value = "lampyr-room")]
     pub out: PathBuf,
@@ -116,6 +120,7 @@ solver = "{solver}"
 tolerance = {tol:e}
 resolution = {res}
 lamp_resolution = {res}
+device = "{device}"
 "#,
         lamp = args.lamp,
         flux = args.flux,
@@ -131,6 +136,7 @@ lamp_resolution = {res}
         tol = args.tolerance,
         res = args.resolution,
         mf = args.maintenance_factor,
+        device = args.device,
     ))
 }
 

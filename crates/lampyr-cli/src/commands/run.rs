@@ -16,6 +16,10 @@ pub struct Args {
     /// Folder for report.json and the other files (created if missing).
     #[arg(long, short = 'o', default_value = "lampyr-out")]
     pub out: PathBuf,
+    /// Where the radiosity's hemicubes are rendered, cpu or gpu, in place of the scene's
+    /// `[radiosity] device` (the CPU, with a note, where there is no graphics card).
+    #[arg(long)]
+    pub device: Option<lampyr::device::Device>,
     /// Print the built-in default scene as TOML (a start for your own) and exit.
     #[arg(long)]
     pub print_default_scene: bool,
@@ -72,10 +76,18 @@ pub fn run(args: Args) -> Result<()> {
         crate::outln!("{}", DEFAULT_SCENE_TOML.trim_end());
         return Ok(());
     }
-    let setup = match &args.scene {
+    let mut setup = match &args.scene {
         Some(path) => SceneFile::read(path)?.build()?,
         None => SceneSetup::default_scene(),
     };
+    if let Some(device) = args.device {
+        match setup.radiosity.as_mut() {
+            Some(r) => r.device = device,
+            None => eprintln!(
+                "lampyr: --device {device} changes nothing: the scene has no [radiosity], and only its form factors use a device"
+            ),
+        }
+    }
     let need = memory_need(&setup);
     eprintln!(
         "lampyr: {} triangles, {} receiver points; the run needs about {:.0} MiB",
@@ -96,9 +108,10 @@ pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> 
     if let Some(inter) = &study.interreflection {
         let r = &inter.solution;
         eprintln!(
-            "lampyr: radiosity: {} patches, {} hemicubes, form factors {} {} ({:.1} s), {} {} {} to a residual of {:.2e} ({:.1} s)",
+            "lampyr: radiosity: {} patches, {} hemicubes on the {}, form factors {} {} ({:.1} s), {} {} {} to a residual of {:.2e} ({:.1} s)",
             inter.system.patch_count(),
             r.hemicubes,
+            r.form_factor_device.name().to_uppercase(),
             lampyr::radiosity::byte_size(r.form_factor_bytes),
             if r.stored { "stored" } else { "on demand" },
             r.form_factor_seconds,

@@ -477,6 +477,9 @@ pub struct Radiosity {
     pub form_factor_bytes: u64,
     pub hemicubes: usize,
     pub form_factor_seconds: f64,
+    /// The device that rendered the stored form factors' hemicubes (the CPU where the GPU was asked
+    /// for and there is none, and for form factors computed on demand).
+    pub form_factor_device: Device,
     pub solve_seconds: f64,
 }
 
@@ -789,6 +792,7 @@ pub fn solve_with(
         form_factor_bytes: rows.as_ref().map_or(0, |r| r.bytes()),
         hemicubes,
         form_factor_seconds,
+        form_factor_device: rows.as_ref().map_or(Device::Cpu, |r| r.device),
         solve_seconds,
     })
 }

@@ -67,6 +67,8 @@ pub struct Rows {
     entries: Vec<(u32, f32)>,
     /// Hemicubes rendered.
     pub hemicubes: usize,
+    /// Where they were rendered.
+    pub device: Device,
 }
 
 impl Rows {
@@ -113,17 +115,23 @@ impl Rows {
                 hemicubes += (system.sample_start[p + 1] - system.sample_start[p]) as usize;
             }
         }
-        Ok(Rows::finish(offsets, entries, filled, hemicubes))
+        Ok(Rows::finish(offsets, entries, filled, hemicubes, Device::Cpu))
     }
 
     /// Sets the offsets of the elements from `filled` on (which have no rows) and trims.
-    fn finish(mut offsets: Vec<u64>, mut entries: Vec<(u32, f32)>, mut filled: usize, hemicubes: usize) -> Rows {
+    fn finish(
+        mut offsets: Vec<u64>,
+        mut entries: Vec<(u32, f32)>,
+        mut filled: usize,
+        hemicubes: usize,
+        device: Device,
+    ) -> Rows {
         while filled < offsets.len() {
             offsets[filled] = entries.len() as u64;
             filled += 1;
         }
         entries.shrink_to_fit();
-        Rows { offsets, entries, hemicubes }
+        Rows { offsets, entries, hemicubes, device }
     }
 
     /// The entries of element `e`'s row.
@@ -240,7 +248,7 @@ mod gpu_rows {
                 observer.advance(1);
             }
         }
-        Ok(Rows::finish(offsets, entries, filled, hemicubes))
+        Ok(Rows::finish(offsets, entries, filled, hemicubes, crate::device::Device::Gpu))
     }
 }
 

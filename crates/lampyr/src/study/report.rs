@@ -286,6 +286,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 "converged": r.converged,
                 "warning": r.warning(o.tolerance),
                 "form_factor_s": num(r.form_factor_seconds),
+                "form_factor_device": r.form_factor_device.name(),
                 "solve_s": num(r.solve_seconds),
             }),
         );
