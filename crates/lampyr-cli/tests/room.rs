@@ -163,3 +163,46 @@ resolution = 64
     let absorbed: f64 = e["surfaces"].as_array().unwrap().iter().map(|s| f(&s["absorbed_lm"])).sum();
     assert!((absorbed + f(&e["unshot_lm"]) - flux).abs() < 1e-6 * flux);
 }
+
+#[test]
+fn the_gpu_gives_the_cpus_room_and_without_an_adapter_the_cpu_takes_over_with_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cpu: Vec<&str> = vec!["room", "--patch-size", "0.5", "-o", "cpu"];
+    cpu.extend(SMALL);
+    let mut gpu: Vec<&str> = vec!["room", "--patch-size", "0.5", "--device", "gpu", "-o", "gpu"];
+    gpu.extend(SMALL);
+    let c = report(&cpu, dir.path());
+    assert_eq!(c["radiosity"]["form_factor_device"], "cpu");
+
+    // No back end that this build has: the run goes on on the CPU and says why.
+    let mut none: Vec<&str> = vec!["room", "--patch-size", "0.5", "--device", "gpu", "-o", "none"];
+    none.extend(SMALL);
+    let out = Command::new(env!("CARGO_BIN_EXE_lampyr"))
+        .args(&none)
+        .env("WGPU_BACKEND", "metal")
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("no graphics adapter found") && stderr.contains("computed on the CPU"), "{stderr}");
+    assert!(stderr.contains("hemicubes on the CPU"), "{stderr}");
+
+    let out = lampyr(&gpu, dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    if !stderr.contains("form factors on the GPU") {
+        assert!(std::env::var_os("LAMPYR_REQUIRE_GPU").is_none(), "LAMPYR_REQUIRE_GPU is set: {stderr}");
+        eprintln!("skipping the GPU comparison: {stderr}");
+        return;
+    }
+    let g: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("gpu/report.json")).unwrap()).unwrap();
+    assert_eq!(g["radiosity"]["form_factor_device"], "gpu");
+    let (lc, lg) = (&c["receivers"][0]["illuminance_lx"], &g["receivers"][0]["illuminance_lx"]);
+    for key in ["mean", "min", "max"] {
+        let (x, y) = (f(&lc[key]), f(&lg[key]));
+        assert!((x - y).abs() < 2e-3 * x, "work plane {key}: CPU {x} lx, GPU {y} lx");
+    }
+    assert!(f(&g["energy"]["balance_relative_error"]).abs() < 1e-6);
+}

@@ -142,9 +142,13 @@ pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
         });
         crate::outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
+        // One value a line, written in blocks (stdout flushes at each line by itself).
+        use std::io::Write as _;
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
         for v in e {
-            crate::outln!("{v}");
+            writeln!(out, "{v}")?;
         }
+        out.flush()?;
     }
     Ok(())
 }
