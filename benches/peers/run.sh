@@ -20,4 +20,4 @@ fi
 cd "$root"
 cargo build --release -p lampyr-cli
 cargo build --release -p lampyr --example export_rays --example trace_rays
-"$venv/bin/python" "$here/peers.py" --root "$root" --command "benches/peers/run.sh $*" "$@"
+"$venv/bin/python" "$here/peers.py" --root "$root" --command "$(echo "benches/peers/run.sh $*" | sed "s/ *$//")" "$@"
