@@ -73,7 +73,12 @@ fn main() {
             std::process::exit(1);
         }
     };
-    println!("scene: {} triangles; {} hemicubes a run; CPU threads: {}", scene.len(), points.len(), rayon::current_num_threads());
+    println!(
+        "scene: {} triangles; {} hemicubes a run; CPU threads: {}",
+        scene.len(),
+        points.len(),
+        rayon::current_num_threads()
+    );
     println!("GPU: {}", gpu.description());
     println!("| resolution | CPU hemicubes/s | GPU hemicubes/s | GPU / CPU | batch | largest difference of a sum |");
     println!("|---:|---:|---:|---:|---:|---:|");

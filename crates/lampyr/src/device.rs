@@ -41,9 +41,10 @@ impl std::fmt::Display for Device {
 impl std::str::FromStr for Device {
     type Err = Error;
     fn from_str(s: &str) -> Result<Device> {
-        Device::ALL.into_iter().find(|d| d.name() == s).ok_or_else(|| {
-            Error::InvalidParameter(format!("unknown device {s:?} (expected one of: cpu, gpu)"))
-        })
+        Device::ALL
+            .into_iter()
+            .find(|d| d.name() == s)
+            .ok_or_else(|| Error::InvalidParameter(format!("unknown device {s:?} (expected one of: cpu, gpu)")))
     }
 }
 

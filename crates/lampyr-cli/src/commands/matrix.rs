@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use lampyr::formfactor::matrix::{view_factor_matrix, ViewFactorMatrix};
+use lampyr::formfactor::matrix::{view_factor_matrix_on, ViewFactorMatrix};
 use lampyr::patch::{patches, subdivide, subdivided_patch_count};
 use lampyr::{Mesh, Scene};
 
@@ -27,6 +27,10 @@ pub struct Args {
     /// Unit of the files' coordinates: mm, cm, m or in.
     #[arg(long, default_value = "m")]
     pub unit: String,
+    /// Where the hemicubes or cubic tetrahedra are rendered: cpu, or gpu (a graphics card; the
+    /// CPU, with a note, where there is none). The other methods always run on the CPU.
+    #[arg(long, default_value = "cpu")]
+    pub device: lampyr::device::Device,
     /// Output: .csv (a row a patch: index, surface, area, then F to every patch) or .npy (the
     /// matrix; the areas go to NAME_areas.npy beside it).
     #[arg(long, short = 'o')]
@@ -75,9 +79,14 @@ pub fn run(args: Args) -> Result<()> {
     let spinner = crate::progress::spinner(format!("view-factor matrix of {n} patches by {}", params.method));
     let start = Instant::now();
     let scene = Scene::new(&[&mesh]);
-    let mut matrix = view_factor_matrix(&scene, &patch_list, &params);
+    let (mut matrix, device, why) = view_factor_matrix_on(&scene, &patch_list, &params, args.device)?;
     let seconds = start.elapsed().as_secs_f64();
     spinner.finish_and_clear();
+    if let Some(why) = why {
+        eprintln!("lampyr: {why}; the matrix is computed on the CPU");
+    } else if device == lampyr::device::Device::Gpu {
+        eprintln!("lampyr: the matrix's {} rendered on the GPU", params.method);
+    }
     let mut labels: Vec<String> = patch_list.iter().map(|p| surface_names[p.surface as usize].clone()).collect();
     if args.per_surface {
         let group: Vec<u32> = patch_list.iter().map(|p| p.surface).collect();

@@ -60,11 +60,8 @@ impl Gpu {
             )));
         }
         let limits = adapter.limits();
-        let descriptor = wgpu::DeviceDescriptor {
-            label: Some("lampyr"),
-            required_limits: limits.clone(),
-            ..Default::default()
-        };
+        let descriptor =
+            wgpu::DeviceDescriptor { label: Some("lampyr"), required_limits: limits.clone(), ..Default::default() };
         let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))
             .map_err(|e| Error::Device(format!("the graphics adapter {} refused a device: {e}", info.name)))?;
         Ok(Gpu { device, queue, info, limits })

@@ -135,12 +135,12 @@ impl<'g> Projector<'g> {
         if tiles_across == 0 || tiles_down_max == 0 {
             return Err(too_big());
         }
-        let buffer_limit = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size).min(BUFFER_BYTES);
+        let buffer_limit = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size).min(BUFFER_BYTES);
         let by_sums = buffer_limit / (keys * 12);
         if by_sums == 0 {
             return Err(Error::Device(format!(
                 "{triangles} triangles need {} MiB of accumulators a solid; the device allows {} MiB a buffer",
-                keys * 12 >> 20,
+                (keys * 12) >> 20,
                 buffer_limit >> 20
             )));
         }
@@ -197,8 +197,12 @@ impl<'g> Projector<'g> {
         let touched = buffer(device, "touched", u64::from(capacity) * 4, wgpu::BufferUsages::STORAGE);
         let counter = buffer(device, "counter", 16, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
         let dispatch = buffer(device, "compact dispatch", 12, wgpu::BufferUsages::INDIRECT);
-        let entries =
-            buffer(device, "entries", u64::from(capacity) * 12, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
+        let entries = buffer(
+            device,
+            "entries",
+            u64::from(capacity) * 12,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
         let read = wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST;
         let read_count = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("count read back"),
@@ -229,7 +233,9 @@ impl<'g> Projector<'g> {
         let items = texture(
             "item buffers",
             wgpu::TextureFormat::R32Uint,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
         );
         let depth = texture("depth", wgpu::TextureFormat::Depth32Float, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let items_view = items.create_view(&Default::default());

@@ -19,8 +19,8 @@ use super::{Gpu, Projector, Solid};
 use crate::bvh::Ray;
 use crate::formfactor::hemicube::hemicube_faces;
 use crate::formfactor::raster::{Face, ItemBuffer, Partition};
-use crate::formfactor::tetrahedron::{cube_axes, tetrahedron_faces};
 use crate::formfactor::test_scenes::*;
+use crate::formfactor::tetrahedron::{cube_axes, tetrahedron_faces};
 use crate::formfactor::{CubicTetrahedron, Hemicube, Weighting};
 use crate::geometry::{orthonormal_basis, DVec3};
 use crate::Scene;
@@ -116,7 +116,15 @@ fn depths_agree(scene: &Scene, eye: DVec3, d: DVec3, a: u32, b: u32, relative: f
 }
 
 /// Whether rays through points within `reach` (face units) of (u, v) see both `a` and `b`.
-fn on_a_boundary(scene: &Scene, eye: DVec3, dir: &dyn Fn(f64, f64) -> DVec3, uv: (f64, f64), reach: f64, a: Option<u32>, b: Option<u32>) -> bool {
+fn on_a_boundary(
+    scene: &Scene,
+    eye: DVec3,
+    dir: &dyn Fn(f64, f64) -> DVec3,
+    uv: (f64, f64),
+    reach: f64,
+    a: Option<u32>,
+    b: Option<u32>,
+) -> bool {
     let mut seen = Vec::new();
     for k in 0..32 {
         let angle = k as f64 * std::f64::consts::PI / 16.0;
@@ -161,7 +169,8 @@ fn item_buffers_match_the_cpu_pixel_for_pixel_but_at_edges() {
                         }
                         let uv = (face.u_centre(i), face.v_centre(j));
                         let dir = |u, v| face_ray(face, frame, u, v);
-                        let near_edge = on_a_boundary(&scene, point, &dir, uv, face.pixel / 64.0, c.map(|x| x.0), g.map(|x| x.0));
+                        let near_edge =
+                            on_a_boundary(&scene, point, &dir, uv, face.pixel / 64.0, c.map(|x| x.0), g.map(|x| x.0));
                         let close_in_depth = match (c, g) {
                             (Some(a), Some(b)) => depths_agree(&scene, point, dir(uv.0, uv.1), a.0, b.0, 0.01),
                             _ => false,
@@ -182,7 +191,12 @@ fn item_buffers_match_the_cpu_pixel_for_pixel_but_at_edges() {
 }
 
 /// Sided factors per (triangle, front) on the CPU.
-fn cpu_factors(case: &Case, scene: &Scene, point: DVec3, normal: DVec3) -> std::collections::BTreeMap<(u32, bool), f64> {
+fn cpu_factors(
+    case: &Case,
+    scene: &Scene,
+    point: DVec3,
+    normal: DVec3,
+) -> std::collections::BTreeMap<(u32, bool), f64> {
     let mut out = std::collections::BTreeMap::new();
     let mut sink = |t, front, w| *out.entry((t, front)).or_insert(0.0) += w;
     match case.solid {
@@ -237,9 +251,14 @@ fn form_factors_match_the_cpu_within_the_weights_of_the_pixels_that_differ() {
             let total: f64 = gpu_factors[k].values().sum();
             assert!(total > 0.2 && total <= 1.0 + 1e-12, "{total}");
             for key in keys {
-                let (e, g) = (exact.get(&key).copied().unwrap_or(0.0), gpu_factors[k].get(&key).copied().unwrap_or(0.0));
+                let (e, g) =
+                    (exact.get(&key).copied().unwrap_or(0.0), gpu_factors[k].get(&key).copied().unwrap_or(0.0));
                 let allowed = slack.get(&key).copied().unwrap_or(0.0) + 1e-13;
-                assert!((e - g).abs() <= allowed, "{:?} point {k} {key:?}: CPU {e}, GPU {g}, allowed {allowed}", case.solid);
+                assert!(
+                    (e - g).abs() <= allowed,
+                    "{:?} point {k} {key:?}: CPU {e}, GPU {g}, allowed {allowed}",
+                    case.solid
+                );
             }
         }
     }
@@ -323,7 +342,10 @@ fn batches_give_each_point_what_it_gets_alone_and_runs_repeat_bit_for_bit() {
     };
     let all = run(&mut projector);
     assert_eq!(all, run(&mut projector));
-    assert!(all.windows(2).all(|w| (w[0].0, !w[0].2, w[0].1) < (w[1].0, !w[1].2, w[1].1)), "sorted by point, side, triangle");
+    assert!(
+        all.windows(2).all(|w| (w[0].0, !w[0].2, w[0].1) < (w[1].0, !w[1].2, w[1].1)),
+        "sorted by point, side, triangle"
+    );
     assert!(all.iter().all(|e| e.0 != 5));
     for k in [0, count / 2, count - 1] {
         let mut alone = Vec::new();
@@ -333,5 +355,3 @@ fn batches_give_each_point_what_it_gets_alone_and_runs_repeat_bit_for_bit() {
         assert!(!alone.is_empty());
     }
 }
-
-

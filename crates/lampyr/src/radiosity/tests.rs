@@ -358,9 +358,8 @@ fn the_gpu_rows_match_the_cpu_rows_and_so_does_the_solution() {
         worst = worst.max(diff);
     }
     assert!(worst < 1e-2, "largest total difference of a row: {worst}");
-    let solve = |device| {
-        solve(&system, &SolveParams { device, tolerance: 1e-8, ..Default::default() }, &Quiet).unwrap()
-    };
+    let solve =
+        |device| solve(&system, &SolveParams { device, tolerance: 1e-8, ..Default::default() }, &Quiet).unwrap();
     let (c, g) = (solve(Device::Cpu), solve(Device::Gpu));
     assert!(balance(&g) < 1e-12);
     for r in [&c, &g] {
