@@ -83,7 +83,7 @@ pub fn run(args: Args) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     spinner.finish_and_clear();
     if let Some(why) = why {
-        eprintln!("lampyr: {why}; the matrix is computed on the CPU");
+        eprintln!("lampyr: {why}: the matrix is computed on the CPU");
     } else if device == lampyr::device::Device::Gpu {
         eprintln!("lampyr: the matrix's {} rendered on the GPU", params.method);
     }

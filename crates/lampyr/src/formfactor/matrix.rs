@@ -126,8 +126,9 @@ pub fn view_factor_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams)
 
 /// [`view_factor_matrix`], its hemicubes or cubic tetrahedra rendered on `device` where the method
 /// is one of those; returns the matrix and the device that did the work. Asked for the GPU where
-/// there is none (no adapter, or a build without the `gpu` feature), it computes on the CPU and
-/// gives the reason as the third value.
+/// there is none (no adapter, a build without the `gpu` feature, a device that cannot take the
+/// scene or fails), it computes on the CPU and gives the reason as the third value; asked for it
+/// with a method that does not render, it computes on the CPU and says so there.
 pub fn view_factor_matrix_on(
     scene: &Scene,
     patches: &[Patch],
@@ -142,9 +143,17 @@ pub fn view_factor_matrix_on(
             Ok(gpu) => {
                 let n = patches.len();
                 let mut values = vec![0.0; n * n];
-                gpu_matrix(gpu, scene, patches, params, &mut values)?;
-                let areas = patches.iter().map(|p| p.area).collect();
-                return Ok((ViewFactorMatrix { n, values, areas, stats: MatrixStats::default() }, Device::Gpu, None));
+                // A device that cannot take the scene, or fails on the way, hands the work to the CPU.
+                return match gpu_matrix(gpu, scene, patches, params, &mut values) {
+                    Ok(()) => {
+                        let areas = patches.iter().map(|p| p.area).collect();
+                        Ok((ViewFactorMatrix { n, values, areas, stats: MatrixStats::default() }, Device::Gpu, None))
+                    }
+                    Err(crate::Error::Device(e)) => {
+                        Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(e)))
+                    }
+                    Err(e) => Err(e),
+                };
             }
             Err(e) => return Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(e.to_string()))),
         }
@@ -155,7 +164,9 @@ pub fn view_factor_matrix_on(
             Some(crate::device::no_gpu_support().to_string()),
         ));
     }
-    Ok((view_factor_matrix(scene, patches, params), Device::Cpu, None))
+    let why = (device == Device::Gpu)
+        .then(|| format!("the {} method does not render, so --device gpu changes nothing for it", params.method));
+    Ok((view_factor_matrix(scene, patches, params), Device::Cpu, why))
 }
 
 /// The rows of the sampled matrix on the graphics card: every quadrature point of every patch in

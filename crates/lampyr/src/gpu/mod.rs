@@ -8,11 +8,13 @@
 //!
 //! Same answers as the CPU. The faces, their pixel grids and the pixel weights are the CPU
 //! rasteriser's own ([`crate::formfactor::Hemicube`], [`crate::formfactor::CubicTetrahedron`]);
-//! the pixel centres and the nearest-surface rule are the same; depth is near/w where the CPU keeps
-//! 1/w. The weights are summed as 64-bit integers in units of 2⁻⁶⁰, so that a sum is exact and does
-//! not depend on the order of the pixels; a form factor differs from the CPU's only where a pixel
-//! centre lies within single-precision rounding of a triangle's edge, or two surfaces within it in
-//! depth, and the pixel goes the other way (tested in [`tests`]).
+//! the pixel centres and the nearest-surface rule are the same; depth is the distance w along the
+//! face's axis, written per pixel (the CPU compares 1/w). The weights are summed as 64-bit integers
+//! in units of 2⁻⁶⁰, so that a sum is exact and does not depend on the order of the pixels (a run
+//! repeats bit for bit on the same device and driver). A form factor differs from the CPU's only
+//! where the rasteriser's snapping of corners to sub-pixel positions sends a pixel at an edge the
+//! other way, or two surfaces lie within single-precision rounding in depth (the tolerance is
+//! stated and tested in `tests.rs`).
 //!
 //! Coordinates are sent in single precision, relative to the centre of the scene's bounding box:
 //! about 6e-8 of the scene's size. Geometry nearer the eye than a millionth of the scene's diagonal
@@ -27,7 +29,7 @@ mod tests;
 pub use projector::{Projector, Solid};
 
 use crate::{Error, Result};
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// An opened graphics device and its queue.
 pub struct Gpu {
@@ -35,6 +37,9 @@ pub struct Gpu {
     queue: wgpu::Queue,
     info: wgpu::AdapterInfo,
     limits: wgpu::Limits,
+    /// The first error the device reported outside an error scope (out of memory, a lost
+    /// device), returned by the next wait instead of wgpu's default, which panics.
+    failure: Arc<Mutex<Option<String>>>,
 }
 
 impl Gpu {
@@ -64,7 +69,13 @@ impl Gpu {
             wgpu::DeviceDescriptor { label: Some("lampyr"), required_limits: limits.clone(), ..Default::default() };
         let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))
             .map_err(|e| Error::Device(format!("the graphics adapter {} refused a device: {e}", info.name)))?;
-        Ok(Gpu { device, queue, info, limits })
+        let failure = Arc::new(Mutex::new(None));
+        let record = Arc::clone(&failure);
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            let mut first = record.lock().unwrap_or_else(|p| p.into_inner());
+            first.get_or_insert_with(|| e.to_string());
+        }));
+        Ok(Gpu { device, queue, info, limits, failure })
     }
 
     /// The device of this process, opened on first use and kept (a failure too is kept: the
@@ -93,7 +104,10 @@ impl Gpu {
     fn wait(&self) -> Result<()> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map(|_| ())
-            .map_err(|e| Error::Device(format!("the graphics device failed: {e}")))
+            .map_err(|e| Error::Device(format!("the graphics device failed: {e}")))?;
+        match self.failure.lock().unwrap_or_else(|p| p.into_inner()).as_ref() {
+            Some(e) => Err(Error::Device(format!("the graphics device failed: {e}"))),
+            None => Ok(()),
+        }
     }
 }

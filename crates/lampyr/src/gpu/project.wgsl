@@ -2,8 +2,12 @@
 //
 // Each draw renders every triangle of the scene into one face of one solid: a viewport of the
 // batch's atlas. The clip position of a corner p (relative to the scene's origin, as the eye is) is
-// (X·d, Y·d, near, W·d) with d = p − eye: W·d is the distance w along the face's axis, so that the
-// depth near/w is the CPU rasteriser's 1/w up to the constant near, and nearer is larger.
+// (X·d, Y·d, near, W·d) with d = p − eye: W·d is the distance w along the face's axis, and the
+// constant z = near clips what is nearer than near. The depth written is w itself over the far
+// distance, interpolated per pixel: w is linear in space, so its perspective-correct interpolant
+// is exact at the pixel centre, and its precision is uniform, about 6e-8 of the far distance.
+// (Hardware depth would be near/w, which OpenGL's remapping of z from [−1, 1] reduces to an
+// absolute precision of 6e-8 on values of order near/w: relative errors of per cent.)
 //
 // A triangle whose plane passes within `near` of the eye is seen edge-on and covers nothing (the
 // CPU finds its determinant zero, or culls it in the tangent plane); drawn, the rounding of its
@@ -12,6 +16,7 @@
 // corners: its unit normal and the offset n·p of its plane are attributes of each corner.
 
 struct FaceView {
+    // xyz: the row; x.w: 1 / the far distance.
     x: vec4<f32>,
     y: vec4<f32>,
     w: vec4<f32>,
@@ -25,6 +30,8 @@ struct Corner {
     @builtin(position) clip: vec4<f32>,
     // The triangle's id, with BACK set where the eye is behind its plane.
     @location(0) @interpolate(flat) item: u32,
+    // The distance along the face's axis over the far distance.
+    @location(1) depth: f32,
 };
 
 const BACK: u32 = 0x80000000u;
@@ -37,7 +44,9 @@ fn corner(
 ) -> Corner {
     let d = position - view.eye.xyz;
     var out: Corner;
-    out.clip = vec4<f32>(dot(view.x.xyz, d), dot(view.y.xyz, d), view.eye.w, dot(view.w.xyz, d));
+    let w = dot(view.w.xyz, d);
+    out.clip = vec4<f32>(dot(view.x.xyz, d), dot(view.y.xyz, d), view.eye.w, w);
+    out.depth = w * view.x.w;
     let height = dot(plane.xyz, view.eye.xyz) - plane.w;
     if abs(height) <= view.eye.w {
         out.clip = vec4<f32>(0.0, 0.0, -1.0, 1.0); // outside the depth range: clipped
@@ -48,7 +57,15 @@ fn corner(
     return out;
 }
 
+struct Pixel {
+    @location(0) item: u32,
+    @builtin(frag_depth) depth: f32,
+};
+
 @fragment
-fn item(corner: Corner) -> @location(0) u32 {
-    return corner.item;
+fn item(corner: Corner) -> Pixel {
+    var out: Pixel;
+    out.item = corner.item;
+    out.depth = clamp(corner.depth, 0.0, 1.0);
+    return out;
 }

@@ -65,6 +65,8 @@ pub struct Projector<'g> {
     keys: u32,
     origin: DVec3,
     near: f64,
+    /// Half the diagonal of the scene's box.
+    radius: f64,
     faces: Vec<Face>,
     /// First row of each face in a solid's tile.
     face_rows: Vec<u32>,
@@ -286,7 +288,7 @@ impl<'g> Projector<'g> {
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: wgpu::TextureFormat::Depth32Float,
                 depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Greater),
+                depth_compare: Some(wgpu::CompareFunction::Less),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
@@ -405,6 +407,7 @@ impl<'g> Projector<'g> {
             keys: keys as u32,
             origin,
             near: 1e-6 * diagonal,
+            radius: 0.5 * diagonal,
             faces,
             face_rows,
             tile_width,
@@ -437,6 +440,19 @@ impl<'g> Projector<'g> {
     /// Solids rendered per submission.
     pub fn batch_size(&self) -> usize {
         self.batch
+    }
+
+    /// Solids along a row of the atlas.
+    #[cfg(test)]
+    pub(crate) fn tiles_across(&self) -> usize {
+        self.tiles_across as usize
+    }
+
+    /// Makes the list of touched accumulators shorter than its buffers, to exercise the splitting
+    /// of batches that overflow it.
+    #[cfg(test)]
+    pub(crate) fn limit_list(&mut self, capacity: u32) {
+        self.capacity = capacity.min(self.capacity);
     }
 
     /// Calls `sink(point index, triangle, front, factor)` with the form factor from the differential
@@ -539,6 +555,8 @@ impl<'g> Projector<'g> {
             }
             let (tangent, bitangent) = orthonormal_basis(normal);
             let eye = (point - self.origin).as_vec3();
+            // Beyond every point of the scene seen from here: the depth is w over it, below 1.
+            let far = 1.01 * ((point - self.origin).length() + self.radius) + self.near;
             for (k, face) in self.faces.iter().enumerate() {
                 let index = b * self.faces.len() + k;
                 let start = index * self.view_stride as usize;
@@ -547,7 +565,7 @@ impl<'g> Projector<'g> {
                     rows[0].x as f32,
                     rows[0].y as f32,
                     rows[0].z as f32,
-                    0.0,
+                    (1.0 / far) as f32,
                     rows[1].x as f32,
                     rows[1].y as f32,
                     rows[1].z as f32,
@@ -585,7 +603,7 @@ impl<'g> Projector<'g> {
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.depth_view,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,

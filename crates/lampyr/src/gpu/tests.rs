@@ -5,15 +5,14 @@
 //! so and pass, unless `LAMPYR_REQUIRE_GPU` is set (as CI does), where that is a failure.
 //!
 //! The tolerance, stated. A graphics card snaps the projected corners to a grid of sub-pixel
-//! positions (commonly 1/256 of a pixel) and interpolates depth from the snapped corners, in single
-//! precision; the CPU tests each pixel centre exactly. So a pixel may see another triangle on the
-//! GPU, but only where its centre lies within 1/64 of a pixel of an edge between the two (checked
-//! by rays through points that close around the centre), or where both cover it at depths within
-//! 1% of each other (near the line where two surfaces cross: the depth planes of the snapped corners
-//! tilt by up to the depth's gradient times the snap); and in at most one covered pixel in two
-//! hundred (on these random, crossing triangles about one in a thousand differ). Each triangle's form factor then
-//! differs from the CPU's by no more than the weights of the pixels it gained or lost, plus 1e-13
-//! (the fixed-point sums are exact to 2⁻⁶⁰ a pixel).
+//! positions (commonly 1/256 of a pixel); the CPU tests each pixel centre exactly. So a pixel may
+//! see another triangle on the GPU, but only where its centre lies within 1/64 of a pixel of an
+//! edge between the two (checked by rays through points that close around the centre), or where
+//! both cover it at depths within 1e-5 of each other (the line where two surfaces cross: the
+//! GPU's depth is the single-precision distance along the face's axis); and in at most one
+//! covered pixel in two hundred (on these random, crossing triangles about one in a thousand
+//! differ). Each triangle's form factor then differs from the CPU's by no more than the weights of
+//! the pixels it gained or lost, plus 1e-13 (the fixed-point sums are exact to 2⁻⁶⁰ a pixel).
 
 use super::{Gpu, Projector, Solid};
 use crate::bvh::Ray;
@@ -172,7 +171,7 @@ fn item_buffers_match_the_cpu_pixel_for_pixel_but_at_edges() {
                         let near_edge =
                             on_a_boundary(&scene, point, &dir, uv, face.pixel / 64.0, c.map(|x| x.0), g.map(|x| x.0));
                         let close_in_depth = match (c, g) {
-                            (Some(a), Some(b)) => depths_agree(&scene, point, dir(uv.0, uv.1), a.0, b.0, 0.01),
+                            (Some(a), Some(b)) => depths_agree(&scene, point, dir(uv.0, uv.1), a.0, b.0, 1e-5),
                             _ => false,
                         };
                         assert!(
@@ -281,53 +280,52 @@ fn a_closed_box_sums_to_one_and_front_only_leaves_out_the_backs() {
     ] {
         let mut projector = Projector::new(gpu, &s, solid, false).unwrap();
         let mut totals = [0.0; 3];
-        projector
-            .factors(&points, &mut |k, _, front, f| {
-                assert!(front);
-                totals[k] += f;
-            })
-            .unwrap();
+        projector.factors(&points, &mut |k, _, _, f| totals[k] += f).unwrap();
         for t in totals {
             assert!((t - 1.0).abs() < 1e-12, "{solid:?}: {t}");
         }
     }
-    // A disk seen from behind hides the target behind it; it is reported only by a sided projector.
+    // A disk seen from behind hides the target behind it. A sided projector reports it; a front-only
+    // one leaves it out, and gives the target the same factor (the same pixels, the same sums).
     let target = disk(1.0, 1.0, 64, true);
     let blocker = disk(0.5, 0.25, 64, false);
     let s = scene(&[&target, &blocker]);
     let solid = Solid::Hemicube { resolution: 128, weighting: Weighting::DeltaFormFactor };
-    for sided in [false, true] {
-        let mut backs = 0.0;
-        let mut target_factor = 0.0;
+    let run = |sided| {
+        let (mut target_factor, mut backs, mut reported) = (0.0, 0.0, 0);
         Projector::new(gpu, &s, solid, sided)
             .unwrap()
             .factors(&[(DVec3::ZERO, DVec3::Z)], &mut |_, t, front, f| {
+                reported += 1;
                 if front {
-                    assert!(t < 64);
+                    assert!(t < 64, "only the target's fronts face the point");
                     target_factor += f;
                 } else {
-                    assert!(t >= 64);
+                    assert!(t >= 64, "only the blocker's backs face away");
                     backs += f;
                 }
             })
             .unwrap();
-        let visible = disk_exact(1.0, 1.0, 64) - disk_exact(1.0, 0.5, 64);
-        assert!((target_factor - visible).abs() / visible < 0.01, "{target_factor} vs {visible}");
-        if sided {
-            let exact = disk_exact(0.5, 0.25, 64);
-            assert!((backs - exact).abs() / exact < 0.02, "{backs} vs {exact}");
-        } else {
-            assert_eq!(backs, 0.0);
-        }
-    }
+        (target_factor, backs, reported)
+    };
+    let (front_only, _, front_count) = run(false);
+    let (target_factor, backs, sided_count) = run(true);
+    assert_eq!(front_only, target_factor);
+    assert!(sided_count > front_count, "{sided_count} {front_count}");
+    let visible = disk_exact(1.0, 1.0, 64) - disk_exact(1.0, 0.5, 64);
+    assert!((target_factor - visible).abs() / visible < 0.01, "{target_factor} vs {visible}");
+    let exact = disk_exact(0.5, 0.25, 64);
+    assert!((backs - exact).abs() / exact < 0.02, "{backs} vs {exact}");
 }
 
 #[test]
 fn batches_give_each_point_what_it_gets_alone_and_runs_repeat_bit_for_bit() {
     let Some(gpu) = gpu() else { return };
     let scene = clutter(3, 200);
-    let solid = Solid::Hemicube { resolution: 32, weighting: Weighting::DeltaFormFactor };
+    // At 128 a tile is 128 × 384 pixels: a batch takes more than one row of tiles in the atlas.
+    let solid = Solid::Hemicube { resolution: 128, weighting: Weighting::DeltaFormFactor };
     let mut projector = Projector::new(gpu, &scene, solid, true).unwrap();
+    assert!(projector.batch_size() > projector.tiles_across(), "one row of tiles only");
     let mut rng = crate::rng::Pcg32::from_key(9);
     let mut r = || 2.0 * rng.next_f64() - 1.0;
     // More points than one batch holds, one of them with no normal.
@@ -354,4 +352,29 @@ fn batches_give_each_point_what_it_gets_alone_and_runs_repeat_bit_for_bit() {
         assert_eq!(alone, batched, "point {k}");
         assert!(!alone.is_empty());
     }
+}
+
+#[test]
+fn a_batch_that_overflows_the_list_is_split_and_gives_the_same_factors() {
+    let Some(gpu) = gpu() else { return };
+    let scene = clutter(5, 300);
+    let solid = Solid::Hemicube { resolution: 32, weighting: Weighting::DeltaFormFactor };
+    let points: Vec<(DVec3, DVec3)> = views().into_iter().cycle().take(24).collect();
+    let run = |projector: &mut Projector| {
+        let mut out = Vec::new();
+        projector.factors(&points, &mut |k, t, front, f| out.push((k, t, front, f.to_bits()))).unwrap();
+        out
+    };
+    let mut roomy = Projector::new(gpu, &scene, solid, true).unwrap();
+    let expected = run(&mut roomy);
+    // Room in the list for about two solids' accumulators: the 24 are split until each part fits.
+    let most = (0..points.len()).map(|k| expected.iter().filter(|e| e.0 == k).count()).max().unwrap();
+    let mut tight = Projector::new(gpu, &scene, solid, true).unwrap();
+    tight.limit_list(2 * most as u32);
+    assert_eq!(run(&mut tight), expected);
+    assert_eq!(run(&mut tight), expected, "the sums are clear after the splits");
+    // A list smaller than one solid's accumulators is an error, not a wrong answer.
+    tight.limit_list(most as u32 - 1);
+    let e = tight.factors(&points[..1], &mut |_, _, _, _| {}).unwrap_err().to_string();
+    assert!(e.contains("accumulators"), "{e}");
 }

@@ -83,7 +83,13 @@ impl Rows {
                 Ok(gpu) => {
                     observer.note(&format!("radiosity: form factors on the GPU, {}", gpu_rows::describe(gpu)));
                     observer.stage("form factors", active.len() as u64);
-                    return gpu_rows::compute(gpu, system, &active, observer);
+                    // A device that cannot take the scene, or fails on the way, hands the work to the CPU.
+                    match gpu_rows::compute(gpu, system, &active, observer) {
+                        Err(Error::Device(e)) => {
+                            observer.note(&format!("radiosity: {e}; the form factors are computed on the CPU"))
+                        }
+                        done => return done,
+                    }
                 }
                 Err(e) => observer.note(&format!("radiosity: {e}; the form factors are computed on the CPU")),
             }
@@ -191,7 +197,9 @@ mod gpu_rows {
         let mut filled = 0;
         let mut sums = vec![0.0f64; n];
         let mut touched: Vec<u32> = Vec::new();
-        for chunk in active.chunks(4096) {
+        // Chunks small enough for the progress bar and Ctrl-C to answer between them (seconds on a
+        // graphics card, tens of seconds on a software rasteriser), large enough to fill the batches.
+        for chunk in active.chunks(512) {
             if observer.cancelled() {
                 return Err(Error::Cancelled);
             }
