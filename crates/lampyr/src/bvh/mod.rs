@@ -14,7 +14,7 @@
 //! exactly an `f32`, an `f32` copy is read instead (the same numbers in half the memory).
 
 mod build;
-mod ray_triangle;
+pub(crate) mod ray_triangle;
 mod traverse;
 mod validation;
 

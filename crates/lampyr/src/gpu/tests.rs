@@ -10,8 +10,8 @@
 //! edge between the two (checked by rays through points that close around the centre), or where
 //! both cover it at depths within 1e-5 of each other (the line where two surfaces cross: the
 //! GPU's depth is the single-precision distance along the face's axis); and in at most one
-//! covered pixel in two hundred (on these random, crossing triangles about one in a thousand
-//! differ). Each triangle's form factor then differs from the CPU's by no more than the weights of
+//! covered pixel in two hundred (on these random, crossing triangles at most 4 of 25,000 differ
+//! on llvmpipe). Each triangle's form factor then differs from the CPU's by no more than the weights of
 //! the pixels it gained or lost, plus 1e-13 (the fixed-point sums are exact to 2⁻⁶⁰ a pixel).
 
 use super::{Gpu, Projector, Solid};
@@ -95,19 +95,9 @@ fn face_ray(face: &Face, frame: [DVec3; 3], u: f64, v: f64) -> DVec3 {
 /// Whether the ray from `eye` along `d` meets both triangles `a` and `b`, at distances within
 /// `relative` of each other.
 fn depths_agree(scene: &Scene, eye: DVec3, d: DVec3, a: u32, b: u32, relative: f64) -> bool {
-    let distance = |t: u32| {
-        let [p, q, r] = scene.triangles[t as usize];
-        // Möller & Trumbore: the ray's parameter, and whether it meets the triangle within its edges.
-        let (e1, e2) = (q - p, r - p);
-        let h = d.cross(e2);
-        let det = e1.dot(h);
-        let s = eye - p;
-        let u = s.dot(h) / det;
-        let k = s.cross(e1);
-        let v = d.dot(k) / det;
-        let t = e2.dot(k) / det;
-        (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
-    };
+    let ray = crate::bvh::ray_triangle::ShearedRay::new(&Ray { origin: eye, dir: d });
+    let distance =
+        |t: u32| crate::bvh::ray_triangle::intersect(&ray, &scene.triangles[t as usize], f64::INFINITY).map(|h| h.t);
     match (distance(a), distance(b)) {
         (Some(x), Some(y)) => (x - y).abs() <= relative * x.min(y),
         _ => false,

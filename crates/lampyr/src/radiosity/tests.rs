@@ -328,7 +328,7 @@ fn the_gpu_rows_match_the_cpu_rows_and_so_does_the_solution() {
     let cpu = Rows::compute(&system, Device::Cpu, &Quiet).unwrap();
     assert_eq!(cpu.hemicubes, gpu.hemicubes);
     // Each row: the factors that differ come from pixels at edges, among them the box's patch edges
-    // that run exactly through lines of pixel centres (ties, which either side may take: up to 0.5%
+    // that run exactly through lines of pixel centres (ties, which either side may take: up to 0.6%
     // of a row at resolution 64). The sum of a row, what the element sees at all, is the same.
     let mut worst = 0.0f64;
     for e in 0..system.element_count() {
