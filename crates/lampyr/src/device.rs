@@ -48,22 +48,6 @@ impl std::str::FromStr for Device {
     }
 }
 
-/// Whether this build has the GPU back end (the cargo feature `gpu`).
-pub const GPU_BUILT: bool = cfg!(feature = "gpu");
-
-/// The graphics card this process uses, opened on first use: its description
-/// (`"NVIDIA H100 (Vulkan)"`), or why there is none.
-pub fn gpu_description() -> Result<String> {
-    #[cfg(feature = "gpu")]
-    {
-        crate::gpu::Gpu::shared().map(|g| g.description())
-    }
-    #[cfg(not(feature = "gpu"))]
-    {
-        Err(no_gpu_support())
-    }
-}
-
 /// The error of a build without the `gpu` feature.
 #[cfg(not(feature = "gpu"))]
 pub(crate) fn no_gpu_support() -> Error {

@@ -83,7 +83,7 @@ impl Hemicube {
     /// 0.542/N² (measured): 1.000 530 at N = 32, 1.000 033 at N = 128, 1.000 008 3 at N = 256,
     /// 1.000 000 52 at N = 1024.
     pub fn new(resolution: usize, weighting: Weighting) -> Hemicube {
-        let n = resolution.max(2).next_multiple_of(2);
+        let n = Hemicube::rounded_resolution(resolution);
         let faces = hemicube_faces(n);
         let pixel_area = (2.0 / n as f64).powi(2);
         let mut faces = WeightedFaces::new(faces, Partition::Hemicube, |k, u, v| {
@@ -102,6 +102,12 @@ impl Hemicube {
             }
         }
         Hemicube { resolution: n, weighting, faces, unnormalised_sum }
+    }
+
+    /// The resolution a hemicube asked for `resolution` has: rounded up to an even number of at
+    /// least 2.
+    pub fn rounded_resolution(resolution: usize) -> usize {
+        resolution.max(2).next_multiple_of(2)
     }
 
     /// Pixels along the top face's edge (N).

@@ -182,12 +182,7 @@ fn gpu_matrix(
     use super::quadrature::for_each_triangle_point;
     use crate::gpu::{Projector, Solid};
     let n = patches.len();
-    let mut target_of = vec![u32::MAX; scene.len()];
-    for (p, patch) in patches.iter().enumerate() {
-        for &t in &patch.triangle_indices {
-            target_of[t as usize] = p as u32;
-        }
-    }
+    let target_of = patch_of_triangles(scene, patches);
     let resolution = params.point.resolution;
     let solid = match params.method {
         Method::Hemicube => Solid::Hemicube { resolution, weighting: super::Weighting::DeltaFormFactor },
@@ -224,14 +219,20 @@ fn gpu_matrix(
     Ok(())
 }
 
-fn sampled_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values: &mut [f64]) {
-    let n = patches.len();
-    let mut target_of = vec![u32::MAX; scene.len()];
+/// The patch of each triangle of `scene`, or `u32::MAX` for triangles in none.
+fn patch_of_triangles(scene: &Scene, patches: &[Patch]) -> Vec<u32> {
+    let mut patch_of = vec![u32::MAX; scene.len()];
     for (p, patch) in patches.iter().enumerate() {
         for &t in &patch.triangle_indices {
-            target_of[t as usize] = p as u32;
+            patch_of[t as usize] = p as u32;
         }
     }
+    patch_of
+}
+
+fn sampled_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values: &mut [f64]) {
+    let n = patches.len();
+    let target_of = patch_of_triangles(scene, patches);
     let m = params.source_subdivision.unwrap_or(1);
     values.par_chunks_mut(n).enumerate().for_each(|(i, row)| {
         let patch = &patches[i];

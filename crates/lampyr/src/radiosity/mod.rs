@@ -230,14 +230,16 @@ impl System {
     pub fn emitted_flux(&self) -> f64 {
         self.exitance.iter().enumerate().map(|(e, m)| m * self.element_area(e)).sum()
     }
-    /// The rows' hemicube resolution at patch p.
+    /// The rows' hemicube resolution at patch p, as the hemicube rounds it.
     fn resolution_of(&self, p: usize) -> usize {
         let s = &self.surfaces[self.patch_surface[p] as usize];
-        if s.kind == SurfaceKind::Lamp {
-            self.params.lamp_resolution
-        } else {
-            self.params.resolution
-        }
+        let asked = if s.kind == SurfaceKind::Lamp { self.params.lamp_resolution } else { self.params.resolution };
+        crate::formfactor::Hemicube::rounded_resolution(asked)
+    }
+
+    /// The hemicubes of patch p: (point, unit normal, share of the patch's area).
+    fn samples_of(&self, p: usize) -> &[(DVec3, DVec3, f64)] {
+        &self.samples[self.sample_start[p] as usize..self.sample_start[p + 1] as usize]
     }
 }
 

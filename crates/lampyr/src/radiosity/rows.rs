@@ -9,18 +9,49 @@ use crate::formfactor::{Hemicube, Weighting};
 use crate::study::Observer;
 use crate::{Error, Result};
 
+/// The factors of one row being summed per element: the sums, and the elements touched.
+#[derive(Default)]
+struct RowSums {
+    sums: Vec<f64>,
+    touched: Vec<u32>,
+}
+
+impl RowSums {
+    /// Adds `weight × factor` to the element of `system` that is the `front` (or back) side of
+    /// triangle `t`'s patch.
+    #[inline]
+    fn add(&mut self, system: &System, t: u32, front: bool, weighted: f64) {
+        if self.sums.len() < system.element_count() {
+            self.sums.resize(system.element_count(), 0.0);
+        }
+        let target = 2 * system.triangle_patch[t as usize] as usize + usize::from(!front);
+        let s = &mut self.sums[target];
+        if *s == 0.0 {
+            self.touched.push(target as u32);
+        }
+        *s += weighted;
+    }
+
+    /// The row summed so far, (element, factor) sorted by element; the sums are left at zero.
+    fn take(&mut self) -> Vec<(u32, f32)> {
+        self.touched.sort_unstable();
+        let row = self.touched.iter().map(|&f| (f, std::mem::take(&mut self.sums[f as usize]) as f32)).collect();
+        self.touched.clear();
+        row
+    }
+}
+
 /// Renders the rows of single elements; keeps its hemicubes and buffers between calls (one per
 /// thread).
 #[derive(Default)]
 pub(crate) struct Renderer {
     cubes: Vec<Hemicube>,
-    sums: Vec<f64>,
-    touched: Vec<u32>,
+    sums: RowSums,
 }
 
 impl Renderer {
     fn cube(&mut self, resolution: usize) -> usize {
-        match self.cubes.iter().position(|c| c.resolution() == resolution.max(2).next_multiple_of(2)) {
+        match self.cubes.iter().position(|c| c.resolution() == resolution) {
             Some(k) => k,
             None => {
                 self.cubes.push(Hemicube::new(resolution, Weighting::DeltaFormFactor));
@@ -34,29 +65,48 @@ impl Renderer {
     pub fn row(&mut self, system: &System, e: usize) -> Vec<(u32, f32)> {
         let p = e / 2;
         let back = e % 2 == 1;
-        let n = system.element_count();
-        if self.sums.len() < n {
-            self.sums.resize(n, 0.0);
-        }
         let k = self.cube(system.resolution_of(p));
-        let samples = &system.samples[system.sample_start[p] as usize..system.sample_start[p + 1] as usize];
-        let Renderer { cubes, sums, touched } = self;
+        let Renderer { cubes, sums } = self;
         let cube = &mut cubes[k];
-        for &(point, normal, weight) in samples {
+        for &(point, normal, weight) in system.samples_of(p) {
             let normal = if back { -normal } else { normal };
-            cube.sided_factors(&system.scene, point, normal, &mut |t, front, w| {
-                let target = 2 * system.triangle_patch[t as usize] as usize + usize::from(!front);
-                let s = &mut sums[target];
-                if *s == 0.0 {
-                    touched.push(target as u32);
-                }
-                *s += weight * w;
-            });
+            cube.sided_factors(&system.scene, point, normal, &mut |t, front, w| sums.add(system, t, front, weight * w));
         }
-        touched.sort_unstable();
-        let row = touched.iter().map(|&f| (f, std::mem::take(&mut sums[f as usize]) as f32)).collect();
-        touched.clear();
-        row
+        sums.take()
+    }
+}
+
+/// The rows as they are computed, in element order.
+struct RowsBuilder {
+    offsets: Vec<u64>,
+    entries: Vec<(u32, f32)>,
+    /// Elements whose offsets are set.
+    filled: usize,
+    hemicubes: usize,
+}
+
+impl RowsBuilder {
+    fn new(elements: usize) -> RowsBuilder {
+        RowsBuilder { offsets: vec![0; elements + 1], entries: Vec::new(), filled: 0, hemicubes: 0 }
+    }
+
+    /// The row of element `e`, after those of every element before it.
+    fn push(&mut self, e: usize, row: &[(u32, f32)]) {
+        while self.filled <= e {
+            self.offsets[self.filled] = self.entries.len() as u64;
+            self.filled += 1;
+        }
+        self.entries.extend_from_slice(row);
+    }
+
+    /// Sets the offsets of the elements left (which have no rows) and trims.
+    fn finish(mut self, device: Device) -> Rows {
+        while self.filled < self.offsets.len() {
+            self.offsets[self.filled] = self.entries.len() as u64;
+            self.filled += 1;
+        }
+        self.entries.shrink_to_fit();
+        Rows { offsets: self.offsets, entries: self.entries, hemicubes: self.hemicubes, device }
     }
 }
 
@@ -95,15 +145,12 @@ impl Rows {
             }
         }
         observer.stage("form factors", active.len() as u64);
-        let mut offsets = vec![0u64; n + 1];
-        let mut entries: Vec<(u32, f32)> = Vec::new();
-        let mut hemicubes = 0;
-        let mut filled = 0; // elements whose offsets are set
+        let mut rows = RowsBuilder::new(n);
         for chunk in active.chunks(1024) {
             if observer.cancelled() {
                 return Err(Error::Cancelled);
             }
-            let rows: Vec<Vec<(u32, f32)>> = chunk
+            let computed: Vec<Vec<(u32, f32)>> = chunk
                 .par_iter()
                 .map_init(Renderer::default, |r, &e| {
                     let row = r.row(system, e);
@@ -111,33 +158,12 @@ impl Rows {
                     row
                 })
                 .collect();
-            for (&e, row) in chunk.iter().zip(rows) {
-                while filled <= e {
-                    offsets[filled] = entries.len() as u64;
-                    filled += 1;
-                }
-                entries.extend_from_slice(&row);
-                let p = e / 2;
-                hemicubes += (system.sample_start[p + 1] - system.sample_start[p]) as usize;
+            for (&e, row) in chunk.iter().zip(computed) {
+                rows.push(e, &row);
+                rows.hemicubes += system.samples_of(e / 2).len();
             }
         }
-        Ok(Rows::finish(offsets, entries, filled, hemicubes, Device::Cpu))
-    }
-
-    /// Sets the offsets of the elements from `filled` on (which have no rows) and trims.
-    fn finish(
-        mut offsets: Vec<u64>,
-        mut entries: Vec<(u32, f32)>,
-        mut filled: usize,
-        hemicubes: usize,
-        device: Device,
-    ) -> Rows {
-        while filled < offsets.len() {
-            offsets[filled] = entries.len() as u64;
-            filled += 1;
-        }
-        entries.shrink_to_fit();
-        Rows { offsets, entries, hemicubes, device }
+        Ok(rows.finish(Device::Cpu))
     }
 
     /// The entries of element `e`'s row.
@@ -163,7 +189,7 @@ impl Rows {
 /// row summed on the host from the factors each of its hemicubes reports.
 #[cfg(feature = "gpu")]
 mod gpu_rows {
-    use super::{Rows, System};
+    use super::{RowSums, Rows, RowsBuilder, System};
     use crate::formfactor::Weighting;
     use crate::geometry::DVec3;
     use crate::gpu::{Gpu, Projector, Solid};
@@ -179,9 +205,7 @@ mod gpu_rows {
     }
 
     pub fn compute(gpu: &Gpu, system: &System, active: &[usize], observer: &dyn Observer) -> Result<Rows> {
-        let n = system.element_count();
-        let mut resolutions: Vec<usize> =
-            active.iter().map(|&e| system.resolution_of(e / 2).max(2).next_multiple_of(2)).collect();
+        let mut resolutions: Vec<usize> = active.iter().map(|&e| system.resolution_of(e / 2)).collect();
         resolutions.sort_unstable();
         resolutions.dedup();
         let mut projectors = resolutions
@@ -191,72 +215,52 @@ mod gpu_rows {
                 Projector::new(gpu, &system.scene, solid, true).map(|p| (resolution, p))
             })
             .collect::<Result<Vec<_>>>()?;
-        let mut offsets = vec![0u64; n + 1];
-        let mut entries: Vec<(u32, f32)> = Vec::new();
-        let mut hemicubes = 0;
-        let mut filled = 0;
-        let mut sums = vec![0.0f64; n];
-        let mut touched: Vec<u32> = Vec::new();
+        let mut rows = RowsBuilder::new(system.element_count());
+        let mut sums = RowSums::default();
         // Chunks small enough for the progress bar and Ctrl-C to answer between them (seconds on a
         // graphics card, tens of seconds on a software rasteriser), large enough to fill the batches.
         for chunk in active.chunks(512) {
             if observer.cancelled() {
                 return Err(Error::Cancelled);
             }
-            let mut rows: Vec<Vec<(u32, f32)>> = vec![Vec::new(); chunk.len()];
+            let mut computed: Vec<Vec<(u32, f32)>> = vec![Vec::new(); chunk.len()];
             for (resolution, projector) in &mut projectors {
                 // The hemicubes of this chunk's elements at this resolution, an element's together.
                 let mut points: Vec<(DVec3, DVec3)> = Vec::new();
                 let mut owner: Vec<(usize, f64)> = Vec::new(); // (slot in the chunk, weight)
                 for (slot, &e) in chunk.iter().enumerate() {
                     let p = e / 2;
-                    if system.resolution_of(p).max(2).next_multiple_of(2) != *resolution {
+                    if system.resolution_of(p) != *resolution {
                         continue;
                     }
                     let back = e % 2 == 1;
-                    let samples = &system.samples[system.sample_start[p] as usize..system.sample_start[p + 1] as usize];
-                    for &(point, normal, weight) in samples {
+                    for &(point, normal, weight) in system.samples_of(p) {
                         points.push((point, if back { -normal } else { normal }));
                         owner.push((slot, weight));
                     }
                 }
-                hemicubes += points.len();
+                rows.hemicubes += points.len();
+                // The factors come point by point, so an element's row is done when the next begins.
                 let mut current: Option<usize> = None;
-                let mut flush = |slot: usize, sums: &mut Vec<f64>, touched: &mut Vec<u32>| {
-                    touched.sort_unstable();
-                    rows[slot] = touched.iter().map(|&f| (f, std::mem::take(&mut sums[f as usize]) as f32)).collect();
-                    touched.clear();
-                };
-                // The factors come point by point, so an element's rows are done when the next begins.
                 projector.factors(&points, &mut |k, t, front, w| {
                     let (slot, weight) = owner[k];
                     if current != Some(slot) {
-                        if let Some(done) = current {
-                            flush(done, &mut sums, &mut touched);
+                        if let Some(done) = current.replace(slot) {
+                            computed[done] = sums.take();
                         }
-                        current = Some(slot);
                     }
-                    let target = 2 * system.triangle_patch[t as usize] as usize + usize::from(!front);
-                    let s = &mut sums[target];
-                    if *s == 0.0 {
-                        touched.push(target as u32);
-                    }
-                    *s += weight * w;
+                    sums.add(system, t, front, weight * w);
                 })?;
                 if let Some(done) = current {
-                    flush(done, &mut sums, &mut touched);
+                    computed[done] = sums.take();
                 }
             }
-            for (&e, row) in chunk.iter().zip(rows) {
-                while filled <= e {
-                    offsets[filled] = entries.len() as u64;
-                    filled += 1;
-                }
-                entries.extend_from_slice(&row);
+            for (&e, row) in chunk.iter().zip(computed) {
+                rows.push(e, &row);
                 observer.advance(1);
             }
         }
-        Ok(Rows::finish(offsets, entries, filled, hemicubes, crate::device::Device::Gpu))
+        Ok(rows.finish(crate::device::Device::Gpu))
     }
 }
 
