@@ -28,7 +28,7 @@ pub fn bar(message: impl Into<String>, total: u64) -> ProgressBar {
 /// The engine's progress reports, shown on a bar.
 pub struct BarProgress<'a>(pub &'a ProgressBar);
 
-impl lampyr::lighting::Progress for BarProgress<'_> {
+impl lampyr::progress::Progress for BarProgress<'_> {
     fn advance(&self, done: u64) {
         self.0.inc(done);
     }

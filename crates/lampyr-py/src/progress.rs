@@ -5,8 +5,7 @@
 //! any other, so the engine's worker threads cannot notice a Ctrl-C themselves. The calling thread
 //! therefore waits in slices of [`POLL`]: between slices it takes the GIL, calls
 //! `py.check_signals()` and, when that raises `KeyboardInterrupt`, sets the cancel flag that the
-//! engine's `cancelled()` reads ([`Monitor`] implements both `lighting::Progress` and
-//! `study::Observer`). The engine stops within one unit of work and returns `Error::Cancelled`;
+//! engine's `cancelled()` reads ([`Monitor`] implements `lampyr::progress::Progress`). The engine stops within one unit of work and returns `Error::Cancelled`;
 //! the `KeyboardInterrupt` is raised.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -56,16 +55,7 @@ impl Monitor {
     }
 }
 
-impl lampyr::lighting::Progress for Monitor {
-    fn advance(&self, done: u64) {
-        self.done.fetch_add(done, Ordering::Relaxed);
-    }
-    fn cancelled(&self) -> bool {
-        self.cancel.load(Ordering::Relaxed)
-    }
-}
-
-impl lampyr::study::Observer for Monitor {
+impl lampyr::progress::Progress for Monitor {
     fn stage(&self, name: &str, total: u64) {
         if let Ok(mut stages) = self.stages.lock() {
             let done = self.done.swap(0, Ordering::Relaxed);

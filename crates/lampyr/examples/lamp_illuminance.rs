@@ -9,8 +9,8 @@ use std::time::Instant;
 use glam::{DMat4, DVec3};
 use lampyr::formfactor::Method;
 use lampyr::lamp::{Resolution, SpiralCfl, TUBE_OBJECT};
-use lampyr::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, Silent, SurfaceSource};
-
+use lampyr::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, SurfaceSource};
+use lampyr::progress::Silent;
 fn main() -> lampyr::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let resolution: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(IlluminanceParams::default().resolution);

@@ -20,7 +20,8 @@ use lampyr::bvh::Ray;
 use lampyr::formfactor::closed_form::parallel_rectangle_corner;
 use lampyr::geometry::{DMat4, DVec3};
 use lampyr::io::{load_mesh, save_mesh, LoadOptions};
-use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, Silent, SurfaceSource};
+use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, SurfaceSource};
+use lampyr::progress::Silent;
 use lampyr::rng::Pcg32;
 use lampyr::{Error, Result, Scene};
 

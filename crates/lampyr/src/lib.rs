@@ -28,6 +28,7 @@ pub mod mesh;
 pub mod patch;
 pub mod photometry;
 pub mod primitives;
+pub mod progress;
 pub mod radiosity;
 pub mod render;
 pub mod rng;

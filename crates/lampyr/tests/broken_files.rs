@@ -7,8 +7,9 @@
 use std::path::{Path, PathBuf};
 
 use lampyr::io::{load_mesh, LoadOptions};
-use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, Silent, SurfaceSource};
+use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, SurfaceSource};
 use lampyr::photometry::{IesFile, LdtFile};
+use lampyr::progress::Silent;
 use lampyr::scene_file::SceneFile;
 use lampyr::{Mesh, Scene};
 

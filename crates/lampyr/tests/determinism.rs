@@ -13,9 +13,10 @@ use lampyr::formfactor::{Method, PointMethodParams};
 use lampyr::geometry::DVec3;
 use lampyr::lamp::SpiralCfl;
 use lampyr::lighting::interception::{interception, InterceptionParams};
-use lampyr::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, Silent, SurfaceSource};
+use lampyr::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, SurfaceSource};
 use lampyr::patch::patches;
 use lampyr::primitives::{box_mesh, geodesic_sphere, rectangle, Facing};
+use lampyr::progress::Silent;
 use lampyr::rng::Pcg32;
 use lampyr::{Mesh, Scene};
 

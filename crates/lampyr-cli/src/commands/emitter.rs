@@ -7,11 +7,11 @@ use anyhow::{bail, Context, Result};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::{interception, InterceptionParams};
 use lampyr::lighting::{
-    emitting_triangles, illuminance, uniform_exitance, IlluminanceMethod, IlluminanceParams, LightScene, Silent,
-    SurfaceSource,
+    emitting_triangles, illuminance, uniform_exitance, IlluminanceMethod, IlluminanceParams, LightScene, SurfaceSource,
 };
 use lampyr::photometry::eulumdat::{LampSet, LdtFile};
 use lampyr::photometry::ies::{file_generation_type, IesFile};
+use lampyr::progress::Silent;
 use lampyr::Mesh;
 
 use super::read_mesh;

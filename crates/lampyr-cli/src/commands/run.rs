@@ -6,8 +6,9 @@ use std::sync::Mutex;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use lampyr::progress::Progress;
 use lampyr::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
-use lampyr::study::{memory_need, output::write_outputs, run as run_study, Observer};
+use lampyr::study::{memory_need, output::write_outputs, run as run_study};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -38,7 +39,7 @@ impl Bars {
     }
 }
 
-impl Observer for Bars {
+impl Progress for Bars {
     fn stage(&self, name: &str, total: u64) {
         self.finish();
         let bar = if total > 0 {

@@ -9,7 +9,7 @@ use crate::mesh::PyMesh;
 use crate::progress;
 use lampyr::lighting::distance::{photometric_distance as engine_distance, DistanceCurve, PhotometricDistance};
 use lampyr::lighting::IlluminanceParams;
-use lampyr::study::Observer;
+use lampyr::progress::Progress;
 
 /// Near and far field along one direction.
 #[pyclass(name = "DistanceCurve", module = "lampyr", frozen)]

@@ -11,7 +11,7 @@ use crate::errors;
 use crate::mesh::PyMesh;
 use crate::progress;
 use lampyr::lighting::{illuminance as engine_illuminance, IlluminanceParams, LightScene, PointSource};
-use lampyr::study::Observer;
+use lampyr::progress::Progress;
 use lampyr::Mesh;
 
 /// Illuminance E(x) = Σ_t M_t F_{x→t} + Σ_s I_s(ω) cos θ / d² (lx) at each point (N, 3) on the

@@ -7,7 +7,7 @@ use crate::mesh::PyMesh;
 use crate::photometry::PyDistribution;
 use crate::progress;
 use lampyr::lighting::intensity::intensity_distribution as engine_intensity;
-use lampyr::study::Observer;
+use lampyr::progress::Progress;
 
 /// The far-field intensity distribution I(C, γ) = Σ_t (M_t/π) A_t max(n_t·ω, 0) v_t(ω) (cd) of a
 /// lamp mesh, self-occlusion included, C planes every `c_step` degrees (0 to 360 − c_step) and γ

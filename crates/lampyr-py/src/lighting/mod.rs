@@ -19,7 +19,7 @@ use lampyr::lighting::interception::{interception, InterceptionParams};
 use lampyr::lighting::{
     emitting_triangles, uniform_exitance, IlluminanceMethod, LightScene, PointSource, SurfaceSource,
 };
-use lampyr::study::Observer;
+use lampyr::progress::Progress;
 use lampyr::Mesh;
 
 /// Largest resolution of a view or hemicube, pixels (as on the command line).

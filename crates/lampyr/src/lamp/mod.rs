@@ -35,6 +35,7 @@ mod centre_line;
 pub mod check;
 mod globe;
 mod housing;
+mod spec;
 mod spiral;
 mod straight;
 mod sweep;
@@ -42,6 +43,7 @@ mod u_tube;
 
 pub use globe::GlobeLamp;
 pub use housing::Base;
+pub use spec::{LampKind, LampOptions, LampSpec};
 pub use spiral::{SpiralCfl, Winding};
 pub use straight::{t_number_diameter, StraightTube};
 pub use u_tube::{LimbLayout, UTubeCfl};

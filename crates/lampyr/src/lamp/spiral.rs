@@ -22,7 +22,8 @@ use crate::geometry::DVec3;
 use crate::{Error, Mesh, Result};
 
 /// How many strands a spiral lamp's tube makes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase", try_from = "String")]
 pub enum Winding {
     /// One strand rising from the base, its upper end capped.
     Single,
@@ -30,6 +31,26 @@ pub enum Winding {
     /// commercial spiral lamps).
     #[default]
     Double,
+}
+
+impl Winding {
+    /// The name used in scene files, on the command line and in Python.
+    pub fn name(self) -> &'static str {
+        match self {
+            Winding::Single => "single",
+            Winding::Double => "double",
+        }
+    }
+}
+
+impl TryFrom<String> for Winding {
+    type Error = Error;
+    fn try_from(s: String) -> Result<Winding> {
+        [Winding::Single, Winding::Double]
+            .into_iter()
+            .find(|w| w.name() == s)
+            .ok_or_else(|| Error::InvalidParameter(format!("winding must be \"single\" or \"double\", got {s:?}")))
+    }
 }
 
 /// A spiral compact fluorescent lamp. Lengths in metres.

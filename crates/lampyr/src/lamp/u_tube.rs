@@ -17,7 +17,8 @@ use crate::geometry::DVec3;
 use crate::{Error, Mesh, Result};
 
 /// Where the limbs of a U-tube lamp stand.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase", try_from = "String")]
 pub enum LimbLayout {
     /// Evenly on a circle about the axis, neighbours one spacing apart (2U: a square, 3U: a
     /// hexagon), as in most self-ballasted U-tube lamps.
@@ -26,6 +27,26 @@ pub enum LimbLayout {
     /// In two rows one spacing apart, the U tubes side by side across them (2U: a square, 4U: two
     /// rows of four).
     Rows,
+}
+
+impl LimbLayout {
+    /// The name used in scene files, on the command line and in Python.
+    pub fn name(self) -> &'static str {
+        match self {
+            LimbLayout::Ring => "ring",
+            LimbLayout::Rows => "rows",
+        }
+    }
+}
+
+impl TryFrom<String> for LimbLayout {
+    type Error = Error;
+    fn try_from(s: String) -> Result<LimbLayout> {
+        [LimbLayout::Ring, LimbLayout::Rows]
+            .into_iter()
+            .find(|w| w.name() == s)
+            .ok_or_else(|| Error::InvalidParameter(format!("layout must be \"ring\" or \"rows\", got {s:?}")))
+    }
 }
 
 /// A U-tube compact fluorescent lamp. Lengths in metres.

@@ -10,9 +10,9 @@ use super::focused::FocusedView;
 use super::illuminance::{illuminance, IlluminanceParams};
 use super::intensity::intensity_towards;
 use super::sources::LightScene;
-use super::Silent;
 use crate::geometry::{DMat3, DVec3};
 use crate::photometry::direction;
+use crate::progress::Silent;
 use crate::Result;
 
 /// Near and far field along one direction.
@@ -100,8 +100,9 @@ mod tests {
     use crate::lamp::{Resolution, SpiralCfl, TUBE_OBJECT};
     use crate::lighting::intensity::intensity_distribution;
     use crate::lighting::interception::{interception, InterceptionParams};
-    use crate::lighting::{illuminance, LightScene, Silent, SurfaceSource};
+    use crate::lighting::{illuminance, LightScene, SurfaceSource};
     use crate::primitives;
+    use crate::progress::Silent;
 
     fn spiral_scene() -> (crate::Mesh, LightScene) {
         let mut lamp = SpiralCfl::preset("15W").unwrap();

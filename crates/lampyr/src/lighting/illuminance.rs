@@ -10,7 +10,6 @@ use rayon::prelude::*;
 
 use super::focused::FocusedView;
 use super::sources::LightScene;
-use super::Progress;
 use crate::bvh::{offset_ray_origin, Ray};
 use crate::formfactor::analytic::VisibleRegion;
 use crate::formfactor::area::visible_factor;
@@ -18,6 +17,7 @@ use crate::formfactor::occlusion::Occluders;
 use crate::formfactor::{point_method, Method, PointMethodParams};
 use crate::geometry::DVec3;
 use crate::photometry::illuminance_from_point_source;
+use crate::progress::Progress;
 use crate::{Error, Result};
 
 /// How the surface emitters' form factors are computed.
@@ -169,9 +169,10 @@ fn point_sources(scene: &LightScene, x: DVec3, n: DVec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lighting::{Silent, SurfaceSource};
+    use crate::lighting::SurfaceSource;
     use crate::photometry::IntensityDistribution;
     use crate::primitives;
+    use crate::progress::Silent;
     use crate::Mesh;
     use glam::DMat4;
 

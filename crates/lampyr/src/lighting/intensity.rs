@@ -15,9 +15,9 @@ use rayon::prelude::*;
 
 use super::focused::FocusedView;
 use super::sources::LightScene;
-use super::Progress;
 use crate::geometry::{DMat3, DVec3};
 use crate::photometry::{direction, IntensityDistribution, Symmetry};
+use crate::progress::Progress;
 use crate::{Error, Result};
 
 /// Distance of the far view, in radii of the emitters' bounding sphere: the view's rays then
@@ -85,8 +85,9 @@ pub fn intensity_distribution(
 mod tests {
     use super::*;
     use crate::lamp::{GlobeLamp, Resolution};
-    use crate::lighting::{Silent, SurfaceSource};
+    use crate::lighting::SurfaceSource;
     use crate::primitives;
+    use crate::progress::Silent;
 
     #[test]
     fn a_flat_emitter_has_a_cosine_distribution() {

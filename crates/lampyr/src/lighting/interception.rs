@@ -22,9 +22,9 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
 use super::sources::LightScene;
-use super::Progress;
 use crate::bvh::{offset_ray_origin, Bvh, Ray};
 use crate::geometry::{orthonormal_basis, DVec3};
+use crate::progress::Progress;
 use crate::rng::{hash_words, Pcg32};
 use crate::sampling::{sample_cosine_hemisphere, stratified_grid_shape};
 use crate::{Error, Result};
@@ -306,8 +306,9 @@ fn patch_rays(
 mod tests {
     use super::*;
     use crate::lamp::{GlobeLamp, Resolution};
-    use crate::lighting::{Silent, SurfaceSource};
+    use crate::lighting::SurfaceSource;
     use crate::primitives;
+    use crate::progress::Silent;
     use crate::Mesh;
     use glam::DMat4;
 

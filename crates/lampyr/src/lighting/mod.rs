@@ -27,43 +27,8 @@ pub use focused::FocusedView;
 pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
 pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
 
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-
 /// Whether `v` is a number above 0 (false for NaN).
 #[inline]
 pub(crate) fn positive(v: f64) -> bool {
     v > 0.0
-}
-
-/// Progress of a long computation, reported from worker threads, and a way to cancel it.
-pub trait Progress: Sync {
-    /// `done` more units of work are finished.
-    fn advance(&self, done: u64);
-    /// Whether the caller wants the computation to stop (checked between units of work).
-    fn cancelled(&self) -> bool {
-        false
-    }
-}
-
-/// No progress reporting, never cancelled.
-pub struct Silent;
-
-impl Progress for Silent {
-    fn advance(&self, _done: u64) {}
-}
-
-/// A counter and a cancel flag, for callers that poll.
-#[derive(Default)]
-pub struct Counter {
-    pub done: AtomicU64,
-    pub cancel: AtomicBool,
-}
-
-impl Progress for Counter {
-    fn advance(&self, done: u64) {
-        self.done.fetch_add(done, Ordering::Relaxed);
-    }
-    fn cancelled(&self) -> bool {
-        self.cancel.load(Ordering::Relaxed)
-    }
 }

@@ -39,7 +39,7 @@ use rayon::prelude::*;
 use crate::device::Device;
 use crate::geometry::{triangle_area, triangle_cross, DVec3};
 use crate::mesh::Mesh;
-use crate::study::Observer;
+use crate::progress::Progress;
 use crate::{Error, Result, Scene};
 
 pub use rows::Rows;
@@ -585,11 +585,11 @@ fn solid_angle(v: [DVec3; 3]) -> f64 {
 }
 
 /// Solves `system`; see [`solve_with`].
-pub fn solve(system: &System, params: &SolveParams, observer: &dyn Observer) -> Result<Radiosity> {
-    solve_with(system, params, None, observer)
+pub fn solve(system: &System, params: &SolveParams, progress: &dyn Progress) -> Result<Radiosity> {
+    solve_with(system, params, None, progress)
 }
 
-/// Solves `system` with the light of `external` sources added. `observer` sees the stages "form factors" (rows) and "solve" (iterations) and
+/// Solves `system` with the light of `external` sources added. `progress` sees the stages "form factors" (rows) and "solve" (iterations) and
 /// can cancel.
 ///
 /// Errors: a tolerance that is not positive, stored form factors above the memory limit (with
@@ -599,7 +599,7 @@ pub fn solve_with(
     system: &System,
     params: &SolveParams,
     external: Option<&ExternalLight>,
-    observer: &dyn Observer,
+    progress: &dyn Progress,
 ) -> Result<Radiosity> {
     if !(params.tolerance.is_finite() && params.tolerance > 0.0) {
         return Err(Error::InvalidParameter(format!(
@@ -635,7 +635,7 @@ pub fn solve_with(
         (storage, solver) => {
             let plan = plan(system);
             let fits = plan.bytes <= params.memory_limit;
-            observer.note(&format!(
+            progress.note(&format!(
                 "radiosity: {} patches, {} hemicubes; the stored form factors will take about {} \
                  ({} rows of {:.0} entries; limit {}){}",
                 system.patch_count(),
@@ -666,7 +666,7 @@ pub fn solve_with(
     };
 
     let t0 = Instant::now();
-    let rows = if stored { Some(Rows::compute(system, params.device, observer)?) } else { None };
+    let rows = if stored { Some(Rows::compute(system, params.device, progress)?) } else { None };
     let form_factor_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut state = State::new(system);
@@ -695,9 +695,9 @@ pub fn solve_with(
     let mut converged = state.unshot_flux() <= params.tolerance * emitted;
     match params.solver {
         Solver::GaussSeidel => {
-            observer.stage("solve", 0);
+            progress.stage("solve", 0);
             while !converged && iterations < params.max_iterations {
-                if observer.cancelled() {
+                if progress.cancelled() {
                     return Err(Error::Cancelled);
                 }
                 for e in 0..system.element_count() {
@@ -706,15 +706,15 @@ pub fn solve_with(
                     }
                 }
                 iterations += 1;
-                observer.advance(1);
+                progress.advance(1);
                 converged = state.unshot_flux() <= params.tolerance * emitted;
             }
         }
         Solver::Progressive => {
-            observer.stage("solve", 0);
+            progress.stage("solve", 0);
             let areas: Vec<f64> = (0..system.element_count()).map(|e| system.element_area(e)).collect();
             while !converged && iterations < params.max_iterations {
-                if iterations % 64 == 0 && observer.cancelled() {
+                if iterations % 64 == 0 && progress.cancelled() {
                     return Err(Error::Cancelled);
                 }
                 let (e, _) = state
@@ -727,7 +727,7 @@ pub fn solve_with(
                 state.shoot(system, e, source.row(e));
                 iterations += 1;
                 if iterations % 64 == 0 {
-                    observer.advance(64);
+                    progress.advance(64);
                     converged = state.unshot_flux() <= params.tolerance * emitted;
                 }
             }

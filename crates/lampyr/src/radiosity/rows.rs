@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use super::System;
 use crate::device::Device;
 use crate::formfactor::{Hemicube, Weighting};
-use crate::study::Observer;
+use crate::progress::Progress;
 use crate::{Error, Result};
 
 /// The factors of one row being summed per element: the sums, and the elements touched.
@@ -122,39 +122,39 @@ pub struct Rows {
 }
 
 impl Rows {
-    /// Computes the rows of every active element of `system` in parallel, on `device`; `observer`
+    /// Computes the rows of every active element of `system` in parallel, on `device`; `progress`
     /// sees the stage "form factors" with one unit per row, and a note where the GPU was asked for
     /// and the CPU does the work instead (no GPU support in the build, or no adapter).
-    pub fn compute(system: &System, device: Device, observer: &dyn Observer) -> Result<Rows> {
+    pub fn compute(system: &System, device: Device, progress: &dyn Progress) -> Result<Rows> {
         let n = system.element_count();
         let active: Vec<usize> = (0..n).filter(|&e| system.active[e]).collect();
         if device == Device::Gpu {
             match gpu_rows::open() {
                 Ok(gpu) => {
-                    observer.note(&format!("radiosity: form factors on the GPU, {}", gpu_rows::describe(gpu)));
-                    observer.stage("form factors", active.len() as u64);
+                    progress.note(&format!("radiosity: form factors on the GPU, {}", gpu_rows::describe(gpu)));
+                    progress.stage("form factors", active.len() as u64);
                     // A device that cannot take the scene, or fails on the way, hands the work to the CPU.
-                    match gpu_rows::compute(gpu, system, &active, observer) {
+                    match gpu_rows::compute(gpu, system, &active, progress) {
                         Err(Error::Device(e)) => {
-                            observer.note(&format!("radiosity: {e}; the form factors are computed on the CPU"))
+                            progress.note(&format!("radiosity: {e}; the form factors are computed on the CPU"))
                         }
                         done => return done,
                     }
                 }
-                Err(e) => observer.note(&format!("radiosity: {e}; the form factors are computed on the CPU")),
+                Err(e) => progress.note(&format!("radiosity: {e}; the form factors are computed on the CPU")),
             }
         }
-        observer.stage("form factors", active.len() as u64);
+        progress.stage("form factors", active.len() as u64);
         let mut rows = RowsBuilder::new(n);
         for chunk in active.chunks(1024) {
-            if observer.cancelled() {
+            if progress.cancelled() {
                 return Err(Error::Cancelled);
             }
             let computed: Vec<Vec<(u32, f32)>> = chunk
                 .par_iter()
                 .map_init(Renderer::default, |r, &e| {
                     let row = r.row(system, e);
-                    observer.advance(1);
+                    progress.advance(1);
                     row
                 })
                 .collect();
@@ -193,7 +193,7 @@ mod gpu_rows {
     use crate::formfactor::Weighting;
     use crate::geometry::DVec3;
     use crate::gpu::{Gpu, Projector, Solid};
-    use crate::study::Observer;
+    use crate::progress::Progress;
     use crate::{Error, Result};
 
     pub fn open() -> Result<&'static Gpu> {
@@ -204,7 +204,7 @@ mod gpu_rows {
         gpu.description()
     }
 
-    pub fn compute(gpu: &Gpu, system: &System, active: &[usize], observer: &dyn Observer) -> Result<Rows> {
+    pub fn compute(gpu: &Gpu, system: &System, active: &[usize], progress: &dyn Progress) -> Result<Rows> {
         let mut resolutions: Vec<usize> = active.iter().map(|&e| system.resolution_of(e / 2)).collect();
         resolutions.sort_unstable();
         resolutions.dedup();
@@ -220,7 +220,7 @@ mod gpu_rows {
         // Chunks small enough for the progress bar and Ctrl-C to answer between them (seconds on a
         // graphics card, tens of seconds on a software rasteriser), large enough to fill the batches.
         for chunk in active.chunks(512) {
-            if observer.cancelled() {
+            if progress.cancelled() {
                 return Err(Error::Cancelled);
             }
             let mut computed: Vec<Vec<(u32, f32)>> = vec![Vec::new(); chunk.len()];
@@ -257,7 +257,7 @@ mod gpu_rows {
             }
             for (&e, row) in chunk.iter().zip(computed) {
                 rows.push(e, &row);
-                observer.advance(1);
+                progress.advance(1);
             }
         }
         Ok(rows.finish(crate::device::Device::Gpu))
@@ -268,7 +268,7 @@ mod gpu_rows {
 #[cfg(not(feature = "gpu"))]
 mod gpu_rows {
     use super::{Rows, System};
-    use crate::study::Observer;
+    use crate::progress::Progress;
     use crate::Result;
 
     pub enum Never {}
@@ -281,7 +281,7 @@ mod gpu_rows {
         match *gpu {}
     }
 
-    pub fn compute(gpu: &Never, _: &System, _: &[usize], _: &dyn Observer) -> Result<Rows> {
+    pub fn compute(gpu: &Never, _: &System, _: &[usize], _: &dyn Progress) -> Result<Rows> {
         match *gpu {}
     }
 }

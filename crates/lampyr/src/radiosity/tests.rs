@@ -4,9 +4,9 @@ use super::*;
 use crate::formfactor::closed_form;
 use crate::lamp::{Resolution, SpiralCfl};
 use crate::lighting::interception::{interception, InterceptionParams};
-use crate::lighting::{LightScene, Silent, SurfaceSource};
+use crate::lighting::{LightScene, SurfaceSource};
 use crate::primitives::{self, Facing};
-use crate::study::Quiet;
+use crate::progress::Silent;
 use glam::DMat4;
 
 fn opaque(name: &str, mesh: Mesh, reflectance: f64, exitance: f64) -> RadiositySurface {
@@ -37,7 +37,7 @@ fn a_furnace_glows_at_e_over_one_minus_rho() {
             .unwrap();
     for solver in [Solver::GaussSeidel, Solver::Progressive] {
         let params = SolveParams { solver, tolerance: 1e-8, max_iterations: 1_000_000, ..Default::default() };
-        let r = solve(&system, &params, &Quiet).unwrap();
+        let r = solve(&system, &params, &Silent).unwrap();
         assert!(r.converged && r.residual <= 1e-8, "{solver:?}: {}", r.residual);
         let expected = e / (1.0 - rho);
         for p in 0..system.patch_count() {
@@ -60,7 +60,7 @@ fn a_closed_box_balances_and_its_radiosity_is_near_the_furnace_value() {
     let (e, rho) = (100.0, 0.8);
     let system =
         build_system(&[opaque("box", mesh, rho, e)], &SystemParams { resolution: 32, ..Default::default() }).unwrap();
-    let r = solve(&system, &SolveParams { tolerance: 1e-8, ..Default::default() }, &Quiet).unwrap();
+    let r = solve(&system, &SolveParams { tolerance: 1e-8, ..Default::default() }, &Silent).unwrap();
     let expected = e / (1.0 - rho);
     let spread = r.radiosity.iter().step_by(2).map(|b| (b - expected).abs() / expected).fold(0.0, f64::max);
     assert!(spread < 0.05, "{spread}");
@@ -92,7 +92,7 @@ fn parallel_plates_exchange_as_two_surfaces_do() {
         &SystemParams { resolution: 128, ..Default::default() },
     )
     .unwrap();
-    let r = solve(&black, &tight(), &Quiet).unwrap();
+    let r = solve(&black, &tight(), &Silent).unwrap();
     let area = side * side;
     let f12 = r.surfaces[1].received_lm / (e1 * area);
     assert!(f12 < f && f12 > 0.8, "{f12} {f}");
@@ -112,7 +112,7 @@ fn parallel_plates_exchange_as_two_surfaces_do() {
         &SystemParams { resolution: 128, ..Default::default() },
     )
     .unwrap();
-    let r = solve(&grey, &tight(), &Quiet).unwrap();
+    let r = solve(&grey, &tight(), &Silent).unwrap();
     let f = exact;
     let b1 = (e1 + rho1 * f * e2) / (1.0 - rho1 * rho2 * f * f);
     let b2 = (e2 + rho2 * f * e1) / (1.0 - rho1 * rho2 * f * f);
@@ -157,7 +157,7 @@ fn a_translucent_panel_passes_light_to_its_other_side() {
         &SystemParams { resolution: 64, ..Default::default() },
     )
     .unwrap();
-    let r = solve(&system, &tight(), &Quiet).unwrap();
+    let r = solve(&system, &tight(), &Silent).unwrap();
     for p in system.surfaces[1].patches.clone() {
         let p = p as usize;
         let (top, bottom) = (2 * p, 2 * p + 1);
@@ -201,7 +201,7 @@ fn a_lamps_escape_efficiency_matches_its_own_patch_solve() {
         &SystemParams { lamp_resolution: 128, ..Default::default() },
     )
     .unwrap();
-    let r = solve(&system, &tight(), &Quiet).unwrap();
+    let r = solve(&system, &tight(), &Silent).unwrap();
     let efficiency = r.escaped_lm / r.emitted_lm;
     assert!(
         (efficiency - own.escape_efficiency).abs() < 3e-3,
@@ -222,7 +222,7 @@ fn storage_and_solvers_agree_and_the_memory_limit_is_kept() {
     surfaces.push(opaque("panel", panel, 0.0, 2000.0));
     let system = build_system(&surfaces, &SystemParams { resolution: 32, ..Default::default() }).unwrap();
     let run = |solver, storage, memory_limit| {
-        solve(&system, &SolveParams { solver, storage, memory_limit, tolerance: 1e-7, ..Default::default() }, &Quiet)
+        solve(&system, &SolveParams { solver, storage, memory_limit, tolerance: 1e-7, ..Default::default() }, &Silent)
     };
     let gs = run(Solver::GaussSeidel, Storage::Stored, 1 << 30).unwrap();
     let stored = run(Solver::Progressive, Storage::Stored, 1 << 30).unwrap();
@@ -240,7 +240,7 @@ fn storage_and_solvers_agree_and_the_memory_limit_is_kept() {
     assert_eq!(streamed.radiosity, on_demand.radiosity);
     // A maximum reached says so.
     let short =
-        solve(&system, &SolveParams { max_iterations: 2, tolerance: 1e-12, ..Default::default() }, &Quiet).unwrap();
+        solve(&system, &SolveParams { max_iterations: 2, tolerance: 1e-12, ..Default::default() }, &Silent).unwrap();
     assert!(!short.converged && short.iterations == 2);
     assert!(short.warning(1e-12).unwrap().contains("2 sweeps"));
     let p = plan(&system);
@@ -267,7 +267,7 @@ fn a_point_source_in_a_sphere_lights_it_as_an_integrating_sphere() {
     };
     let light = point_source_light(&system, &[source]);
     assert!((light.flux - 1000.0).abs() < 1e-6 * 1000.0, "{}", light.flux);
-    let r = solve_with(&system, &tight(), Some(&light), &Quiet).unwrap();
+    let r = solve_with(&system, &tight(), Some(&light), &Silent).unwrap();
     // The facets' solid angles close the sphere: all of Φ lands.
     assert!(r.escaped_lm.abs() < 1e-9 * 1000.0, "{}", r.escaped_lm);
     // An octant's triangle fills an eighth of the sphere.
@@ -289,7 +289,7 @@ fn a_point_source_in_a_sphere_lights_it_as_an_integrating_sphere() {
 /// Records the observer's notes.
 #[derive(Default)]
 struct Notes(std::sync::Mutex<Vec<String>>);
-impl Observer for Notes {
+impl Progress for Notes {
     fn note(&self, message: &str) {
         self.0.lock().unwrap().push(message.to_string());
     }
@@ -325,7 +325,7 @@ fn the_gpu_rows_match_the_cpu_rows_and_so_does_the_solution() {
         assert!(notes.iter().any(|n| n.contains("computed on the CPU")), "{notes:?}");
         return;
     }
-    let cpu = Rows::compute(&system, Device::Cpu, &Quiet).unwrap();
+    let cpu = Rows::compute(&system, Device::Cpu, &Silent).unwrap();
     assert_eq!(cpu.hemicubes, gpu.hemicubes);
     // Each row: the factors that differ come from pixels at edges, among them the box's patch edges
     // that run exactly through lines of pixel centres (ties, which either side may take: up to 0.6%
@@ -359,7 +359,7 @@ fn the_gpu_rows_match_the_cpu_rows_and_so_does_the_solution() {
     }
     assert!(worst < 1e-2, "largest total difference of a row: {worst}");
     let solve =
-        |device| solve(&system, &SolveParams { device, tolerance: 1e-8, ..Default::default() }, &Quiet).unwrap();
+        |device| solve(&system, &SolveParams { device, tolerance: 1e-8, ..Default::default() }, &Silent).unwrap();
     let (c, g) = (solve(Device::Cpu), solve(Device::Gpu));
     assert!(balance(&g) < 1e-12);
     for r in [&c, &g] {

@@ -15,14 +15,13 @@
 //! 1e-3 of a point's hemisphere and reflects part of the little light that reaches it, so this
 //! leaves out far less than 1e-3 of the indirect light.
 
-use rayon::prelude::*;
-
-use super::Observer;
 use crate::formfactor::{Hemicube, Weighting};
 use crate::geometry::DVec3;
+use crate::progress::Progress;
 use crate::radiosity::{self, Radiosity, RadiositySurface, SolveParams, SurfaceKind, System, SystemParams};
 use crate::scene_file::{RadiosityOptions, ReceiverSetup, SurfaceSetup};
 use crate::{Error, Mesh, Result};
+use rayon::prelude::*;
 
 /// The solve and what it gave.
 pub struct InterreflectionResult {
@@ -101,10 +100,10 @@ pub fn solve_scene(
     exitance: &[Vec<f64>],
     point_sources: &[crate::lighting::PointSource],
     options: &RadiosityOptions,
-    observer: &dyn Observer,
+    progress: &dyn Progress,
 ) -> Result<InterreflectionResult> {
     let (rsurfaces, surface_of) = radiosity_surfaces(surfaces, exitance)?;
-    observer.stage("radiosity patches", 0);
+    progress.stage("radiosity patches", 0);
     let system = radiosity::build_system(
         &rsurfaces,
         &SystemParams { resolution: options.resolution, lamp_resolution: options.lamp_resolution, lamp_cell: None },
@@ -118,17 +117,17 @@ pub fn solve_scene(
         device: options.device,
     };
     let external = (!point_sources.is_empty()).then(|| {
-        observer.stage("point sources on the patches", 0);
+        progress.stage("point sources on the patches", 0);
         radiosity::point_source_light(&system, point_sources)
     });
-    let solution = radiosity::solve_with(&system, &params, external.as_ref(), observer)?;
+    let solution = radiosity::solve_with(&system, &params, external.as_ref(), progress)?;
     let part_of_lamp = surface_of.iter().map(|&k| surfaces[k].emission.is_some()).collect();
     let meshes = rsurfaces.into_iter().map(|s| s.mesh).collect();
     Ok(InterreflectionResult { options: options.clone(), system, solution, surface_of, part_of_lamp, meshes })
 }
 
 /// The light of the surfaces (the lamps' own surfaces left out) at each point of `receiver`, lx.
-pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, observer: &dyn Observer) -> Result<Vec<f64>> {
+pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress: &dyn Progress) -> Result<Vec<f64>> {
     let system = &result.system;
     let b = &result.solution.radiosity;
     let lamp: Vec<bool> = system.patch_surface.iter().map(|&s| result.part_of_lamp[s as usize]).collect();
@@ -139,7 +138,7 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, observer
         .map_init(
             || Hemicube::new(resolution, Weighting::DeltaFormFactor),
             |cube, chunk| {
-                if observer.cancelled() {
+                if progress.cancelled() {
                     return Err(Error::Cancelled);
                 }
                 let values: Vec<f64> = chunk
@@ -155,7 +154,7 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, observer
                         e
                     })
                     .collect();
-                observer.advance(chunk.len() as u64);
+                progress.advance(chunk.len() as u64);
                 Ok(values)
             },
         )

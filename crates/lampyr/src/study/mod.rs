@@ -16,40 +16,11 @@ use std::time::Instant;
 use crate::lighting::distance::{photometric_distance, PhotometricDistance};
 use crate::lighting::intensity::intensity_distribution;
 use crate::lighting::interception::{interception, Interception, InterceptionParams};
-use crate::lighting::{
-    illuminance, IlluminanceMethod, IlluminanceParams, LightScene, PointSource, Progress, SurfaceSource,
-};
+use crate::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, PointSource, SurfaceSource};
 use crate::photometry::IntensityDistribution;
+use crate::progress::Progress;
 use crate::scene_file::{ReceiverKind, SceneSetup};
 use crate::{Error, Mesh, Result};
-
-/// What a long study reports while it runs, and how it is stopped.
-pub trait Observer: Sync {
-    /// A stage begins, with `total` units of work (0: unknown).
-    fn stage(&self, _name: &str, _total: u64) {}
-    /// `done` more units of the current stage are finished.
-    fn advance(&self, _done: u64) {}
-    /// Whether to stop (checked between units of work).
-    fn cancelled(&self) -> bool {
-        false
-    }
-    /// Something the user should read before a long stage starts (the memory it will take).
-    fn note(&self, _message: &str) {}
-}
-
-/// No reports.
-pub struct Quiet;
-impl Observer for Quiet {}
-
-struct Forward<'a>(&'a dyn Observer);
-impl Progress for Forward<'_> {
-    fn advance(&self, done: u64) {
-        self.0.advance(done);
-    }
-    fn cancelled(&self) -> bool {
-        self.0.cancelled()
-    }
-}
 
 /// The lamp: the emitting surfaces taken together.
 #[derive(Clone, Debug)]
@@ -174,9 +145,8 @@ impl MemoryNeed {
 }
 
 /// Runs the study of `setup`; refuses one whose [`memory_need`] is past [`MAX_STUDY_BYTES`].
-pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
+pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     memory_need(&setup).check()?;
-    let progress = Forward(observer);
     let mut timings = Vec::new();
     let analysis = &setup.analysis;
     let method = match analysis.illuminance_method {
@@ -198,7 +168,7 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
 
     // Emitters, blockers and point sources.
     let started = Instant::now();
-    observer.stage("scene", 0);
+    progress.stage("scene", 0);
     let exitances: Vec<Vec<f64>> = setup
         .surfaces
         .iter()
@@ -287,8 +257,8 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
                 ..Default::default()
             };
             // Patches are found first; the stage's total is set when known.
-            observer.stage("self-interception", 0);
-            let found = interception(&scene, &reflectance, &transmittance, &p, &progress)?;
+            progress.stage("self-interception", 0);
+            let found = interception(&scene, &reflectance, &transmittance, &p, progress)?;
             scene.set_exitance(&found.exitance)?;
             result.exitance = found.exitance.clone();
             result.interception = Some(found);
@@ -303,21 +273,21 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
     if lamp.is_some() && analysis.intensity {
         let started = Instant::now();
         let planes = (360.0 / analysis.c_step_deg).round() as u64;
-        observer.stage("intensity distribution", planes);
+        progress.stage("intensity distribution", planes);
         let d = intensity_distribution(
             &scene,
             analysis.c_step_deg,
             analysis.gamma_step_deg,
             None,
             analysis.resolution,
-            &progress,
+            progress,
         )?;
         let flux = d.total_flux();
         intensity = Some(IntensityResult { distribution: d, flux });
         timings.push(("intensity".to_string(), started.elapsed().as_secs_f64()));
         if analysis.photometric_distance {
             let started = Instant::now();
-            observer.stage("photometric distance", 0);
+            progress.stage("photometric distance", 0);
             distance = Some(photometric_distance(&scene, &DISTANCE_DIRECTIONS, None, 24, 0.01, &params)?);
             timings.push(("photometric_distance".to_string(), started.elapsed().as_secs_f64()));
         }
@@ -329,7 +299,7 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
         let started = Instant::now();
         // The emitters' own exitance (before the lamp's interreflection: the solve does that).
         inter =
-            Some(interreflection::solve_scene(&setup.surfaces, &exitances, &scene.point_sources, options, observer)?);
+            Some(interreflection::solve_scene(&setup.surfaces, &exitances, &scene.point_sources, options, progress)?);
         timings.push(("radiosity".to_string(), started.elapsed().as_secs_f64()));
     }
 
@@ -338,13 +308,13 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
     let mut receivers = Vec::new();
     for r in &setup.receivers {
         let started = Instant::now();
-        observer.stage(&format!("illuminance on {}", r.name), r.points.len() as u64);
+        progress.stage(&format!("illuminance on {}", r.name), r.points.len() as u64);
         let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
-        let e = illuminance(&scene, &points, &params, &progress)?;
+        let e = illuminance(&scene, &points, &params, progress)?;
         let mut result = receiver_result(r.name.clone(), r.kind, e, r.areas.clone(), total_flux)?;
         if let Some(inter) = &inter {
-            observer.stage(&format!("interreflected light on {}", r.name), r.points.len() as u64);
-            let indirect = interreflection::gather(inter, r, observer)?;
+            progress.stage(&format!("interreflected light on {}", r.name), r.points.len() as u64);
+            let indirect = interreflection::gather(inter, r, progress)?;
             let total: Vec<f64> = result.illuminance.iter().zip(&indirect).map(|(d, i)| d + i).collect();
             let direct = result;
             result = receiver_result(r.name.clone(), r.kind, total, r.areas.clone(), total_flux)?;
@@ -353,7 +323,7 @@ pub fn run(setup: SceneSetup, observer: &dyn Observer) -> Result<Study> {
         receivers.push(result);
         timings.push((format!("illuminance_{}", r.name), started.elapsed().as_secs_f64()));
     }
-    if observer.cancelled() {
+    if progress.cancelled() {
         return Err(Error::Cancelled);
     }
     Ok(Study {
