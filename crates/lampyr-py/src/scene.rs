@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 use crate::arrays::to_array;
 use crate::errors;
 use crate::mesh::PyMesh;
-use lampyr::scene_file::{
+use lampyr_study::scene_file::{
     AnalysisOptions, IlluminanceMethod, SceneFile, SceneSetup, DEFAULT_SCENE_TOML, MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 

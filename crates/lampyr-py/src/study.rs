@@ -17,10 +17,10 @@ use crate::mesh::PyMesh;
 use crate::photometry::PyDistribution;
 use crate::progress;
 use crate::scene::{load_scene, PyScene};
-use lampyr::scene_file::{GridShape, SceneSetup};
-use lampyr::study::output::write_outputs;
-use lampyr::study::report::report;
-use lampyr::study::{run as run_study, Study};
+use lampyr_study::scene_file::{GridShape, SceneSetup};
+use lampyr_study::study::output::write_outputs;
+use lampyr_study::study::report::report;
+use lampyr_study::study::{run as run_study, Study};
 
 /// Runs the study of `setup` (writing into `out` when given) without the GIL.
 pub fn run_setup(
@@ -73,7 +73,7 @@ pub struct PyLampReport {
 }
 
 impl PyLampReport {
-    fn lamp(&self) -> &lampyr::study::LampResult {
+    fn lamp(&self) -> &lampyr_study::study::LampResult {
         self.study.lamp.as_ref().expect("a lamp report has a lamp")
     }
 }
@@ -166,10 +166,10 @@ pub struct PyReceiverReport {
 }
 
 impl PyReceiverReport {
-    fn result(&self) -> &lampyr::study::ReceiverResult {
+    fn result(&self) -> &lampyr_study::study::ReceiverResult {
         &self.study.receivers[self.index]
     }
-    fn setup(&self) -> &lampyr::scene_file::ReceiverSetup {
+    fn setup(&self) -> &lampyr_study::scene_file::ReceiverSetup {
         &self.study.setup.receivers[self.index]
     }
     fn grid(&self) -> Option<&GridShape> {

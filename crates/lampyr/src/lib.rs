@@ -34,8 +34,6 @@ pub mod render;
 pub mod rng;
 pub mod sampling;
 pub mod scene;
-pub mod scene_file;
-pub mod study;
 pub mod validation;
 
 pub use error::{Error, Result};

@@ -2,7 +2,8 @@
 //! found are kept there too), each with the error it must give: the file's name, then the element
 //! at fault (line, chunk and byte, face, accessor, key) and what is wrong. A few are odd but valid
 //! (degenerate and non-manifold meshes): for those the test says what the engine does with them.
-//! Every file of the corpus must be listed here.
+//! Every file of the corpus must be listed here, but the scene files, which the studies crate reads
+//! (`crates/lampyr-study/tests/broken_scene_files.rs`).
 
 use std::path::{Path, PathBuf};
 
@@ -10,7 +11,6 @@ use lampyr::io::{load_mesh, LoadOptions};
 use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, SurfaceSource};
 use lampyr::photometry::{IesFile, LdtFile};
 use lampyr::progress::Silent;
-use lampyr::scene_file::SceneFile;
 use lampyr::{Mesh, Scene};
 
 fn corpus() -> PathBuf {
@@ -23,7 +23,6 @@ fn error_of(name: &str) -> String {
     let result: lampyr::Result<()> = match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
         "ies" => IesFile::read(&path).map(drop),
         "ldt" => LdtFile::read(&path).map(drop),
-        "toml" => SceneFile::read(&path).and_then(|s| s.build()).map(drop),
         _ => load_mesh(&path, LoadOptions::default()).map(drop),
     };
     match result {
@@ -100,18 +99,6 @@ const BROKEN: &[(&str, &str)] = &[
     ("eulumdat/infinite-intensity.ldt", ":48: expected luminous intensities (value 2 of 3), found 'inf'"),
     ("eulumdat/garbage.ldt", ":1: binary data (character U+0000 at column 1) in a text file"),
     ("eulumdat/empty.ldt", ":1: expected the company identification on line 1, found the end of the file"),
-    // Scene files: lines and keys.
-    ("scene/misspelt-key.toml", ":4: surface[0].emmit: unknown field `emmit`, expected one of `name`, …"),
-    ("scene/negative-flux.toml", ":4: surface[0].emit.flux_lm: must be positive, got -800"),
-    ("scene/nan-flux.toml", ":4: surface[0].emit.flux_lm: must be positive, got NaN"),
-    ("scene/broken-toml.toml", ":5: unclosed array table, expected `]`"),
-    ("scene/huge-grid.toml", ":10: receiver[0].cells: asks for 100000 × 100000 points, more than the 10000000 a receiver may have"),
-    ("scene/missing-mesh.toml", ":3: surface[0].mesh: …no-such-lamp.obj: No such file or directory (os error 2)"),
-    ("scene/broken-mesh.toml", ":3: surface[0].mesh: …nan-vertex.obj:3: vertex coordinate NaN is not finite"),
-    ("scene/too-many-points.toml", ":18: receiver[2]: takes the scene's receivers to 27000000 points, more than the 20000000 a scene may have"),
-    ("scene/too-many-cells.toml", ":16: surface[3].generator: takes the scene's generated cells to 27000000, more than the 20000000 a scene may have"),
-    ("scene/garbage.toml", ": is not UTF-8 text (byte 1 is not)"),
-    ("scene/empty.toml", ": nothing emits: give a surface an emit table, or add a point_source"),
 ];
 
 #[test]
@@ -137,7 +124,8 @@ fn every_file_of_the_corpus_is_checked() {
     let mut files = Vec::new();
     for dir in std::fs::read_dir(corpus()).unwrap() {
         let dir = dir.unwrap();
-        if !dir.file_type().unwrap().is_dir() {
+        // Scene files are read by the studies crate: crates/lampyr-study/tests/broken_scene_files.rs.
+        if !dir.file_type().unwrap().is_dir() || dir.file_name() == "scene" {
             continue;
         }
         for file in std::fs::read_dir(dir.path()).unwrap() {

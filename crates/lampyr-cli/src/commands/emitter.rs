@@ -47,9 +47,9 @@ impl EmitterArgs {
     /// and the scene with `blockers`.
     fn scene(&self, blockers: &[Mesh]) -> Result<(Mesh, LightScene)> {
         anyhow::ensure!(
-            (8..=lampyr::scene_file::MAX_RESOLUTION).contains(&self.resolution),
+            (8..=lampyr_study::scene_file::MAX_RESOLUTION).contains(&self.resolution),
             "--resolution must be between 8 and {}, got {}",
-            lampyr::scene_file::MAX_RESOLUTION,
+            lampyr_study::scene_file::MAX_RESOLUTION,
             self.resolution
         );
         let mesh = read_mesh(&self.emitter, &self.unit)?;

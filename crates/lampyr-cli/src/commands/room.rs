@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use lampyr::lamp::{SpiralCfl, TUBE_OBJECT};
-use lampyr::scene_file::SceneFile;
+use lampyr_study::scene_file::SceneFile;
 
 #[derive(clap::Args)]
 pub struct Args {

@@ -7,8 +7,8 @@ use std::sync::Mutex;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use lampyr::progress::Progress;
-use lampyr::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
-use lampyr::study::{memory_need, output::write_outputs, run as run_study};
+use lampyr_study::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
+use lampyr_study::study::{memory_need, output::write_outputs, run as run_study};
 
 #[derive(clap::Args)]
 pub struct Args {

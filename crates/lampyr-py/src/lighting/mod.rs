@@ -23,9 +23,9 @@ use lampyr::progress::Progress;
 use lampyr::Mesh;
 
 /// Largest resolution of a view or hemicube, pixels (as on the command line).
-pub const MAX_RESOLUTION: usize = lampyr::scene_file::MAX_RESOLUTION;
+pub const MAX_RESOLUTION: usize = lampyr_study::scene_file::MAX_RESOLUTION;
 /// Most rays a patch for self-interception.
-pub(crate) const MAX_RAYS: usize = lampyr::scene_file::MAX_RAYS_PER_PATCH;
+pub(crate) const MAX_RAYS: usize = lampyr_study::scene_file::MAX_RAYS_PER_PATCH;
 /// Most hemisphere rays a point.
 pub(crate) const MAX_SAMPLES: usize = 1 << 24;
 /// Directions of the photometric-distance study by default, (C, γ) in degrees (those of `lampyr run`).

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use crate::Error;
+use lampyr::Error;
 
 /// One key or array element of the document.
 #[derive(Debug)]

@@ -1,5 +1,5 @@
 //! The files of a study, in one folder; each is written to a temporary name and renamed
-//! ([`crate::io::atomic`]), so an interrupted run leaves no half-written file:
+//! ([`lampyr::io::atomic`]), so an interrupted run leaves no half-written file:
 //!
 //! - `report.json` ([`super::report`]), written last: a report from an earlier run is removed
 //!   before the first file is written, so a folder that holds `report.json` holds the files of a run
@@ -8,20 +8,20 @@
 //! - `illuminance_NAME.csv` for every receiver: its points and their illuminance;
 //! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (per-vertex
 //!   `self_interception` and `exitance_lm_m2`) for MeshLab or ParaView;
-//! - PNG pictures ([`crate::render`]).
+//! - PNG pictures ([`lampyr::render`]).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use super::report::{report, Units};
 use super::{ReceiverResult, Study};
-use crate::geometry::DVec3;
-use crate::io::atomic::remove_stale_temporaries;
-use crate::io::{write_atomically, write_ply_with_values};
-use crate::photometry::eulumdat::{LampSet, LdtFile};
-use crate::photometry::ies::{file_generation_type, IesFile, LuminousOpening};
 use crate::scene_file::{GridShape, ReceiverSetup};
-use crate::{Error, Mesh, MeshBuilder, Result};
+use lampyr::geometry::DVec3;
+use lampyr::io::atomic::remove_stale_temporaries;
+use lampyr::io::{write_atomically, write_ply_with_values};
+use lampyr::photometry::eulumdat::{LampSet, LdtFile};
+use lampyr::photometry::ies::{file_generation_type, IesFile, LuminousOpening};
+use lampyr::{Error, Mesh, MeshBuilder, Result};
 
 /// A receiver's name as a file-name part: letters, digits, '-' and '_' kept, the rest '_'.
 pub fn file_stem(name: &str) -> String {
@@ -122,8 +122,8 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         write_ply_with_values(&folder.join("room.ply"), &mesh, &[(&lkey, &lum), (&ikey, &ill)])?;
         files.push("room.ply".into());
         let high = super::interreflection::room_illuminance_max(inter);
-        let colours = crate::radiosity::vertex::false_colours(&illuminance, 0.0, high);
-        crate::radiosity::vertex::write_glb(
+        let colours = lampyr::radiosity::vertex::false_colours(&illuminance, 0.0, high);
+        lampyr::radiosity::vertex::write_glb(
             &folder.join("room.glb"),
             &mesh,
             &colours,
@@ -171,7 +171,7 @@ fn receiver_csv(r: &ReceiverResult, setup: &ReceiverSetup, u: &Units) -> String 
 
 /// Area-weighted mean of the values of the triangles around each vertex, as f32.
 pub fn vertex_values(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f32> {
-    crate::radiosity::vertex::vertex_means(mesh, triangle_values).iter().map(|&v| v as f32).collect()
+    lampyr::radiosity::vertex::vertex_means(mesh, triangle_values).iter().map(|&v| v as f32).collect()
 }
 
 /// A mesh of the receiver with per-vertex values: the grid's cells as quadrilaterals (each vertex the
@@ -211,7 +211,7 @@ fn grid_mesh(g: &GridShape, values: &[f64]) -> (Mesh, Vec<f32>) {
     for j in 0..ny {
         for i in 0..nx {
             let v = |i: usize, j: usize| (i + (nx + 1) * j) as u32;
-            let _ = b.add_polygon(&[v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)], crate::mesh::NO_MATERIAL);
+            let _ = b.add_polygon(&[v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)], lampyr::mesh::NO_MATERIAL);
         }
     }
     (b.finish(), vertex_value)

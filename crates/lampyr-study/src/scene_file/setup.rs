@@ -5,10 +5,10 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
-use crate::geometry::{DMat3, DVec3};
-use crate::lamp::Lamp;
-use crate::photometry::IntensityDistribution;
-use crate::Mesh;
+use lampyr::geometry::{DMat3, DVec3};
+use lampyr::lamp::Lamp;
+use lampyr::photometry::IntensityDistribution;
+use lampyr::Mesh;
 
 /// Everything a run needs, in metres.
 #[derive(Clone, Debug)]
@@ -35,7 +35,7 @@ pub struct SceneSetup {
 /// `[room]` as built: the room and where its corner stands.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoomSetup {
-    pub room: crate::radiosity::room::Room,
+    pub room: lampyr::radiosity::room::Room,
     /// The corner (0, 0, 0) of the room, m.
     pub origin: DVec3,
 }
@@ -45,7 +45,7 @@ pub struct RoomSetup {
 #[serde(default, deny_unknown_fields)]
 pub struct RadiosityOptions {
     /// "gauss-seidel" (default) or "progressive".
-    pub solver: crate::radiosity::Solver,
+    pub solver: lampyr::radiosity::Solver,
     /// Stop when the unshot flux is at most this share of the emitted flux (default 1e-4).
     pub tolerance: f64,
     /// Most sweeps (Gauss-Seidel) or shots (progressive) (default 10000).
@@ -57,25 +57,25 @@ pub struct RadiosityOptions {
     /// Hemicube resolution at the receivers' points, for the light from the surfaces (default 256).
     pub receiver_resolution: usize,
     /// "auto" (default), "stored" or "on-demand" (progressive only).
-    pub storage: crate::radiosity::Storage,
+    pub storage: lampyr::radiosity::Storage,
     /// Most memory the stored form factors may take, GiB (default 8).
     pub memory_limit_gib: f64,
     /// Where the stored form factors' hemicubes are rendered: "cpu" (default) or "gpu".
-    pub device: crate::device::Device,
+    pub device: lampyr::device::Device,
 }
 
 impl Default for RadiosityOptions {
     fn default() -> Self {
         RadiosityOptions {
-            solver: crate::radiosity::Solver::GaussSeidel,
+            solver: lampyr::radiosity::Solver::GaussSeidel,
             tolerance: 1e-4,
             max_iterations: 10_000,
             resolution: 128,
             lamp_resolution: 128,
             receiver_resolution: 256,
-            storage: crate::radiosity::Storage::Auto,
+            storage: lampyr::radiosity::Storage::Auto,
             memory_limit_gib: 8.0,
-            device: crate::device::Device::Cpu,
+            device: lampyr::device::Device::Cpu,
         }
     }
 }
@@ -107,7 +107,7 @@ impl SurfaceSetup {
             .filter(|&t| self.emitting[t])
             .map(|t| {
                 let [a, b, c] = self.mesh.triangle(t);
-                crate::geometry::triangle_area(a, b, c)
+                lampyr::geometry::triangle_area(a, b, c)
             })
             .sum()
     }

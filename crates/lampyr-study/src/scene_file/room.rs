@@ -3,9 +3,9 @@
 use super::locate::Context;
 use super::raw::RawRoom;
 use super::setup::{RoomSetup, SurfaceSetup};
-use crate::geometry::{DMat4, DVec3};
-use crate::radiosity::room::{Opening, Room, Side};
-use crate::Result;
+use lampyr::geometry::{DMat4, DVec3};
+use lampyr::radiosity::room::{Opening, Room, Side};
+use lampyr::Result;
 
 /// Builds the room of `raw` and appends its surfaces to `surfaces`. Errors name the key at fault.
 pub(crate) fn build_room(raw: &RawRoom, cx: &Context, surfaces: &mut Vec<SurfaceSetup>) -> Result<RoomSetup> {
@@ -13,7 +13,7 @@ pub(crate) fn build_room(raw: &RawRoom, cx: &Context, surfaces: &mut Vec<Surface
     let mut openings = Vec::new();
     for (k, o) in raw.opening.iter().enumerate() {
         let side: Side =
-            o.side.parse().map_err(|e: crate::Error| cx.error(&format!("room.opening[{k}].side"), e.to_string()))?;
+            o.side.parse().map_err(|e: lampyr::Error| cx.error(&format!("room.opening[{k}].side"), e.to_string()))?;
         openings.push(Opening { side, u: o.at_m[0], v: o.at_m[1], width: o.size_m[0], height: o.size_m[1] });
     }
     let room = Room {

@@ -3,8 +3,8 @@
 use super::receiver::grid_receiver;
 use super::setup::{AnalysisOptions, Emission, GridShape, OutputOptions, SceneSetup, SurfaceSetup};
 use super::surface::{of_object, rotation};
-use crate::geometry::{DMat4, DVec3};
-use crate::lamp::{Lamp, SpiralCfl, BASE_OBJECT, TUBE_OBJECT};
+use lampyr::geometry::{DMat4, DVec3};
+use lampyr::lamp::{Lamp, SpiralCfl, BASE_OBJECT, TUBE_OBJECT};
 
 /// The default scene as a scene file: the same scene as [`SceneSetup::default_scene`]. The lamp is
 /// turned 180° about x (base up, tube down) and raised so that the middle of the tube's height lies

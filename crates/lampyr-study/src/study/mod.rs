@@ -13,14 +13,14 @@ pub mod report;
 
 use std::time::Instant;
 
-use crate::lighting::distance::{photometric_distance, PhotometricDistance};
-use crate::lighting::intensity::intensity_distribution;
-use crate::lighting::interception::{interception, Interception, InterceptionParams};
-use crate::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, PointSource, SurfaceSource};
-use crate::photometry::IntensityDistribution;
-use crate::progress::Progress;
 use crate::scene_file::{ReceiverKind, SceneSetup};
-use crate::{Error, Mesh, Result};
+use lampyr::lighting::distance::{photometric_distance, PhotometricDistance};
+use lampyr::lighting::intensity::intensity_distribution;
+use lampyr::lighting::interception::{interception, Interception, InterceptionParams};
+use lampyr::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, PointSource, SurfaceSource};
+use lampyr::photometry::IntensityDistribution;
+use lampyr::progress::Progress;
+use lampyr::{Error, Mesh, Result};
 
 /// The lamp: the emitting surfaces taken together.
 #[derive(Clone, Debug)]
@@ -152,16 +152,16 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     let method = match analysis.illuminance_method {
         crate::scene_file::IlluminanceMethod::Focused => IlluminanceMethod::Focused,
         crate::scene_file::IlluminanceMethod::Analytic => {
-            IlluminanceMethod::FormFactor(crate::formfactor::Method::Analytic)
+            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Analytic)
         }
         crate::scene_file::IlluminanceMethod::Hemicube => {
-            IlluminanceMethod::FormFactor(crate::formfactor::Method::Hemicube)
+            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Hemicube)
         }
         crate::scene_file::IlluminanceMethod::CubicTetrahedron => {
-            IlluminanceMethod::FormFactor(crate::formfactor::Method::CubicTetrahedron)
+            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::CubicTetrahedron)
         }
         crate::scene_file::IlluminanceMethod::Hemisphere => {
-            IlluminanceMethod::FormFactor(crate::formfactor::Method::Hemisphere)
+            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Hemisphere)
         }
     };
     let params = IlluminanceParams { method, resolution: analysis.resolution, seed: setup.seed, ..Default::default() };
@@ -230,7 +230,7 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
             .filter(|(m, _)| **m > 0.0)
             .map(|(_, t)| {
                 let [a, b, c] = mesh.triangle(t);
-                crate::geometry::triangle_area(a, b, c)
+                lampyr::geometry::triangle_area(a, b, c)
             })
             .sum();
         let mut result = LampResult {

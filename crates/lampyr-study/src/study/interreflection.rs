@@ -1,5 +1,5 @@
 //! The radiosity stage of a study: every surface of the scene (the room's, the lamp's, the others')
-//! exchanges light ([`crate::radiosity`]), and each receiver gets, on top of the lamp's direct light,
+//! exchanges light ([`lampyr::radiosity`]), and each receiver gets, on top of the lamp's direct light,
 //! the light of every surface it sees.
 //!
 //! The scene's surfaces become radiosity surfaces: the emitting triangles of a surface a lamp shell
@@ -15,12 +15,12 @@
 //! 1e-3 of a point's hemisphere and reflects part of the little light that reaches it, so this
 //! leaves out far less than 1e-3 of the indirect light.
 
-use crate::formfactor::{Hemicube, Weighting};
-use crate::geometry::DVec3;
-use crate::progress::Progress;
-use crate::radiosity::{self, Radiosity, RadiositySurface, SolveParams, SurfaceKind, System, SystemParams};
 use crate::scene_file::{RadiosityOptions, ReceiverSetup, SurfaceSetup};
-use crate::{Error, Mesh, Result};
+use lampyr::formfactor::{Hemicube, Weighting};
+use lampyr::geometry::DVec3;
+use lampyr::progress::Progress;
+use lampyr::radiosity::{self, Radiosity, RadiositySurface, SolveParams, SurfaceKind, System, SystemParams};
+use lampyr::{Error, Mesh, Result};
 use rayon::prelude::*;
 
 /// The solve and what it gave.
@@ -71,7 +71,7 @@ pub fn radiosity_surfaces(
             };
             if kind != SurfaceKind::Lamp {
                 if let Some(size) = s.patch_size_m {
-                    mesh = crate::patch::subdivide(&mesh, size)
+                    mesh = lampyr::patch::subdivide(&mesh, size)
                         .map_err(|e| Error::InvalidParameter(format!("surface {:?}: {e}", s.name)))?;
                 }
             }
@@ -98,7 +98,7 @@ pub fn radiosity_surfaces(
 pub fn solve_scene(
     surfaces: &[SurfaceSetup],
     exitance: &[Vec<f64>],
-    point_sources: &[crate::lighting::PointSource],
+    point_sources: &[lampyr::lighting::PointSource],
     options: &RadiosityOptions,
     progress: &dyn Progress,
 ) -> Result<InterreflectionResult> {
@@ -186,8 +186,8 @@ pub fn room_mesh(result: &InterreflectionResult) -> (Mesh, Vec<f64>, Vec<f64>) {
         let lum: Vec<f64> =
             (0..part.len()).map(|t| result.solution.radiosity[patch(t)] / std::f64::consts::PI).collect();
         let ill: Vec<f64> = (0..part.len()).map(|t| result.solution.irradiance[patch(t)]).collect();
-        luminance.extend(crate::radiosity::vertex::vertex_means(part, &lum));
-        illuminance.extend(crate::radiosity::vertex::vertex_means(part, &ill));
+        luminance.extend(lampyr::radiosity::vertex::vertex_means(part, &lum));
+        illuminance.extend(lampyr::radiosity::vertex::vertex_means(part, &ill));
         mesh.append(part);
     }
     mesh.name = "room".into();

@@ -8,11 +8,11 @@ use std::path::Path;
 use super::output::file_stem;
 use super::report::Units;
 use super::Study;
-use crate::geometry::DVec3;
-use crate::render::{
+use lampyr::geometry::DVec3;
+use lampyr::render::{
     illuminance_map, mesh_view, polar_curves_from, polar_intensity_plot, MapOpts, MeshViewOpts, PolarOpts, Projection,
 };
-use crate::{Mesh, Result};
+use lampyr::{Mesh, Result};
 
 /// Writes the study's pictures into `folder`; returns their names.
 pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
@@ -69,10 +69,10 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             mesh.triangles.push([v0, v0 + 1, v0 + 2]);
             mesh.triangle_face.push(mesh.triangle_face.len() as u32);
             mesh.triangle_object.push(0);
-            mesh.triangle_material.push(crate::mesh::NO_MATERIAL);
+            mesh.triangle_material.push(lampyr::mesh::NO_MATERIAL);
             values.push(inter.solution.irradiance[2 * system.triangle_patch[t] as usize]);
         }
-        mesh.objects.push(crate::mesh::Object { name: "room".into() });
+        mesh.objects.push(lampyr::mesh::Object { name: "room".into() });
         if !mesh.is_empty() {
             let high = super::interreflection::room_illuminance_max(inter);
             let opts = MeshViewOpts {

@@ -6,9 +6,9 @@ use super::raw::RawReceiver;
 use super::setup::{GridShape, ReceiverKind, ReceiverSetup};
 use super::surface::place_shape;
 use super::validate::DEFAULT_RECEIVER_SUBDIVISIONS;
-use crate::geometry::{triangle_area, triangle_cross, DMat4, DVec3};
-use crate::primitives::geodesic_sphere;
-use crate::{Mesh, Result};
+use lampyr::geometry::{triangle_area, triangle_cross, DMat4, DVec3};
+use lampyr::primitives::geodesic_sphere;
+use lampyr::{Mesh, Result};
 
 /// Most measuring points one receiver may have.
 pub const MAX_RECEIVER_POINTS: usize = 10_000_000;

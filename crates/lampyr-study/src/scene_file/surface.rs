@@ -5,10 +5,10 @@ use super::generator;
 use super::locate::Context;
 use super::raw::{RawSurface, RawTransform, Shape};
 use super::setup::{Emission, SurfaceSetup};
-use crate::geometry::{DMat3, DMat4, DVec3};
-use crate::io::{load_mesh, LoadOptions};
-use crate::lamp::Lamp;
-use crate::{Mesh, Result, Unit};
+use lampyr::geometry::{DMat3, DMat4, DVec3};
+use lampyr::io::{load_mesh, LoadOptions};
+use lampyr::lamp::Lamp;
+use lampyr::{Mesh, Result, Unit};
 
 /// Rotation R = R_z R_y R_x by the angles (degrees) about x, then y, then z (extrinsic).
 pub(crate) fn rotation(degrees: [f64; 3]) -> DMat3 {

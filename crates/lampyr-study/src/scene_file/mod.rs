@@ -45,7 +45,7 @@ pub use setup::{
 };
 pub use validate::{MAX_GENERATED_CELLS, MAX_SCENE_CELLS, MAX_SCENE_POINTS};
 
-use crate::{Error, Result};
+use lampyr::{Error, Result};
 use locate::Context;
 use raw::RawScene;
 
@@ -126,9 +126,9 @@ impl SceneFile {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{triangle_cross, DVec3};
-    use crate::lamp::{check, TUBE_OBJECT};
-    use crate::photometry::{ies::REQUIRED_KEYWORDS, IesFile, IntensityDistribution};
+    use lampyr::geometry::{triangle_cross, DVec3};
+    use lampyr::lamp::{check, TUBE_OBJECT};
+    use lampyr::photometry::{ies::REQUIRED_KEYWORDS, IesFile, IntensityDistribution};
 
     const DOCS: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/scene.md"));
 
@@ -275,7 +275,7 @@ mod tests {
         };
         let (tube_low, tube_high) = z_range(&|t| lamp.emitting[t]);
         assert!((0.5 * (tube_low + tube_high) - 1.0).abs() < 1e-12);
-        let base = surface::of_object(mesh, crate::lamp::BASE_OBJECT);
+        let base = surface::of_object(mesh, lampyr::lamp::BASE_OBJECT);
         let (base_low, _) = z_range(&|t| base[t]);
         assert!(base_low > tube_high, "the base hangs above the tube");
         // Emitting triangles are exactly the tube's; the base reflects 0.2, the rest nothing.
@@ -341,20 +341,20 @@ mod tests {
         assert!(emitting > 0 && emitting < lamp.mesh.len(), "the base and tube ends do not emit");
         let area = check::object_area(&lamp.mesh, TUBE_OBJECT).unwrap();
         assert!((lamp.emitting_area_m2() - area).abs() < 1e-15);
-        assert!(matches!(lamp.lamp, Some(crate::lamp::Lamp::Spiral(_))));
+        assert!(matches!(lamp.lamp, Some(lampyr::lamp::Lamp::Spiral(_))));
         // A globe emits from its envelope.
         let text =
             "[[surface]]\nname = \"g\"\ngenerator = { kind = \"globe\", diameter_mm = 80, segments_along = 3 }\n\
                     emit = { flux_lm = 900 }\n";
         let globe = &build(text).surfaces[0];
-        assert_eq!(globe.emitting, surface::of_object(&globe.mesh, crate::lamp::GLOBE_OBJECT));
+        assert_eq!(globe.emitting, surface::of_object(&globe.mesh, lampyr::lamp::GLOBE_OBJECT));
         assert!(globe.emitting.contains(&false), "its base does not emit");
         // emit_objects chooses other objects.
         let text = "[[surface]]\nname = \"cfl\"\ngenerator = { kind = \"spiral\", segments_around = 8 }\n\
                     emit = { flux_lm = 900 }\nemit_objects = [\"tube\", \"tube-ends\"]\n";
         let lamp = &build(text).surfaces[0];
         let tube = surface::of_object(&lamp.mesh, TUBE_OBJECT);
-        let ends = surface::of_object(&lamp.mesh, crate::lamp::TUBE_ENDS_OBJECT);
+        let ends = surface::of_object(&lamp.mesh, lampyr::lamp::TUBE_ENDS_OBJECT);
         assert!(ends.contains(&true));
         for t in 0..lamp.mesh.len() {
             assert_eq!(lamp.emitting[t], tube[t] || ends[t]);
@@ -436,6 +436,6 @@ mod tests {
         assert!(sphere.points.iter().zip(&sphere.normals).all(|(p, n)| n.dot(DVec3::new(0.0, 0.0, 1.0) - *p) > 0.0));
         let source = &scene.point_sources[0];
         assert!((source.distribution.total_flux() - 4.0 * std::f64::consts::PI).abs() < 1e-9);
-        assert_eq!(source.rotation, crate::geometry::DMat3::IDENTITY);
+        assert_eq!(source.rotation, lampyr::geometry::DMat3::IDENTITY);
     }
 }

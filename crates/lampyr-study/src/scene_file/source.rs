@@ -6,9 +6,9 @@ use super::raw::RawPointSource;
 use super::setup::PointSourceSetup;
 use super::surface::rotation;
 use super::validate::photometry_format;
-use crate::geometry::DVec3;
-use crate::photometry::{IesFile, IntensityDistribution, LdtFile};
-use crate::Result;
+use lampyr::geometry::DVec3;
+use lampyr::photometry::{IesFile, IntensityDistribution, LdtFile};
+use lampyr::Result;
 
 /// The luminous intensity (cd) a checked point source asks for: I uniform, or the file's luminaire
 /// distribution (an IES file's candela values × multiplier × ballast factor; a EULUMDAT file's
@@ -48,8 +48,8 @@ pub(crate) fn build_point_source(source: &RawPointSource, key: &str, cx: &Contex
 
 #[cfg(test)]
 mod tests {
-    use crate::photometry::{ies::REQUIRED_KEYWORDS, IesFile, IntensityDistribution, Symmetry};
     use crate::scene_file::SceneFile;
+    use lampyr::photometry::{ies::REQUIRED_KEYWORDS, IesFile, IntensityDistribution, Symmetry};
 
     #[test]
     fn photometry_files_are_read_beside_the_scene_and_rescaled() {

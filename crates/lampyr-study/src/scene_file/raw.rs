@@ -69,13 +69,13 @@ pub(crate) enum RawUnit {
     Inch,
 }
 
-impl From<RawUnit> for crate::Unit {
-    fn from(unit: RawUnit) -> crate::Unit {
+impl From<RawUnit> for lampyr::Unit {
+    fn from(unit: RawUnit) -> lampyr::Unit {
         match unit {
-            RawUnit::Millimetre => crate::Unit::Millimetre,
-            RawUnit::Centimetre => crate::Unit::Centimetre,
-            RawUnit::Metre => crate::Unit::Metre,
-            RawUnit::Inch => crate::Unit::Inch,
+            RawUnit::Millimetre => lampyr::Unit::Millimetre,
+            RawUnit::Centimetre => lampyr::Unit::Centimetre,
+            RawUnit::Metre => lampyr::Unit::Metre,
+            RawUnit::Inch => lampyr::Unit::Inch,
         }
     }
 }

@@ -3,13 +3,13 @@
 
 use super::raw::{GeneratorKind, RawFacing, RawGenerator, RawLayout, RawWinding};
 use super::validate::{DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS};
-use crate::geometry::DVec3;
-use crate::lamp::{
+use lampyr::geometry::DVec3;
+use lampyr::lamp::{
     t_number_diameter, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl, Winding,
     GLOBE_OBJECT, TUBE_OBJECT,
 };
-use crate::primitives::{box_mesh, cylinder, disk, geodesic_sphere, rectangle, Facing};
-use crate::{Error, Mesh, Result};
+use lampyr::primitives::{box_mesh, cylinder, disk, geodesic_sphere, rectangle, Facing};
+use lampyr::{Error, Mesh, Result};
 
 /// Millimetres to metres.
 fn metres(mm: Option<f64>) -> Option<f64> {

@@ -5,8 +5,8 @@ use super::locate::Context;
 use super::raw::{GeneratorKind, RawGenerator, RawPointSource, RawReceiver, RawScene, RawSurface, RawTransform, Shape};
 use super::receiver::{grid_cells, grid_frame, MAX_RECEIVER_POINTS};
 use super::setup::{AnalysisOptions, ReceiverKind, MAX_RAYS_PER_PATCH, MAX_RESOLUTION};
-use crate::lamp::MAX_SEGMENTS_AROUND;
-use crate::Result;
+use lampyr::lamp::MAX_SEGMENTS_AROUND;
+use lampyr::Result;
 
 /// Most cells (quadrilaterals or triangles) one primitive generator may make.
 pub const MAX_GENERATED_CELLS: usize = 10_000_000;
@@ -61,7 +61,7 @@ fn check_radiosity(r: &super::setup::RadiosityOptions, cx: &Context) -> Result<(
     if !(r.memory_limit_gib.is_finite() && r.memory_limit_gib > 0.0) {
         return Err(cx.error("radiosity.memory_limit_gib", format!("must be positive, got {}", r.memory_limit_gib)));
     }
-    if r.storage == crate::radiosity::Storage::OnDemand && r.solver == crate::radiosity::Solver::GaussSeidel {
+    if r.storage == lampyr::radiosity::Storage::OnDemand && r.solver == lampyr::radiosity::Solver::GaussSeidel {
         return Err(cx.error(
             "radiosity.storage",
             "on-demand form factors need solver = \"progressive\" (Gauss-Seidel sweeps need them stored)",
@@ -612,7 +612,7 @@ fn check_analysis(a: &AnalysisOptions, cx: &Context) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use crate::scene_file::SceneFile;
-    use crate::Error;
+    use lampyr::Error;
 
     /// Four lines: a surface that emits, for snippets that test something else.
     const EMITTER: &str =
