@@ -79,6 +79,21 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// Per-vertex means of per-triangle values, weighted by the triangles' areas. Vertices no triangle
+    /// uses get 0.
+    pub fn vertex_means(&self, triangle_values: &[f64]) -> Vec<f64> {
+        let mut sum = vec![0.0; self.vertices.len()];
+        let mut weight = vec![0.0; self.vertices.len()];
+        for (t, tri) in self.triangles.iter().enumerate() {
+            let [a, b, c] = self.triangle(t);
+            let area = 0.5 * (b - a).cross(c - a).length();
+            for &v in tri {
+                sum[v as usize] += area * triangle_values[t];
+                weight[v as usize] += area;
+            }
+        }
+        sum.iter().zip(&weight).map(|(s, w)| if *w > 0.0 { s / w } else { 0.0 }).collect()
+    }
     /// Number of triangles.
     pub fn len(&self) -> usize {
         self.triangles.len()

@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use lampyr::formfactor::matrix::{view_factor_matrix_on, ViewFactorMatrix};
+use lampyr::device::view_factor_matrix_on;
+use lampyr::formfactor::matrix::ViewFactorMatrix;
 use lampyr::patch::{patches, subdivide, subdivided_patch_count};
 use lampyr::{Mesh, Scene};
 

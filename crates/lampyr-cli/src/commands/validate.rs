@@ -33,7 +33,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     .params()?;
     let methods: Vec<Method> = if args.only.is_empty() {
-        lampyr::formfactor::point::available_methods()
+        lampyr::formfactor::available_methods()
     } else {
         args.only.iter().map(|m| m.parse()).collect::<Result<_, _>>()?
     };

@@ -2,7 +2,7 @@
 //! and the procedural primitives (lengths in m), as meshes in metres.
 
 use super::raw::{GeneratorKind, RawFacing, RawGenerator, RawLayout, RawWinding};
-use super::validate::{DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS};
+use super::setup::{DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS};
 use lampyr::geometry::DVec3;
 use lampyr::lamp::{
     t_number_diameter, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl, Winding,

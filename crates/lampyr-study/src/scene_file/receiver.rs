@@ -3,9 +3,9 @@
 
 use super::locate::Context;
 use super::raw::RawReceiver;
+use super::setup::DEFAULT_RECEIVER_SUBDIVISIONS;
 use super::setup::{GridShape, ReceiverKind, ReceiverSetup};
 use super::surface::place_shape;
-use super::validate::DEFAULT_RECEIVER_SUBDIVISIONS;
 use lampyr::geometry::{triangle_area, triangle_cross, DMat4, DVec3};
 use lampyr::primitives::geodesic_sphere;
 use lampyr::{Mesh, Result};

@@ -235,6 +235,13 @@ pub enum IlluminanceMethod {
     Hemisphere,
 }
 
+/// Segments around a disk or cylinder when not given.
+pub(crate) const DEFAULT_SEGMENTS: usize = 32;
+/// Subdivisions of a generated sphere's icosahedron edges when not given.
+pub(crate) const DEFAULT_SUBDIVISIONS: usize = 8;
+/// Subdivisions of a sphere receiver's icosahedron edges when not given.
+pub(crate) const DEFAULT_RECEIVER_SUBDIVISIONS: usize = 16;
+
 /// Largest image or hemicube resolution, pixels.
 pub const MAX_RESOLUTION: usize = 2048;
 /// Most rays a patch for self-interception sampling.

@@ -4,7 +4,10 @@
 use super::locate::Context;
 use super::raw::{GeneratorKind, RawGenerator, RawPointSource, RawReceiver, RawScene, RawSurface, RawTransform, Shape};
 use super::receiver::{grid_cells, grid_frame, MAX_RECEIVER_POINTS};
-use super::setup::{AnalysisOptions, ReceiverKind, MAX_RAYS_PER_PATCH, MAX_RESOLUTION};
+use super::setup::{
+    AnalysisOptions, ReceiverKind, DEFAULT_RECEIVER_SUBDIVISIONS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS,
+    MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
+};
 use lampyr::lamp::MAX_SEGMENTS_AROUND;
 use lampyr::Result;
 
@@ -398,13 +401,6 @@ fn generator_cells(g: &RawGenerator) -> Option<Option<usize>> {
         Spiral | UTube | Straight | Globe => None,
     }
 }
-
-/// Segments around a disk or cylinder when not given.
-pub(crate) const DEFAULT_SEGMENTS: usize = 32;
-/// Subdivisions of a generated sphere's icosahedron edges when not given.
-pub(crate) const DEFAULT_SUBDIVISIONS: usize = 8;
-/// Subdivisions of a sphere receiver's icosahedron edges when not given.
-pub(crate) const DEFAULT_RECEIVER_SUBDIVISIONS: usize = 16;
 
 fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Result<()> {
     not_empty(cx, &format!("{key}.name"), &source.name)?;

@@ -186,8 +186,8 @@ pub fn room_mesh(result: &InterreflectionResult) -> (Mesh, Vec<f64>, Vec<f64>) {
         let lum: Vec<f64> =
             (0..part.len()).map(|t| result.solution.radiosity[patch(t)] / std::f64::consts::PI).collect();
         let ill: Vec<f64> = (0..part.len()).map(|t| result.solution.irradiance[patch(t)]).collect();
-        luminance.extend(lampyr::radiosity::vertex::vertex_means(part, &lum));
-        illuminance.extend(lampyr::radiosity::vertex::vertex_means(part, &ill));
+        luminance.extend(part.vertex_means(&lum));
+        illuminance.extend(part.vertex_means(&ill));
         mesh.append(part);
     }
     mesh.name = "room".into();

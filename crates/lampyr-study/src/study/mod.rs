@@ -7,6 +7,7 @@
 //! the other surfaces is not part of this study; every other surface only blocks.
 
 pub mod interreflection;
+pub mod names;
 pub mod output;
 mod pictures;
 pub mod report;
@@ -147,6 +148,7 @@ impl MemoryNeed {
 /// Runs the study of `setup`; refuses one whose [`memory_need`] is past [`MAX_STUDY_BYTES`].
 pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     memory_need(&setup).check()?;
+    names::check_receiver_names(setup.receivers.iter().map(|r| r.name.as_str()))?;
     let mut timings = Vec::new();
     let analysis = &setup.analysis;
     let method = match analysis.illuminance_method {

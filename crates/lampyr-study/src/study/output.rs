@@ -13,6 +13,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::names::{self, receiver_stem};
 use super::report::{report, Units};
 use super::{ReceiverResult, Study};
 use crate::scene_file::{GridShape, ReceiverSetup};
@@ -23,17 +24,6 @@ use lampyr::photometry::eulumdat::{LampSet, LdtFile};
 use lampyr::photometry::ies::{file_generation_type, IesFile, LuminousOpening};
 use lampyr::{Error, Mesh, MeshBuilder, Result};
 
-/// A receiver's name as a file-name part: letters, digits, '-' and '_' kept, the rest '_'.
-pub fn file_stem(name: &str) -> String {
-    let s: String =
-        name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
-    if s.is_empty() {
-        "receiver".into()
-    } else {
-        s
-    }
-}
-
 /// Writes every file the study's output options ask for into `folder` (created if missing) and
 /// returns their names, `report.json` last.
 pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
@@ -41,7 +31,7 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
     let out = &study.setup.output;
     // Leftovers of a run that was killed while writing here, and the report of an earlier run.
     remove_stale_temporaries(folder)?;
-    let old_report = folder.join("report.json");
+    let old_report = folder.join(names::REPORT);
     if out.report && old_report.is_file() {
         std::fs::remove_file(&old_report).map_err(|e| Error::io(&old_report, e))?;
     }
@@ -63,9 +53,9 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
             ies.set_keyword("LAMP", format!("{name}, {:.1} {}", lamp.flux, u.flux));
             ies.file_generation_type = file_generation_type::COMPUTER_SIMULATION;
             ies.opening = LuminousOpening::vertical_cylinder(size.x.max(size.y), size.z);
-            let path = folder.join("lamp.ies");
+            let path = folder.join(names::IES);
             ies.write(&path)?;
-            files.push("lamp.ies".into());
+            files.push(names::IES.into());
         }
         if out.ldt {
             let set = LampSet {
@@ -79,15 +69,15 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
             let mut ldt = LdtFile::new(d, set)?;
             ldt.company = "lampyr".into();
             ldt.luminaire_name = name.clone();
-            ldt.file_name = "lamp.ldt".into();
+            ldt.file_name = names::LDT.into();
             ldt.date_user = concat!("lampyr ", env!("CARGO_PKG_VERSION")).into();
-            ldt.write(folder.join("lamp.ldt"))?;
-            files.push("lamp.ldt".into());
+            ldt.write(folder.join(names::LDT))?;
+            files.push(names::LDT.into());
         }
     }
 
     for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
-        let stem = format!("{}_{}", u.illuminance_name(), file_stem(&r.name));
+        let stem = receiver_stem(u.illuminance_name(), &r.name);
         if out.csv {
             let name = format!("{stem}.csv");
             write_atomically(&folder.join(&name), receiver_csv(r, setup, &u).as_bytes())?;
@@ -110,8 +100,12 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         let si = vertex_values(&lamp.mesh, &per_triangle_si);
         let exitance = vertex_values(&lamp.mesh, &lamp.exitance);
         let key = format!("exitance_{}", u.exitance);
-        write_ply_with_values(&folder.join("lamp.ply"), &lamp.mesh, &[("self_interception", &si), (&key, &exitance)])?;
-        files.push("lamp.ply".into());
+        write_ply_with_values(
+            &folder.join(names::LAMP_PLY),
+            &lamp.mesh,
+            &[("self_interception", &si), (&key, &exitance)],
+        )?;
+        files.push(names::LAMP_PLY.into());
     }
     if let (true, Some(inter)) = (out.ply, &study.interreflection) {
         let (mesh, luminance, illuminance) = super::interreflection::room_mesh(inter);
@@ -119,26 +113,21 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         let ill: Vec<f32> = illuminance.iter().map(|&v| v as f32).collect();
         let (lkey, ikey) =
             (format!("luminance_{}", u.luminance), format!("{}_{}", u.illuminance_name(), u.illuminance));
-        write_ply_with_values(&folder.join("room.ply"), &mesh, &[(&lkey, &lum), (&ikey, &ill)])?;
-        files.push("room.ply".into());
+        write_ply_with_values(&folder.join(names::ROOM_PLY), &mesh, &[(&lkey, &lum), (&ikey, &ill)])?;
+        files.push(names::ROOM_PLY.into());
         let high = super::interreflection::room_illuminance_max(inter);
-        let colours = lampyr::radiosity::vertex::false_colours(&illuminance, 0.0, high);
-        lampyr::radiosity::vertex::write_glb(
-            &folder.join("room.glb"),
-            &mesh,
-            &colours,
-            &[(&lkey, &lum), (&ikey, &ill)],
-        )?;
-        files.push("room.glb".into());
+        let colours = lampyr::render::colormap::linear_colours(&illuminance, 0.0, high);
+        lampyr::io::glb::write_glb(&folder.join(names::ROOM_GLB), &mesh, &colours, &[(&lkey, &lum), (&ikey, &ill)])?;
+        files.push(names::ROOM_GLB.into());
     }
     if out.png {
         files.extend(super::pictures::write_pictures(study, folder)?);
     }
     if out.report {
-        files.push("report.json".into());
+        files.push(names::REPORT.into());
         let text = serde_json::to_string_pretty(&report(study, &files))
             .map_err(|e| Error::InvalidParameter(format!("report: {e}")))?;
-        write_atomically(&folder.join("report.json"), (text + "\n").as_bytes())?;
+        write_atomically(&folder.join(names::REPORT), (text + "\n").as_bytes())?;
     }
     Ok(files)
 }
@@ -171,7 +160,7 @@ fn receiver_csv(r: &ReceiverResult, setup: &ReceiverSetup, u: &Units) -> String 
 
 /// Area-weighted mean of the values of the triangles around each vertex, as f32.
 pub fn vertex_values(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f32> {
-    lampyr::radiosity::vertex::vertex_means(mesh, triangle_values).iter().map(|&v| v as f32).collect()
+    mesh.vertex_means(triangle_values).iter().map(|&v| v as f32).collect()
 }
 
 /// A mesh of the receiver with per-vertex values: the grid's cells as quadrilaterals (each vertex the

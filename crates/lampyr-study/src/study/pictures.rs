@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::output::file_stem;
+use super::names::{self, receiver_stem};
 use super::report::Units;
 use super::Study;
 use lampyr::geometry::DVec3;
@@ -38,7 +38,7 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             ..Default::default()
         };
         let image = illuminance_map(&r.illuminance, g.nx, g.ny, [-hu, hu, -hv, hv], &opts)?;
-        let name = format!("{}_{}.png", u.illuminance_name(), file_stem(&r.name));
+        let name = format!("{}.png", receiver_stem(u.illuminance_name(), &r.name));
         image.save_png(folder.join(&name))?;
         files.push(name);
     }
@@ -50,8 +50,8 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             unit: i_unit.to_string(),
             ..Default::default()
         };
-        polar_intensity_plot(&curves, &opts)?.save_png(folder.join("intensity_polar.png"))?;
-        files.push("intensity_polar.png".into());
+        polar_intensity_plot(&curves, &opts)?.save_png(folder.join(names::POLAR_PNG))?;
+        files.push(names::POLAR_PNG.into());
     }
 
     if let Some(inter) = &study.interreflection {
@@ -83,8 +83,8 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                 projection: Projection::Perspective { field_of_view_deg: 50.0 },
                 ..Default::default()
             };
-            mesh_view(&mesh, &values, &opts)?.save_png(folder.join("room.png"))?;
-            files.push("room.png".into());
+            mesh_view(&mesh, &values, &opts)?.save_png(folder.join(names::ROOM_PNG))?;
+            files.push(names::ROOM_PNG.into());
         }
     }
 
@@ -97,8 +97,8 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                 range: Some((0.0, values.iter().copied().fold(0.0, f64::max).max(1e-12))),
                 ..Default::default()
             };
-            mesh_view(&lamp.mesh, &values, &opts)?.save_png(folder.join("lamp_self_interception.png"))?;
-            files.push("lamp_self_interception.png".into());
+            mesh_view(&lamp.mesh, &values, &opts)?.save_png(folder.join(names::LAMP_PNG))?;
+            files.push(names::LAMP_PNG.into());
         }
     }
     Ok(files)

@@ -10,8 +10,9 @@ use rayon::prelude::*;
 
 use super::analytic::{clip_polygon, lambert_polygon, polygon_area, VisibleRegion};
 use super::contour::polygon_area_factor;
+use super::methods::point_method;
 use super::occlusion::Occluders;
-use super::point::{point_method, PointMethodParams};
+use super::point::PointMethodParams;
 use super::quadrature::for_each_triangle_point;
 use super::Method;
 use crate::geometry::DVec3;

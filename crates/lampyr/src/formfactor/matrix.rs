@@ -124,103 +124,8 @@ pub fn view_factor_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams)
     ViewFactorMatrix { n, values, areas, stats }
 }
 
-/// [`view_factor_matrix`], its hemicubes or cubic tetrahedra rendered on `device` where the method
-/// is one of those; returns the matrix and the device that did the work. Asked for the GPU where
-/// there is none (no adapter, a build without the `gpu` feature, a device that cannot take the
-/// scene or fails), it computes on the CPU and gives the reason as the third value; asked for it
-/// with a method that does not render, it computes on the CPU and says so there.
-pub fn view_factor_matrix_on(
-    scene: &Scene,
-    patches: &[Patch],
-    params: &AreaParams,
-    device: crate::device::Device,
-) -> crate::Result<(ViewFactorMatrix, crate::device::Device, Option<String>)> {
-    use crate::device::Device;
-    let rendered = matches!(params.method, Method::Hemicube | Method::PixelCount | Method::CubicTetrahedron);
-    if device == Device::Gpu && rendered {
-        #[cfg(feature = "gpu")]
-        match crate::gpu::Gpu::shared() {
-            Ok(gpu) => {
-                let n = patches.len();
-                let mut values = vec![0.0; n * n];
-                // A device that cannot take the scene, or fails on the way, hands the work to the CPU.
-                return match gpu_matrix(gpu, scene, patches, params, &mut values) {
-                    Ok(()) => {
-                        let areas = patches.iter().map(|p| p.area).collect();
-                        Ok((ViewFactorMatrix { n, values, areas, stats: MatrixStats::default() }, Device::Gpu, None))
-                    }
-                    Err(crate::Error::Device(e)) => {
-                        Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(e)))
-                    }
-                    Err(e) => Err(e),
-                };
-            }
-            Err(e) => return Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(e.to_string()))),
-        }
-        #[cfg(not(feature = "gpu"))]
-        return Ok((
-            view_factor_matrix(scene, patches, params),
-            Device::Cpu,
-            Some(crate::device::no_gpu_support().to_string()),
-        ));
-    }
-    let why = (device == Device::Gpu)
-        .then(|| format!("the {} method does not render, so --device gpu changes nothing for it", params.method));
-    Ok((view_factor_matrix(scene, patches, params), Device::Cpu, why))
-}
-
-/// The rows of the sampled matrix on the graphics card: every quadrature point of every patch in
-/// one stream of batches, each point's factors added to its patch's row.
-#[cfg(feature = "gpu")]
-fn gpu_matrix(
-    gpu: &crate::gpu::Gpu,
-    scene: &Scene,
-    patches: &[Patch],
-    params: &AreaParams,
-    values: &mut [f64],
-) -> crate::Result<()> {
-    use super::quadrature::for_each_triangle_point;
-    use crate::gpu::{Projector, Solid};
-    let n = patches.len();
-    let target_of = patch_of_triangles(scene, patches);
-    let resolution = params.point.resolution;
-    let solid = match params.method {
-        Method::Hemicube => Solid::Hemicube { resolution, weighting: super::Weighting::DeltaFormFactor },
-        Method::PixelCount => Solid::Hemicube { resolution, weighting: super::Weighting::PixelCount },
-        _ => Solid::CubicTetrahedron { resolution },
-    };
-    let mut projector = Projector::new(gpu, scene, solid, false)?;
-    let m = params.source_subdivision.unwrap_or(1);
-    // A few thousand patches' points at a time keeps the list of points small.
-    for first in (0..n).step_by(4096) {
-        let mut points = Vec::new();
-        let mut owner: Vec<(usize, f64)> = Vec::new();
-        for (i, patch) in patches.iter().enumerate().skip(first).take(4096) {
-            for tri in &patch.triangles {
-                for_each_triangle_point(tri[0], tri[1], tri[2], m, |x, w| {
-                    points.push((x, patch.normal));
-                    owner.push((i, w));
-                });
-            }
-        }
-        projector.factors(&points, &mut |k, t, _, f| {
-            let (i, w) = owner[k];
-            let j = target_of[t as usize];
-            if j != u32::MAX {
-                values[i * n + j as usize] += w * f;
-            }
-        })?;
-    }
-    for (i, patch) in patches.iter().enumerate() {
-        if patch.area > 0.0 {
-            values[i * n..(i + 1) * n].iter_mut().for_each(|v| *v /= patch.area);
-        }
-    }
-    Ok(())
-}
-
 /// The patch of each triangle of `scene`, or `u32::MAX` for triangles in none.
-fn patch_of_triangles(scene: &Scene, patches: &[Patch]) -> Vec<u32> {
+pub(crate) fn patch_of_triangles(scene: &Scene, patches: &[Patch]) -> Vec<u32> {
     let mut patch_of = vec![u32::MAX; scene.len()];
     for (p, patch) in patches.iter().enumerate() {
         for &t in &patch.triangle_indices {
@@ -540,57 +445,8 @@ const DIRECT_SLOT: u32 = u32::MAX - 1;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{MeshBuilder, NO_MATERIAL};
+    use crate::formfactor::test_scenes::inward_cube;
     use crate::patch::{patches as patches_of, subdivide};
-
-    /// A closed unit cube, faces inward, each face one quad.
-    fn inward_cube() -> crate::Mesh {
-        let mut b = MeshBuilder::new("cube");
-        for z in [0.0, 1.0] {
-            for y in [0.0, 1.0] {
-                for x in [0.0, 1.0] {
-                    b.add_vertex(DVec3::new(x, y, z));
-                }
-            }
-        }
-        // Outward-CCW faces of the cube, reversed to face inward.
-        let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-        for f in faces {
-            let mut f = f.to_vec();
-            f.reverse();
-            b.add_polygon(&f, NO_MATERIAL).unwrap();
-        }
-        b.finish()
-    }
-
-    #[test]
-    fn the_gpu_matrix_is_the_cpu_matrix_up_to_the_pixels_at_edges() {
-        use crate::device::Device;
-        let mesh = inward_cube();
-        let patch_list = crate::patch::patches(&mesh);
-        let scene = Scene::new(&[&mesh]);
-        for method in [Method::Hemicube, Method::CubicTetrahedron] {
-            let params = AreaParams {
-                method,
-                point: crate::formfactor::PointMethodParams { resolution: 64, ..Default::default() },
-                source_subdivision: Some(2),
-            };
-            let (gpu, device, why) = view_factor_matrix_on(&scene, &patch_list, &params, Device::Gpu).unwrap();
-            if device != Device::Gpu {
-                assert!(std::env::var_os("LAMPYR_REQUIRE_GPU").is_none(), "LAMPYR_REQUIRE_GPU is set: {why:?}");
-                eprintln!("skipping the GPU matrix: {why:?}");
-                return;
-            }
-            let cpu = view_factor_matrix(&scene, &patch_list, &params);
-            // Rows sum alike (a closed cube: 1 less the pixels' rounding), and entries agree to the
-            // share of a row that pixels at edges can move.
-            for (a, b) in cpu.row_sums().iter().zip(gpu.row_sums()) {
-                assert!((a - b).abs() < 1e-6, "{method}: row sums {a} and {b}");
-            }
-            let worst = cpu.values.iter().zip(&gpu.values).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            assert!(worst < 2e-3, "{method}: largest difference {worst}");
-        }
-    }
 
     #[test]
     fn closed_cube_rows_sum_to_one_and_reciprocity_holds() {

@@ -11,6 +11,7 @@ pub mod contour;
 pub mod hemicube;
 pub mod hemisphere;
 pub mod matrix;
+pub mod methods;
 pub mod occlusion;
 pub mod point;
 pub mod quadrature;
@@ -21,7 +22,8 @@ pub mod tetrahedron;
 
 pub use hemicube::{Hemicube, Weighting};
 pub use hemisphere::Hemisphere;
-pub use point::{point_method, PointFormFactor, PointMethodParams};
+pub use methods::{available_methods, point_method};
+pub use point::{PointFormFactor, PointMethodParams};
 pub use tetrahedron::CubicTetrahedron;
 
 use crate::geometry::DVec3;
@@ -74,7 +76,7 @@ pub fn point_view_factors(
         method => points
             .par_iter()
             .map_init(
-                || point::point_method(method, &params.point).expect("a sampling method"),
+                || methods::point_method(method, &params.point).expect("a sampling method"),
                 |m, &(x, n)| {
                     let mut f = 0.0;
                     m.point_factors(scene, x, n, &mut |t, v| {

@@ -109,3 +109,23 @@ pub fn factors_per_mesh(
     method.point_factors(scene, point, normal, &mut |t, f| per_mesh[scene.triangle_mesh[t as usize] as usize] += f);
     per_mesh
 }
+
+/// The unit cube [0, 1]³, one quadrilateral a face, facing inward.
+pub fn inward_cube() -> Mesh {
+    let mut b = MeshBuilder::new("cube");
+    for z in [0.0, 1.0] {
+        for y in [0.0, 1.0] {
+            for x in [0.0, 1.0] {
+                b.add_vertex(DVec3::new(x, y, z));
+            }
+        }
+    }
+    // Outward-CCW faces of the cube, reversed to face inward.
+    let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    for f in faces {
+        let mut f = f.to_vec();
+        f.reverse();
+        b.add_polygon(&f, NO_MATERIAL).unwrap();
+    }
+    b.finish()
+}

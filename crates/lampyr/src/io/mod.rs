@@ -13,6 +13,7 @@ use crate::{Error, Mesh, Result, Unit};
 
 pub mod atomic;
 mod bytes;
+pub mod glb;
 pub mod gltf;
 pub mod obj;
 pub mod ply;

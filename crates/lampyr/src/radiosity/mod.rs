@@ -30,7 +30,6 @@
 
 pub mod room;
 mod rows;
-pub mod vertex;
 
 use std::time::Instant;
 

@@ -125,9 +125,32 @@ pub(crate) fn lightness(colour: Rgb) -> f64 {
     linear_srgb_to_oklab(decode_srgb(colour))[0]
 }
 
+/// The colours of `values` between `low` and `high` on the map of the pictures, in linear RGB (as
+/// glTF's `COLOR_0` takes them).
+pub fn linear_colours(values: &[f64], low: f64, high: f64) -> Vec<[f32; 3]> {
+    values
+        .iter()
+        .map(|&v| {
+            let c = colour(normalise(v, low, high));
+            // glTF's COLOR_0 is linear.
+            decode_srgb(c).map(|x| x as f32)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn linear_colours_are_the_maps_colours_decoded() {
+        let c = linear_colours(&[0.0, 5.0, 10.0, 20.0], 0.0, 10.0);
+        assert_eq!(c.len(), 4);
+        assert_eq!(c[0], decode_srgb(colour(0.0)).map(|x| x as f32));
+        assert_eq!(c[2], decode_srgb(colour(1.0)).map(|x| x as f32));
+        assert_eq!(c[3], c[2], "values above the top take its colour");
+        assert!(c[1].iter().all(|x| (0.0..=1.0).contains(x)));
+    }
 
     #[test]
     fn oklab_and_linear_srgb_invert_each_other() {

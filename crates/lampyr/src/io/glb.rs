@@ -1,26 +1,10 @@
-//! Values at vertices, for viewers: patch values spread to the corners (area-weighted means of the
-//! patches around each vertex), and a binary glTF (.glb) writer with vertex colours.
+//! Binary glTF 2.0 (.glb) with vertex colours and values per vertex, for viewers: a result shown in
+//! colour, its numbers kept beside it.
 
-use crate::io::write_atomically;
-use crate::render::colormap;
-use crate::{Error, Mesh, Result};
 use std::path::Path;
 
-/// Per-vertex means of per-triangle values, weighted by the triangles' areas. Vertices no triangle
-/// uses get 0.
-pub fn vertex_means(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f64> {
-    let mut sum = vec![0.0; mesh.vertices.len()];
-    let mut weight = vec![0.0; mesh.vertices.len()];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let [a, b, c] = mesh.triangle(t);
-        let area = 0.5 * (b - a).cross(c - a).length();
-        for &v in tri {
-            sum[v as usize] += area * triangle_values[t];
-            weight[v as usize] += area;
-        }
-    }
-    sum.iter().zip(&weight).map(|(s, w)| if *w > 0.0 { s / w } else { 0.0 }).collect()
-}
+use super::write_atomically;
+use crate::{Error, Mesh, Result};
 
 /// Writes `mesh` as binary glTF 2.0 with the vertex colours `colours` (linear RGB, 0 to 1, one per
 /// vertex) as `COLOR_0`, and each `(name, values)` as a custom vertex attribute `_NAME` (f32, upper
@@ -110,18 +94,6 @@ pub fn write_glb(path: &Path, mesh: &Mesh, colours: &[[f32; 3]], values: &[(&str
     write_atomically(path, &out)
 }
 
-/// False colours of `values` between `low` and `high` (the colour map of the pictures), linear RGB.
-pub fn false_colours(values: &[f64], low: f64, high: f64) -> Vec<[f32; 3]> {
-    values
-        .iter()
-        .map(|&v| {
-            let c = colormap::colour(colormap::normalise(v, low, high));
-            // glTF's COLOR_0 is linear.
-            colormap::decode_srgb(c).map(|x| x as f32)
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -130,14 +102,12 @@ mod tests {
     #[test]
     fn a_glb_reads_back_with_its_colours() {
         let mesh = rectangle(2.0, 1.0, 2, 1).unwrap();
-        let values: Vec<f64> = (0..mesh.len()).map(|t| t as f64).collect();
-        let at_vertices = vertex_means(&mesh, &values);
-        assert_eq!(at_vertices.len(), mesh.vertices.len());
-        let colours = false_colours(&at_vertices, 0.0, 3.0);
-        let f32s: Vec<f32> = at_vertices.iter().map(|&v| v as f32).collect();
+        let n = mesh.vertices.len();
+        let colours: Vec<[f32; 3]> = (0..n).map(|v| [v as f32 / n as f32, 0.5, 1.0 - v as f32 / n as f32]).collect();
+        let values: Vec<f32> = (0..n).map(|v| v as f32 * 10.0).collect();
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.glb");
-        write_glb(&path, &mesh, &colours, &[("illuminance_lx", &f32s)]).unwrap();
+        write_glb(&path, &mesh, &colours, &[("illuminance_lx", &values)]).unwrap();
         let back = crate::io::load_mesh(&path, Default::default()).unwrap();
         assert_eq!(back.len(), mesh.len());
         assert!((back.area() - 2.0).abs() < 1e-6);
@@ -147,5 +117,14 @@ mod tests {
         let reader = prim.reader(|_| Some(&blob[..]));
         let read: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
         assert_eq!(read, colours);
+        assert!(prim.attributes().any(|(s, _)| s.to_string() == "_ILLUMINANCE_LX"));
+    }
+
+    #[test]
+    fn a_colour_or_value_short_of_the_vertices_is_refused() {
+        let mesh = rectangle(1.0, 1.0, 1, 1).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let e = write_glb(&dir.path().join("r.glb"), &mesh, &[[0.0; 3]], &[]).unwrap_err().to_string();
+        assert!(e.contains("one colour and one value per vertex needed"), "{e}");
     }
 }

@@ -1,0 +1,77 @@
+//! The names of a study's files, in one place: the fixed ones, and those made from a receiver's
+//! name, with the check that no two receivers map to the same file.
+
+use lampyr::{Error, Result};
+
+/// Every number of the study (written last).
+pub const REPORT: &str = "report.json";
+/// The intensity distribution as IES LM-63-2019.
+pub const IES: &str = "lamp.ies";
+/// The intensity distribution as EULUMDAT.
+pub const LDT: &str = "lamp.ldt";
+/// The lamp's triangles with their self-interception and exitance per vertex.
+pub const LAMP_PLY: &str = "lamp.ply";
+/// Every surface of the interreflection with its luminance and illuminance per vertex.
+pub const ROOM_PLY: &str = "room.ply";
+/// The same as binary glTF with vertex colours.
+pub const ROOM_GLB: &str = "room.glb";
+/// The cut-away view of the room.
+pub const ROOM_PNG: &str = "room.png";
+/// The polar intensity diagram.
+pub const POLAR_PNG: &str = "intensity_polar.png";
+/// The view of the lamp coloured by self-interception.
+pub const LAMP_PNG: &str = "lamp_self_interception.png";
+
+/// A receiver's name as a file-name part: letters, digits, '-' and '_' kept, the rest '_'.
+pub fn file_stem(name: &str) -> String {
+    let s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+    if s.is_empty() {
+        "receiver".into()
+    } else {
+        s
+    }
+}
+
+/// The stem of a receiver's files (`illuminance_work-plane`): the quantity's name, then the
+/// receiver's [`file_stem`]; the extension (`.csv`, `.ply`, `.png`) follows.
+pub fn receiver_stem(quantity: &str, receiver: &str) -> String {
+    format!("{quantity}_{}", file_stem(receiver))
+}
+
+/// Refuses receivers whose names map to the same files (`"a b"` and `"a_b"` both give
+/// `…_a_b.csv`), naming both, before any work is done.
+pub fn check_receiver_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<()> {
+    let mut seen: Vec<(String, &str)> = Vec::new();
+    for name in names {
+        let stem = file_stem(name);
+        if let Some((_, first)) = seen.iter().find(|(s, _)| *s == stem) {
+            return Err(Error::InvalidParameter(format!(
+                "receivers {first:?} and {name:?} would write the same files (…_{stem}.csv): give them names \
+                 that differ in their letters, digits, '-' or '_'"
+            )));
+        }
+        seen.push((stem, name));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stems_keep_letters_digits_and_dashes() {
+        assert_eq!(file_stem("work plane/2"), "work_plane_2");
+        assert_eq!(file_stem("wall-1_a"), "wall-1_a");
+        assert_eq!(file_stem(""), "receiver");
+        assert_eq!(receiver_stem("illuminance", "desk 1"), "illuminance_desk_1");
+    }
+
+    #[test]
+    fn names_that_map_to_one_file_are_refused_naming_both() {
+        assert!(check_receiver_names(["floor", "wall", "a_b"]).is_ok());
+        let e = check_receiver_names(["floor", "a b", "a_b"]).unwrap_err().to_string();
+        assert!(e.contains("receivers \"a b\" and \"a_b\" would write the same files (…_a_b.csv)"), "{e}");
+    }
+}
