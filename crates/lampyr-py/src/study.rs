@@ -416,9 +416,9 @@ impl PyReport {
     ) -> Option<(Vec<String>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
         let inter = self.study.interreflection.as_ref()?;
         let system = &inter.system;
-        let names = system.patch_surface.iter().map(|&s| system.surfaces[s as usize].name.clone()).collect();
+        let names = system.patch_surfaces().iter().map(|&s| system.surfaces()[s as usize].name.clone()).collect();
         let b: Vec<f64> = inter.solution.radiosity.iter().step_by(2).copied().collect();
-        Some((names, PyArray1::from_vec(py, b), PyArray1::from_slice(py, &system.patch_area)))
+        Some((names, PyArray1::from_vec(py, b), PyArray1::from_slice(py, &system.patch_areas())))
     }
     /// Writes the files of `lampyr run --out` into `folder` (created if missing); returns their names.
     fn write(&self, py: Python<'_>, folder: PathBuf) -> PyResult<Vec<String>> {

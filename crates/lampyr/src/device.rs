@@ -7,7 +7,9 @@
 //! or the machine no adapter.
 
 use crate::formfactor::area::AreaParams;
-use crate::formfactor::matrix::{patch_of_triangles, view_factor_matrix, MatrixStats, ViewFactorMatrix};
+#[cfg(feature = "gpu")]
+use crate::formfactor::matrix::{patch_of_triangles, MatrixStats};
+use crate::formfactor::matrix::{view_factor_matrix, ViewFactorMatrix};
 use crate::formfactor::Method;
 use crate::patch::Patch;
 use crate::{Error, Result, Scene};

@@ -130,7 +130,7 @@ pub fn solve_scene(
 pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress: &dyn Progress) -> Result<Vec<f64>> {
     let system = &result.system;
     let b = &result.solution.radiosity;
-    let lamp: Vec<bool> = system.patch_surface.iter().map(|&s| result.part_of_lamp[s as usize]).collect();
+    let lamp: Vec<bool> = system.patch_surfaces().iter().map(|&s| result.part_of_lamp[s as usize]).collect();
     let points: Vec<(DVec3, DVec3)> = receiver.points.iter().copied().zip(receiver.normals.iter().copied()).collect();
     let resolution = result.options.receiver_resolution;
     points
@@ -145,8 +145,8 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress
                     .iter()
                     .map(|&(p, n)| {
                         let mut e = 0.0;
-                        cube.sided_factors(&system.scene, p, n, &mut |t, front, w| {
-                            let patch = system.triangle_patch[t as usize] as usize;
+                        cube.sided_factors(system.scene(), p, n, &mut |t, front, w| {
+                            let patch = system.triangle_patches()[t as usize] as usize;
                             if !lamp[patch] {
                                 e += w * b[2 * patch + usize::from(!front)];
                             }
@@ -167,7 +167,7 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress
 pub fn room_illuminance_max(result: &InterreflectionResult) -> f64 {
     let system = &result.system;
     (0..system.patch_count())
-        .filter(|&p| !result.part_of_lamp[system.patch_surface[p] as usize])
+        .filter(|&p| !result.part_of_lamp[system.patch_surfaces()[p] as usize])
         .map(|p| result.solution.irradiance[2 * p])
         .fold(0.0, f64::max)
         .max(1e-12)
@@ -181,8 +181,8 @@ pub fn room_mesh(result: &InterreflectionResult) -> (Mesh, Vec<f64>, Vec<f64>) {
     let mut mesh = Mesh::default();
     let mut luminance = Vec::new();
     let mut illuminance = Vec::new();
-    for (s, part) in system.surfaces.iter().zip(&result.meshes) {
-        let patch = |t: usize| 2 * system.triangle_patch[s.triangles.start as usize + t] as usize;
+    for (s, part) in system.surfaces().iter().zip(&result.meshes) {
+        let patch = |t: usize| 2 * system.triangle_patches()[s.triangles.start as usize + t] as usize;
         let lum: Vec<f64> =
             (0..part.len()).map(|t| result.solution.radiosity[patch(t)] / std::f64::consts::PI).collect();
         let ill: Vec<f64> = (0..part.len()).map(|t| result.solution.irradiance[patch(t)]).collect();

@@ -60,8 +60,8 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
         let view = DVec3::new(1.0, -1.3, 0.9);
         let mut mesh = Mesh { name: "room".into(), ..Default::default() };
         let mut values = Vec::new();
-        for (t, tri) in system.scene.triangles.iter().enumerate() {
-            if system.scene.normals[t].dot(view) <= 0.0 {
+        for (t, tri) in system.scene().triangles.iter().enumerate() {
+            if system.scene().normals[t].dot(view) <= 0.0 {
                 continue;
             }
             let v0 = mesh.vertices.len() as u32;
@@ -70,7 +70,7 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             mesh.triangle_face.push(mesh.triangle_face.len() as u32);
             mesh.triangle_object.push(0);
             mesh.triangle_material.push(lampyr::mesh::NO_MATERIAL);
-            values.push(inter.solution.irradiance[2 * system.triangle_patch[t] as usize]);
+            values.push(inter.solution.irradiance[2 * system.triangle_patches()[t] as usize]);
         }
         mesh.objects.push(lampyr::mesh::Object { name: "room".into() });
         if !mesh.is_empty() {

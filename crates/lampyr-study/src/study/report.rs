@@ -236,7 +236,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
         let surfaces: Vec<Value> = r
             .surfaces
             .iter()
-            .zip(&inter.system.surfaces)
+            .zip(inter.system.surfaces())
             .map(|(e, s)| {
                 json!({
                     "name": e.name,

@@ -2,10 +2,12 @@
 
 use super::*;
 use crate::formfactor::closed_form;
+use crate::geometry::DVec3;
 use crate::lamp::{Resolution, SpiralCfl};
 use crate::lighting::interception::{interception, InterceptionParams};
 use crate::lighting::{LightScene, SurfaceSource};
 use crate::primitives::{self, Facing};
+use crate::progress::Progress;
 use crate::progress::Silent;
 use glam::DMat4;
 
@@ -271,7 +273,7 @@ fn a_point_source_in_a_sphere_lights_it_as_an_integrating_sphere() {
     // The facets' solid angles close the sphere: all of Φ lands.
     assert!(r.escaped_lm.abs() < 1e-9 * 1000.0, "{}", r.escaped_lm);
     // An octant's triangle fills an eighth of the sphere.
-    let octant = super::solid_angle([DVec3::X, DVec3::Y, DVec3::Z]);
+    let octant = super::external::solid_angle([DVec3::X, DVec3::Y, DVec3::Z]);
     assert!((octant - std::f64::consts::PI / 2.0).abs() < 1e-14, "{octant}");
     assert!(balance(&r) < 1e-12);
     assert_eq!(r.point_source_lm, light.flux);

@@ -1,0 +1,90 @@
+//! External light: the irradiance that point sources (with their intensity distributions) give
+//! every element before any reflection, with the shadows of every triangle.
+
+use rayon::prelude::*;
+
+use super::System;
+use crate::geometry::DVec3;
+
+/// Light that reaches the patches from sources outside the system (point sources with their
+/// intensity distributions), before any reflection.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ExternalLight {
+    /// Irradiance of each element (two per patch), lx.
+    pub irradiance: Vec<f64>,
+    /// Flux the sources emit, lm; what does not reach a patch escapes.
+    pub flux: f64,
+}
+
+/// The irradiance of every element from point sources, and their flux. The flux a triangle gets
+/// from a source is ∫ I(ω) V(ω) dω over the solid angle it fills: its four halved-edge parts each
+/// with its exact solid angle (van Oosterom & Strackee 1983), the intensity I and the visibility V
+/// (a shadow ray) at its centroid. An isotropic source in full view is exact; the side of the
+/// triangle that faces the source receives.
+pub fn point_source_light(system: &System, sources: &[crate::lighting::PointSource]) -> ExternalLight {
+    use crate::bvh::{offset_ray_origin, Ray};
+    let n = system.element_count();
+    let flux = sources.iter().map(|s| s.distribution.total_flux()).sum();
+    if sources.is_empty() {
+        return ExternalLight { irradiance: vec![0.0; n], flux };
+    }
+    let scene = &system.scene;
+    let per_triangle: Vec<[f64; 2]> = (0..scene.len())
+        .into_par_iter()
+        .map(|t| {
+            let [a, b, c] = scene.triangles[t];
+            let normal = scene.normals[t];
+            let centroid = (a + b + c) / 3.0;
+            let (ab, bc, ca) = ((a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0);
+            let parts = [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]];
+            let mut sides = [0.0; 2];
+            for s in sources {
+                let facing = normal.dot(s.position - centroid);
+                if facing == 0.0 || !facing.is_finite() {
+                    continue;
+                }
+                let (side, n) = if facing > 0.0 { (0, normal) } else { (1, -normal) };
+                for part in &parts {
+                    let x = (part[0] + part[1] + part[2]) / 3.0;
+                    let towards = (x - s.position).normalize_or_zero();
+                    let local = match s.orientation {
+                        Some(rotation) => rotation.transpose() * towards,
+                        None => towards,
+                    };
+                    let intensity = s.distribution.intensity(local);
+                    if intensity <= 0.0 {
+                        continue;
+                    }
+                    let origin = offset_ray_origin(x, n);
+                    if scene.bvh.any_hit(&Ray { origin, dir: s.position - origin }, 1.0 - 1e-9) {
+                        continue;
+                    }
+                    sides[side] += intensity * solid_angle(part.map(|p| p - s.position));
+                }
+            }
+            sides
+        })
+        .collect();
+    let mut irradiance = vec![0.0; n];
+    for (t, sides) in per_triangle.iter().enumerate() {
+        let p = system.triangle_patch[t] as usize;
+        for side in 0..2 {
+            irradiance[2 * p + side] += sides[side];
+        }
+    }
+    for (e, h) in irradiance.iter_mut().enumerate() {
+        let a = system.element_area(e);
+        *h = if a > 0.0 { *h / a } else { 0.0 };
+    }
+    ExternalLight { irradiance, flux }
+}
+
+/// The solid angle (sr) of the triangle with corners `v` (relative to the eye): van Oosterom &
+/// Strackee, tan(Ω/2) = |a·(b×c)| / (abc + (a·b)c + (a·c)b + (b·c)a).
+pub(super) fn solid_angle(v: [DVec3; 3]) -> f64 {
+    let [a, b, c] = v;
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let numerator = a.dot(b.cross(c)).abs();
+    let denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    2.0 * numerator.atan2(denominator)
+}
