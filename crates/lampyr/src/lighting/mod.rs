@@ -22,6 +22,8 @@ pub mod interception;
 mod raster;
 mod refine;
 pub mod sources;
+mod view;
+mod visible;
 
 pub use focused::FocusedView;
 pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
