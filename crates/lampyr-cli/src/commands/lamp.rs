@@ -4,48 +4,13 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use lampyr::lamp::{
-    check, t_number_diameter, Base, GlobeLamp, Lamp, LimbLayout, Resolution, SpiralCfl, StraightTube, UTubeCfl, Winding,
-};
-
-/// The kind of lamp.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    /// A spiral compact fluorescent lamp (single or double helix).
-    Spiral,
-    /// A U-tube compact fluorescent lamp, 1U to 4U.
-    UTube,
-    /// A straight tube (T5, T8).
-    Straight,
-    /// A globe (a sphere, the convex control case).
-    Globe,
-}
-
-impl Kind {
-    fn name(self) -> &'static str {
-        match self {
-            Kind::Spiral => "spiral",
-            Kind::UTube => "u-tube",
-            Kind::Straight => "straight",
-            Kind::Globe => "globe",
-        }
-    }
-}
-
-/// How the limbs of a U-tube lamp stand.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Layout {
-    /// Evenly on a circle.
-    Ring,
-    /// In two rows.
-    Rows,
-}
+use lampyr::lamp::{check, Lamp, LampKind, LampOptions, LampSpec, LimbLayout, Winding};
 
 #[derive(clap::Args)]
 pub struct Args {
     /// The kind of lamp: spiral, u-tube, straight or globe.
-    #[arg(value_enum)]
-    pub kind: Kind,
+    #[arg(value_parser = kind_parser())]
+    pub kind: LampKind,
     /// The mesh file to write: .obj, .ply, .stl or .3ds (coordinates in metres).
     #[arg(long, short = 'o')]
     pub output: PathBuf,
@@ -93,8 +58,8 @@ pub struct Args {
     #[arg(long)]
     pub limb_spacing_mm: Option<f64>,
     /// Where the limbs stand: ring or rows (u-tube).
-    #[arg(long, value_enum)]
-    pub layout: Option<Layout>,
+    #[arg(long, value_parser = layout_parser())]
+    pub layout: Option<LimbLayout>,
     /// Height of the bridges' centre-line above the base, mm (u-tube).
     #[arg(long)]
     pub bridge_height_mm: Option<f64>,
@@ -136,142 +101,72 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Millimetres to metres.
-fn metres(mm: Option<f64>) -> Option<f64> {
-    mm.map(|v| v * 1e-3)
+/// The lamp kinds by their names.
+fn kind_parser() -> impl clap::builder::TypedValueParser<Value = LampKind> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(LampKind::ALL.map(LampKind::name)).try_map(|s| s.parse::<LampKind>())
 }
 
-/// Sets `target` to `value` when given.
-fn set<T>(target: &mut T, value: Option<T>) {
-    if let Some(v) = value {
-        *target = v;
+/// The limb layouts by their names.
+fn layout_parser() -> impl clap::builder::TypedValueParser<Value = LimbLayout> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new([LimbLayout::Ring.name(), LimbLayout::Rows.name()])
+        .try_map(LimbLayout::try_from)
+}
+
+/// The option of the command line that sets a key of [`LampOptions`].
+fn flag(key: &str) -> String {
+    match key {
+        "winding" => "--single or --double".into(),
+        "base" => "--no-base".into(),
+        key => format!("--{}", key.replace('_', "-")),
     }
 }
 
 impl Args {
-    /// Refuses options that do not apply to the kind asked for.
-    fn check_options_apply(&self) -> Result<()> {
-        use Kind::*;
-        let options: [(&str, bool, &[Kind]); 18] = [
-            ("--tube-diameter-mm", self.tube_diameter_mm.is_some(), &[Spiral, UTube, Straight]),
-            ("--t-number", self.t_number.is_some(), &[Spiral, UTube, Straight]),
-            ("--coil-diameter-mm", self.coil_diameter_mm.is_some(), &[Spiral]),
-            ("--pitch-mm", self.pitch_mm.is_some(), &[Spiral]),
-            ("--turns", self.turns.is_some(), &[Spiral]),
-            ("--double", self.double, &[Spiral]),
-            ("--single", self.single, &[Spiral]),
-            ("--leg-length-mm", self.leg_length_mm.is_some(), &[Spiral]),
-            ("--bend-radius-mm", self.bend_radius_mm.is_some(), &[Spiral]),
-            ("--limbs", self.limbs.is_some(), &[UTube]),
-            ("--limb-length-mm", self.limb_length_mm.is_some(), &[UTube]),
-            ("--limb-spacing-mm", self.limb_spacing_mm.is_some(), &[UTube]),
-            ("--layout", self.layout.is_some(), &[UTube]),
-            ("--bridge-height-mm", self.bridge_height_mm.is_some(), &[UTube]),
-            ("--bridge-bend-radius-mm", self.bridge_bend_radius_mm.is_some(), &[UTube]),
-            ("--length-mm", self.length_mm.is_some(), &[Straight]),
-            ("--diameter-mm", self.diameter_mm.is_some(), &[Globe]),
-            (
-                "--no-base, --base-diameter-mm or --base-gap-mm",
-                self.no_base || self.base_diameter_mm.is_some() || self.base_gap_mm.is_some(),
-                &[Spiral, UTube, Globe],
-            ),
-        ];
-        for (name, given, kinds) in options {
-            if given && !kinds.contains(&self.kind) {
-                let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
-                bail!("{name} does not apply to a {} lamp (only to {})", self.kind.name(), names.join(", "));
-            }
-        }
-        Ok(())
-    }
-
-    fn resolution(&self, resolution: Resolution) -> Resolution {
-        resolution.with_options(self.segments_around, self.segments_along, metres(self.edge_length_mm))
-    }
-
-    /// The preset's base with the base options applied; a preset without one (a two-pin lamp)
-    /// gets the default base only when a base option asks for it.
-    fn base(&self, base: Option<Base>) -> Option<Base> {
-        if self.no_base {
-            return None;
-        }
-        let asked = self.base_diameter_mm.is_some() || self.base_gap_mm.is_some();
-        let mut base = match base {
-            Some(base) => base,
-            None if asked => Base::default(),
-            None => return None,
+    /// The lamp's specification: the options given, as the engine names them.
+    fn spec(&self) -> LampSpec {
+        let winding = match (self.single, self.double) {
+            (true, _) => Some(Winding::Single),
+            (_, true) => Some(Winding::Double),
+            _ => None,
         };
-        if let Some(d) = metres(self.base_diameter_mm) {
-            base.top_diameter = Some(d);
-        }
-        set(&mut base.gap, metres(self.base_gap_mm));
-        Some(base)
+        let options = LampOptions {
+            preset: self.preset.clone(),
+            tube_diameter_mm: self.tube_diameter_mm,
+            t_number: self.t_number,
+            coil_diameter_mm: self.coil_diameter_mm,
+            pitch_mm: self.pitch_mm,
+            turns: self.turns,
+            winding,
+            leg_length_mm: self.leg_length_mm,
+            bend_radius_mm: self.bend_radius_mm,
+            limbs: self.limbs,
+            limb_length_mm: self.limb_length_mm,
+            limb_spacing_mm: self.limb_spacing_mm,
+            layout: self.layout,
+            bridge_height_mm: self.bridge_height_mm,
+            bridge_bend_radius_mm: self.bridge_bend_radius_mm,
+            length_mm: self.length_mm,
+            diameter_mm: self.diameter_mm,
+            base: self.no_base.then_some(false),
+            base_diameter_mm: self.base_diameter_mm,
+            base_gap_mm: self.base_gap_mm,
+            segments_around: self.segments_around,
+            segments_along: self.segments_along,
+            edge_length_mm: self.edge_length_mm,
+        };
+        LampSpec { kind: self.kind, options }
     }
 
-    fn tube_diameter(&self) -> Option<f64> {
-        metres(self.tube_diameter_mm).or(self.t_number.map(t_number_diameter))
-    }
-
-    /// The lamp the options describe: the preset (or the kind's default), with each option given
-    /// replacing its parameter.
+    /// The lamp the options describe; an option that does not apply is named as it is written here.
     fn lamp(&self) -> Result<Lamp> {
-        self.check_options_apply()?;
-        let preset = self.preset.as_deref();
-        Ok(match self.kind {
-            Kind::Spiral => {
-                let mut l = preset.map(SpiralCfl::preset).transpose()?.unwrap_or_default();
-                set(&mut l.tube_diameter, self.tube_diameter());
-                set(&mut l.coil_diameter, metres(self.coil_diameter_mm));
-                set(&mut l.pitch, metres(self.pitch_mm));
-                set(&mut l.turns, self.turns);
-                if self.single {
-                    l.winding = Winding::Single;
-                }
-                if self.double {
-                    l.winding = Winding::Double;
-                }
-                set(&mut l.leg_length, metres(self.leg_length_mm));
-                set(&mut l.bend_radius, metres(self.bend_radius_mm));
-                l.base = self.base(l.base);
-                l.resolution = self.resolution(l.resolution);
-                Lamp::Spiral(l)
-            }
-            Kind::UTube => {
-                let mut l = preset.map(UTubeCfl::preset).transpose()?.unwrap_or_default();
-                set(&mut l.tube_diameter, self.tube_diameter());
-                set(&mut l.limbs, self.limbs);
-                set(&mut l.limb_length, metres(self.limb_length_mm));
-                set(&mut l.limb_spacing, metres(self.limb_spacing_mm));
-                if let Some(layout) = self.layout {
-                    l.layout = match layout {
-                        Layout::Ring => LimbLayout::Ring,
-                        Layout::Rows => LimbLayout::Rows,
-                    };
-                }
-                set(&mut l.bridge_height, metres(self.bridge_height_mm));
-                set(&mut l.bridge_bend_radius, metres(self.bridge_bend_radius_mm));
-                l.base = self.base(l.base);
-                l.resolution = self.resolution(l.resolution);
-                Lamp::UTube(l)
-            }
-            Kind::Straight => {
-                let mut l = preset.map(StraightTube::preset).transpose()?.unwrap_or_default();
-                set(&mut l.tube_diameter, self.tube_diameter());
-                set(&mut l.length, metres(self.length_mm));
-                l.resolution = self.resolution(l.resolution);
-                Lamp::Straight(l)
-            }
-            Kind::Globe => {
-                if let Some(p) = preset {
-                    bail!("the globe has no presets (got --preset {p}); give --diameter-mm");
-                }
-                let mut l = GlobeLamp::default();
-                set(&mut l.diameter, metres(self.diameter_mm));
-                l.base = self.base(l.base);
-                l.resolution = self.resolution(l.resolution);
-                Lamp::Globe(l)
-            }
-        })
+        let spec = self.spec();
+        if let Some((key, kinds)) = spec.options.misapplied(spec.kind) {
+            let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+            bail!("{} does not apply to a {} lamp (only to {})", flag(key), spec.kind, names.join(", "));
+        }
+        Ok(spec.lamp()?)
     }
 }
 
@@ -279,7 +174,7 @@ pub fn run(args: Args) -> Result<()> {
     let lamp = args.lamp()?;
     let mesh = lamp.mesh()?;
     lampyr::io::save_mesh(&args.output, &mesh).with_context(|| format!("cannot write {}", args.output.display()))?;
-    let emitter = if matches!(lamp, Lamp::Globe(_)) { lampyr::lamp::GLOBE_OBJECT } else { lampyr::lamp::TUBE_OBJECT };
+    let emitter = lamp.emitting_object();
     let emitter_area = check::object_area(&mesh, emitter).unwrap_or(0.0);
     let size = mesh.bounds().extent();
     if args.json {

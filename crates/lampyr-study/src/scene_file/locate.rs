@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use lampyr::lamp::LampOptions;
 use lampyr::Error;
 
 /// One key or array element of the document.
@@ -80,6 +81,16 @@ impl Locator {
         }
     }
 
+    /// The keys directly under table `path`, with the byte range of each one's value.
+    pub fn children(&self, path: &str) -> Vec<(&str, Range<usize>)> {
+        let prefix = format!("{path}.");
+        self.entries
+            .iter()
+            .filter(|e| e.path.strip_prefix(&prefix).is_some_and(|rest| !rest.contains(['.', '['])))
+            .map(|e| (e.path.as_str(), e.value.clone()))
+            .collect()
+    }
+
     /// The key path of the innermost key or value that holds byte `offset` (empty if none does).
     pub fn path_at(&self, offset: usize) -> String {
         let holds = |span: &Range<usize>| span.contains(&offset) || (span.is_empty() && span.start == offset);
@@ -139,13 +150,43 @@ impl Context {
         Error::Scene { path: self.path.clone(), line: None, key: String::new(), message: message.into() }
     }
 
-    /// The parser's error, at its span's line and the key path there.
-    pub fn toml_error(&self, error: &toml::de::Error) -> Error {
-        let (line, key) = match error.span() {
-            Some(span) => (Some(self.locator.line_of_offset(span.start)), self.locator.path_at(span.start)),
-            None => (None, String::new()),
+    /// The parser's error in `text`, at its span's line and the key path there. The parser reads a
+    /// generator's lamp options as one flattened table, so a wrong type there points at the whole
+    /// generator: each lamp option of that generator is then read again alone, and the first that
+    /// fails names its own key and line.
+    pub fn toml_error(&self, text: &str, error: &toml::de::Error) -> Error {
+        let Some(span) = error.span() else {
+            return Error::Scene {
+                path: self.path.clone(),
+                line: None,
+                key: String::new(),
+                message: error.message().trim().to_string(),
+            };
         };
-        Error::Scene { path: self.path.clone(), line, key, message: error.message().trim().to_string() }
+        let key = self.locator.path_at(span.start);
+        if key.ends_with(".generator") {
+            for (option, value) in self.locator.children(&key) {
+                let name = option.rsplit('.').next().unwrap_or_default();
+                if !LampOptions::keys().contains(&name) {
+                    continue;
+                }
+                let Some(written) = text.get(value.clone()) else { continue };
+                if let Err(e) = toml::from_str::<LampOptions>(&format!("{name} = {written}")) {
+                    return Error::Scene {
+                        path: self.path.clone(),
+                        line: Some(self.locator.line_of_offset(value.start)),
+                        key: option.to_string(),
+                        message: e.message().trim().to_string(),
+                    };
+                }
+            }
+        }
+        Error::Scene {
+            path: self.path.clone(),
+            line: Some(self.locator.line_of_offset(span.start)),
+            key,
+            message: error.message().trim().to_string(),
+        }
     }
 
     /// A path written in the scene: relative ones are taken from the scene file's folder.

@@ -74,7 +74,7 @@ impl SceneFile {
     /// are taken from its folder.
     pub fn parse(text: &str, path: impl AsRef<Path>) -> Result<SceneFile> {
         let cx = Context::new(text, path.as_ref());
-        let raw: RawScene = toml::from_str(text).map_err(|e| cx.toml_error(&e))?;
+        let raw: RawScene = toml::from_str(text).map_err(|e| cx.toml_error(text, &e))?;
         validate::validate(&raw, &cx)?;
         Ok(SceneFile { cx, raw })
     }

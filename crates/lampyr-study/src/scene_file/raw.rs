@@ -1,6 +1,9 @@
 //! The scene file as written: one struct a table, every key optional where the file may leave it
 //! out, unknown keys refused. `docs/scene.md` documents each key, its unit and its default.
 
+use std::collections::BTreeMap;
+
+use lampyr::lamp::{LampKind, LampOptions};
 use serde::Deserialize;
 
 use super::setup::{AnalysisOptions, OutputOptions, RadiosityOptions, ReceiverKind};
@@ -183,6 +186,21 @@ pub(crate) enum GeneratorKind {
 }
 
 impl GeneratorKind {
+    /// The generator of a lamp kind.
+    pub fn of_lamp(kind: LampKind) -> GeneratorKind {
+        match kind {
+            LampKind::Spiral => GeneratorKind::Spiral,
+            LampKind::UTube => GeneratorKind::UTube,
+            LampKind::Straight => GeneratorKind::Straight,
+            LampKind::Globe => GeneratorKind::Globe,
+        }
+    }
+
+    /// The lamp kind of a lamp generator, `None` for a primitive.
+    pub fn lamp(self) -> Option<LampKind> {
+        LampKind::ALL.into_iter().find(|&k| GeneratorKind::of_lamp(k) == self)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             GeneratorKind::Spiral => "spiral",
@@ -198,22 +216,6 @@ impl GeneratorKind {
     }
 }
 
-/// Winding of a spiral lamp.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub(crate) enum RawWinding {
-    Single,
-    Double,
-}
-
-/// Where a U-tube lamp's limbs stand.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub(crate) enum RawLayout {
-    Ring,
-    Rows,
-}
-
 /// Which way a closed primitive faces.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
@@ -222,36 +224,12 @@ pub(crate) enum RawFacing {
     Inward,
 }
 
-/// `generator = { kind = ..., ... }`: the lamp options of the `lampyr lamp` command (lengths in mm)
-/// and the primitives' (lengths in m). Which keys apply to which kind: [`RawGenerator::given`].
+/// `generator = { kind = ..., ... }`: a lamp's options ([`LampOptions`], those of the `lampyr lamp`
+/// command, lengths in mm) or a primitive's (lengths in m). Which keys apply to which kind:
+/// [`RawGenerator::given`]; keys that are neither land in `unknown` and are refused by the checks.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct RawGenerator {
     pub kind: GeneratorKind,
-    // Lamps.
-    pub preset: Option<String>,
-    pub tube_diameter_mm: Option<f64>,
-    pub t_number: Option<f64>,
-    pub coil_diameter_mm: Option<f64>,
-    pub pitch_mm: Option<f64>,
-    pub turns: Option<f64>,
-    pub winding: Option<RawWinding>,
-    pub leg_length_mm: Option<f64>,
-    pub bend_radius_mm: Option<f64>,
-    pub limbs: Option<usize>,
-    pub limb_length_mm: Option<f64>,
-    pub limb_spacing_mm: Option<f64>,
-    pub layout: Option<RawLayout>,
-    pub bridge_height_mm: Option<f64>,
-    pub bridge_bend_radius_mm: Option<f64>,
-    pub length_mm: Option<f64>,
-    pub diameter_mm: Option<f64>,
-    pub base: Option<bool>,
-    pub base_diameter_mm: Option<f64>,
-    pub base_gap_mm: Option<f64>,
-    pub segments_around: Option<usize>,
-    pub segments_along: Option<usize>,
-    pub edge_length_mm: Option<f64>,
     // Primitives.
     pub width_m: Option<f64>,
     pub height_m: Option<f64>,
@@ -266,39 +244,25 @@ pub(crate) struct RawGenerator {
     pub cells: Option<[usize; 3]>,
     pub length_m: Option<f64>,
     pub capped: Option<bool>,
+    /// Lamps.
+    #[serde(flatten)]
+    pub lamp: LampOptions,
+    /// Every other key.
+    #[serde(flatten)]
+    pub unknown: BTreeMap<String, toml::Value>,
 }
 
 impl RawGenerator {
     /// Each key with whether it is given and the kinds it applies to.
-    pub fn given(&self) -> Vec<(&'static str, bool, &'static [GeneratorKind])> {
+    pub fn given(&self) -> Vec<(&'static str, bool, Vec<GeneratorKind>)> {
         use GeneratorKind::*;
-        const TUBES: &[GeneratorKind] = &[Spiral, UTube, Straight];
-        const LAMPS: &[GeneratorKind] = &[Spiral, UTube, Straight, Globe];
-        const BASED: &[GeneratorKind] = &[Spiral, UTube, Globe];
-        vec![
-            ("preset", self.preset.is_some(), &[Spiral, UTube, Straight]),
-            ("tube_diameter_mm", self.tube_diameter_mm.is_some(), TUBES),
-            ("t_number", self.t_number.is_some(), TUBES),
-            ("coil_diameter_mm", self.coil_diameter_mm.is_some(), &[Spiral]),
-            ("pitch_mm", self.pitch_mm.is_some(), &[Spiral]),
-            ("turns", self.turns.is_some(), &[Spiral]),
-            ("winding", self.winding.is_some(), &[Spiral]),
-            ("leg_length_mm", self.leg_length_mm.is_some(), &[Spiral]),
-            ("bend_radius_mm", self.bend_radius_mm.is_some(), &[Spiral]),
-            ("limbs", self.limbs.is_some(), &[UTube]),
-            ("limb_length_mm", self.limb_length_mm.is_some(), &[UTube]),
-            ("limb_spacing_mm", self.limb_spacing_mm.is_some(), &[UTube]),
-            ("layout", self.layout.is_some(), &[UTube]),
-            ("bridge_height_mm", self.bridge_height_mm.is_some(), &[UTube]),
-            ("bridge_bend_radius_mm", self.bridge_bend_radius_mm.is_some(), &[UTube]),
-            ("length_mm", self.length_mm.is_some(), &[Straight]),
-            ("diameter_mm", self.diameter_mm.is_some(), &[Globe]),
-            ("base", self.base.is_some(), BASED),
-            ("base_diameter_mm", self.base_diameter_mm.is_some(), BASED),
-            ("base_gap_mm", self.base_gap_mm.is_some(), BASED),
-            ("segments_around", self.segments_around.is_some(), LAMPS),
-            ("segments_along", self.segments_along.is_some(), LAMPS),
-            ("edge_length_mm", self.edge_length_mm.is_some(), LAMPS),
+        let mut keys: Vec<(&'static str, bool, Vec<GeneratorKind>)> = self
+            .lamp
+            .given()
+            .into_iter()
+            .map(|(key, given, kinds)| (key, given, kinds.iter().map(|&k| GeneratorKind::of_lamp(k)).collect()))
+            .collect();
+        let primitives: [(&'static str, bool, &[GeneratorKind]); 13] = [
             ("width_m", self.width_m.is_some(), &[Rectangle]),
             ("height_m", self.height_m.is_some(), &[Rectangle]),
             ("nx", self.nx.is_some(), &[Rectangle]),
@@ -312,26 +276,9 @@ impl RawGenerator {
             ("cells", self.cells.is_some(), &[Box]),
             ("length_m", self.length_m.is_some(), &[Cylinder]),
             ("capped", self.capped.is_some(), &[Cylinder]),
-        ]
-    }
-
-    /// The lengths given in millimetres, by key.
-    pub fn lengths_mm(&self) -> [(&'static str, Option<f64>); 13] {
-        [
-            ("tube_diameter_mm", self.tube_diameter_mm),
-            ("coil_diameter_mm", self.coil_diameter_mm),
-            ("pitch_mm", self.pitch_mm),
-            ("leg_length_mm", self.leg_length_mm),
-            ("bend_radius_mm", self.bend_radius_mm),
-            ("limb_length_mm", self.limb_length_mm),
-            ("limb_spacing_mm", self.limb_spacing_mm),
-            ("bridge_height_mm", self.bridge_height_mm),
-            ("bridge_bend_radius_mm", self.bridge_bend_radius_mm),
-            ("length_mm", self.length_mm),
-            ("diameter_mm", self.diameter_mm),
-            ("base_diameter_mm", self.base_diameter_mm),
-            ("edge_length_mm", self.edge_length_mm),
-        ]
+        ];
+        keys.extend(primitives.into_iter().map(|(key, given, kinds)| (key, given, kinds.to_vec())));
+        keys
     }
 }
 

@@ -85,7 +85,7 @@ pub(crate) fn build_surface(s: &RawSurface, key: &str, cx: &Context) -> Result<S
                     emitting.iter_mut().zip(selected).for_each(|(e, s)| *e |= s);
                 }
             }
-            (None, Some(lamp)) => emitting = of_object(&mesh, generator::emitting_object(lamp)),
+            (None, Some(lamp)) => emitting = of_object(&mesh, lamp.emitting_object()),
             (None, None) => emitting.fill(true),
         }
         if !emitting.contains(&true) {

@@ -281,6 +281,14 @@ pub(crate) fn check_transform(transform: &RawTransform, key: &str, cx: &Context)
 
 fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
     use GeneratorKind::*;
+    // Keys of no kind.
+    if let Some(name) = g.unknown.keys().next() {
+        let known: Vec<String> = g.given().iter().map(|(k, _, _)| format!("`{k}`")).collect();
+        return Err(cx.error(
+            &format!("{key}.{name}"),
+            format!("unknown field `{name}`, expected one of `kind`, {}", known.join(", ")),
+        ));
+    }
     // Keys of other kinds.
     for (name, given, kinds) in g.given() {
         if given && !kinds.contains(&g.kind) {
@@ -292,20 +300,12 @@ fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
         }
     }
     // Keys that exclude each other.
-    let conflicts = [
-        ("tube_diameter_mm", g.tube_diameter_mm.is_some(), "t_number", g.t_number.is_some()),
-        ("segments_along", g.segments_along.is_some(), "edge_length_mm", g.edge_length_mm.is_some()),
-        ("base", g.base == Some(false), "base_diameter_mm", g.base_diameter_mm.is_some()),
-        ("base", g.base == Some(false), "base_gap_mm", g.base_gap_mm.is_some()),
-    ];
-    for (first, a, second, b) in conflicts {
-        if a && b {
-            let what = if first == "base" { "base = false" } else { first };
-            return Err(cx.error(&format!("{key}.{second}"), format!("cannot be given with {what}")));
-        }
+    if let Some((first, second)) = g.lamp.conflicting() {
+        let what = if first == "base" { "base = false" } else { first };
+        return Err(cx.error(&format!("{key}.{second}"), format!("cannot be given with {what}")));
     }
     // Lengths and numbers.
-    for (name, value) in g.lengths_mm() {
+    for (name, value) in g.lamp.lengths_mm() {
         if let Some(value) = value {
             let k = format!("{key}.{name}");
             match name {
@@ -317,15 +317,15 @@ fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
             }
         }
     }
-    if let Some(gap) = g.base_gap_mm {
+    if let Some(gap) = g.lamp.base_gap_mm {
         positive(cx, &format!("{key}.base_gap_mm"), gap)?;
     }
-    for (name, value) in [("t_number", g.t_number), ("turns", g.turns)] {
+    for (name, value) in [("t_number", g.lamp.t_number), ("turns", g.lamp.turns)] {
         if let Some(value) = value {
             positive(cx, &format!("{key}.{name}"), value)?;
         }
     }
-    if let Some(n) = g.segments_around {
+    if let Some(n) = g.lamp.segments_around {
         if !(3..=MAX_SEGMENTS_AROUND).contains(&n) {
             return Err(cx.error(
                 &format!("{key}.segments_around"),
@@ -333,7 +333,7 @@ fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
             ));
         }
     }
-    if let Some(n) = g.segments_along {
+    if let Some(n) = g.lamp.segments_along {
         at_least(cx, &format!("{key}.segments_along"), n, 1)?;
     }
     // The primitives' sizes and counts.
@@ -682,6 +682,18 @@ mod tests {
         assert_eq!((line, key.as_str()), (Some(5), "surface[0].unit"));
         let (line, key, _) = error(&format!("{EMITTER}\n[analysis]\nilluminance_method = \"radiosity\"\n"));
         assert_eq!((line, key.as_str()), (Some(7), "analysis.illuminance_method"));
+    }
+
+    #[test]
+    fn a_lamp_option_of_the_wrong_type_is_located_at_its_own_key() {
+        let text = "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\",\n  turns = 3,\n  pitch_mm = \"wide\" }\nemit = { flux_lm = 1 }\n";
+        let (line, key, message) = error(text);
+        assert_eq!((line, key.as_str()), (Some(5), "surface[0].generator.pitch_mm"));
+        assert!(message.contains("expected f64"), "{message}");
+        let text = "[[surface]]\nname = \"s\"\ngenerator = { kind = \"spiral\", winding = \"triple\" }\nemit = { flux_lm = 1 }\n";
+        let (line, key, message) = error(text);
+        assert_eq!((line, key.as_str()), (Some(3), "surface[0].generator.winding"));
+        assert!(message.contains("winding must be \"single\" or \"double\""), "{message}");
     }
 
     #[test]

@@ -61,8 +61,10 @@ impl std::str::FromStr for LampKind {
 
 /// The options of a lamp, each replacing the preset's parameter when given (lengths in mm). The
 /// keys are those of scene files and Python; the command line spells them `--tube-diameter-mm`.
+/// Unknown keys are left to the front end to refuse (a scene file's generator also holds the
+/// primitives' keys): [`LampOptions::keys`] lists the known ones.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(default)]
 pub struct LampOptions {
     /// A preset: spiral 15W, 20W, 23W (default 23W); u-tube 1U-11W, 2U-11W, 3U-15W (default),
     /// 3U-20W; straight T5-14W, T5-28W, T8-18W, T8-36W (default), T8-58W.
@@ -168,20 +170,48 @@ impl LampOptions {
         ]
     }
 
+    /// Every option's key.
+    pub fn keys() -> [&'static str; 23] {
+        LampOptions::default().given().map(|(key, _, _)| key)
+    }
+
+    /// The lengths given in millimetres, by key.
+    pub fn lengths_mm(&self) -> [(&'static str, Option<f64>); 13] {
+        [
+            ("tube_diameter_mm", self.tube_diameter_mm),
+            ("coil_diameter_mm", self.coil_diameter_mm),
+            ("pitch_mm", self.pitch_mm),
+            ("leg_length_mm", self.leg_length_mm),
+            ("bend_radius_mm", self.bend_radius_mm),
+            ("limb_length_mm", self.limb_length_mm),
+            ("limb_spacing_mm", self.limb_spacing_mm),
+            ("bridge_height_mm", self.bridge_height_mm),
+            ("bridge_bend_radius_mm", self.bridge_bend_radius_mm),
+            ("length_mm", self.length_mm),
+            ("diameter_mm", self.diameter_mm),
+            ("base_diameter_mm", self.base_diameter_mm),
+            ("edge_length_mm", self.edge_length_mm),
+        ]
+    }
+
     /// The first option given that does not apply to `kind`, with the kinds it applies to.
     pub fn misapplied(&self, kind: LampKind) -> Option<(&'static str, &'static [LampKind])> {
         self.given().into_iter().find(|(_, given, kinds)| *given && !kinds.contains(&kind)).map(|(k, _, ks)| (k, ks))
     }
 
-    /// The first pair of options given that exclude each other.
+    /// The first pair of options given that exclude each other, by key (`base` standing for
+    /// `base = false`).
     pub fn conflicting(&self) -> Option<(&'static str, &'static str)> {
-        if self.tube_diameter_mm.is_some() && self.t_number.is_some() {
-            return Some(("tube_diameter_mm", "t_number"));
-        }
-        if self.segments_along.is_some() && self.edge_length_mm.is_some() {
-            return Some(("segments_along", "edge_length_mm"));
-        }
-        None
+        let no_base = self.base == Some(false);
+        [
+            ("tube_diameter_mm", self.tube_diameter_mm.is_some(), "t_number", self.t_number.is_some()),
+            ("segments_along", self.segments_along.is_some(), "edge_length_mm", self.edge_length_mm.is_some()),
+            ("base", no_base, "base_diameter_mm", self.base_diameter_mm.is_some()),
+            ("base", no_base, "base_gap_mm", self.base_gap_mm.is_some()),
+        ]
+        .into_iter()
+        .find(|(_, a, _, b)| *a && *b)
+        .map(|(first, _, second, _)| (first, second))
     }
 
     fn resolution(&self, resolution: Resolution) -> Resolution {
@@ -236,6 +266,7 @@ impl LampSpec {
             )));
         }
         if let Some((a, b)) = self.options.conflicting() {
+            let a = if a == "base" { "base = false" } else { a };
             return Err(Error::InvalidParameter(format!("give {a} or {b}, not both")));
         }
         Ok(())
@@ -365,7 +396,8 @@ mod tests {
         let o: LampOptions =
             serde_json::from_str(r#"{"pitch_mm": 14, "winding": "single", "layout": "rows"}"#).unwrap();
         assert_eq!((o.pitch_mm, o.winding, o.layout), (Some(14.0), Some(Winding::Single), Some(LimbLayout::Rows)));
-        let e = serde_json::from_str::<LampOptions>(r#"{"pitch": 14}"#).unwrap_err().to_string();
-        assert!(e.contains("unknown field `pitch`"), "{e}");
+        let e = serde_json::from_str::<LampOptions>(r#"{"winding": "triple"}"#).unwrap_err().to_string();
+        assert!(e.contains("winding must be \"single\" or \"double\", got \"triple\""), "{e}");
+        assert!(LampOptions::keys().contains(&"bridge_bend_radius_mm") && !LampOptions::keys().contains(&"pitch"));
     }
 }
