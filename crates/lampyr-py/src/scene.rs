@@ -14,19 +14,6 @@ use lampyr_study::scene_file::{
     AnalysisOptions, IlluminanceMethod, SceneFile, SceneSetup, DEFAULT_SCENE_TOML, MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 
-/// Illuminance methods of scene files by name.
-const METHODS: [(&str, IlluminanceMethod); 5] = [
-    ("focused", IlluminanceMethod::Focused),
-    ("analytic", IlluminanceMethod::Analytic),
-    ("hemicube", IlluminanceMethod::Hemicube),
-    ("cubic-tetrahedron", IlluminanceMethod::CubicTetrahedron),
-    ("hemisphere", IlluminanceMethod::Hemisphere),
-];
-
-fn method_name(m: IlluminanceMethod) -> &'static str {
-    METHODS.iter().find(|(_, v)| *v == m).map_or("focused", |(n, _)| n)
-}
-
 /// A scene ready to run: surfaces (meshes placed in m, with their emission and materials), point
 /// sources, receivers (points, normals and areas), and the analysis and output options.
 #[pyclass(name = "Scene", module = "lampyr", frozen)]
@@ -119,7 +106,7 @@ impl PyScene {
         d.set_item("c_step_deg", a.c_step_deg)?;
         d.set_item("gamma_step_deg", a.gamma_step_deg)?;
         d.set_item("photometric_distance", a.photometric_distance)?;
-        d.set_item("illuminance_method", method_name(a.illuminance_method))?;
+        d.set_item("illuminance_method", a.illuminance_method.name())?;
         d.set_item("resolution", a.resolution)?;
         d.set_item("rays_per_patch", a.rays_per_patch)?;
         Ok(d)
@@ -178,11 +165,11 @@ impl PyScene {
             a.gamma_step_deg = v;
         }
         if let Some(name) = illuminance_method {
-            a.illuminance_method = match METHODS.iter().find(|(n, _)| *n == name) {
-                Some((_, m)) => *m,
-                None => {
-                    let known: Vec<&str> = METHODS.iter().map(|m| m.0).collect();
-                    return bad(format!("unknown illuminance_method {name:?} (expected {})", known.join(", ")));
+            a.illuminance_method = match name.parse() {
+                Ok(m) => m,
+                Err(_) => {
+                    let known = IlluminanceMethod::names();
+                    return bad(format!("unknown illuminance_method {name:?} (expected {known})"));
                 }
             };
         }

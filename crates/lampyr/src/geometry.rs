@@ -95,6 +95,13 @@ pub fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
     (DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), DVec3::new(b, sign + n.y * n.y * a, -n.y))
 }
 
+/// Rotation R = R_z R_y R_x by the angles (degrees) about x, then y, then z (extrinsic), as scene
+/// files, the command line and Python turn things.
+pub fn rotation_deg(degrees: [f64; 3]) -> DMat3 {
+    let [x, y, z] = degrees.map(f64::to_radians);
+    DMat3::from_rotation_z(z) * DMat3::from_rotation_y(y) * DMat3::from_rotation_x(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,7 +14,6 @@ use crate::arrays::array_1d;
 use crate::errors;
 use crate::mesh::PyMesh;
 use crate::progress::Monitor;
-use lampyr::geometry::DMat3;
 use lampyr::lighting::interception::{interception, InterceptionParams};
 use lampyr::lighting::{
     emitting_triangles, uniform_exitance, IlluminanceMethod, LightScene, PointSource, SurfaceSource,
@@ -35,11 +34,7 @@ pub(crate) const DISTANCE_DIRECTIONS: [(f64, f64); 6] =
 /// The stage that solves the interreflection within a lamp.
 pub(crate) const INTERREFLECTION: &str = "interreflection within the lamp";
 
-/// R = R_z R_y R_x of angles in degrees, as scene files turn things.
-pub fn rotation(degrees: [f64; 3]) -> DMat3 {
-    let [x, y, z] = degrees.map(f64::to_radians);
-    DMat3::from_rotation_z(z) * DMat3::from_rotation_y(y) * DMat3::from_rotation_x(x)
-}
+pub use lampyr::geometry::rotation_deg as rotation;
 
 /// A lamp mesh and what it gives off, from the keyword arguments every lighting call takes.
 pub(crate) struct Emitter {

@@ -222,7 +222,10 @@ mod tests {
         let floor = scene.receivers.iter().find(|r| r.name == "floor").unwrap();
         let grid = floor.grid.unwrap();
         assert_eq!((grid.nx, grid.ny), (8, 6));
-        assert_eq!(scene.analysis.illuminance_method, IlluminanceMethod::Hemicube);
+        assert_eq!(
+            scene.analysis.illuminance_method,
+            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Hemicube)
+        );
         assert!(!scene.output.ldt && !scene.output.ply && scene.output.png);
         let screen = scene.receivers.iter().find(|r| r.name == "screen").unwrap();
         assert!(screen.occludes && screen.kind == ReceiverKind::Mesh);

@@ -7,6 +7,7 @@ use serde::Deserialize;
 
 use lampyr::geometry::{DMat3, DVec3};
 use lampyr::lamp::Lamp;
+pub use lampyr::lighting::IlluminanceMethod;
 use lampyr::photometry::IntensityDistribution;
 use lampyr::Mesh;
 
@@ -215,24 +216,6 @@ impl GridShape {
     pub fn cell_size_m(&self) -> [f64; 2] {
         [self.size_m[0] / self.nx as f64, self.size_m[1] / self.ny as f64]
     }
-}
-
-/// How illuminance on receivers is computed.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum IlluminanceMethod {
-    /// From each receiving point, one image framed on the lamp, `resolution` pixels across.
-    #[default]
-    Focused,
-    /// Lambert's contour formula on the visible part of each triangle (Lambert 1760; Baum,
-    /// Rushmeier & Winget 1989).
-    Analytic,
-    /// Hemicube (Cohen & Greenberg 1985), `resolution` pixels along a face.
-    Hemicube,
-    /// Cubic tetrahedron (Beran-Koh & Spencer 1993), `resolution` pixels along a face.
-    CubicTetrahedron,
-    /// Stratified cosine-weighted rays on the hemisphere (the Nusselt analog).
-    Hemisphere,
 }
 
 /// Segments around a disk or cylinder when not given.

@@ -5,16 +5,12 @@ use super::generator;
 use super::locate::Context;
 use super::raw::{RawSurface, RawTransform, Shape};
 use super::setup::{Emission, SurfaceSetup};
-use lampyr::geometry::{DMat3, DMat4, DVec3};
+use lampyr::geometry::{DMat4, DVec3};
 use lampyr::io::{load_mesh, LoadOptions};
 use lampyr::lamp::Lamp;
 use lampyr::{Mesh, Result, Unit};
 
-/// Rotation R = R_z R_y R_x by the angles (degrees) about x, then y, then z (extrinsic).
-pub(crate) fn rotation(degrees: [f64; 3]) -> DMat3 {
-    let [x, y, z] = degrees.map(f64::to_radians);
-    DMat3::from_rotation_z(z) * DMat3::from_rotation_y(y) * DMat3::from_rotation_x(x)
-}
+pub(crate) use lampyr::geometry::rotation_deg as rotation;
 
 /// The placement M = T R S: scale by `scale`, rotate by [`rotation`] of `rotate_deg`, then
 /// translate by `translate_m` (m).

@@ -18,7 +18,7 @@ use crate::scene_file::{ReceiverKind, SceneSetup};
 use lampyr::lighting::distance::{photometric_distance, PhotometricDistance};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::{interception, Interception, InterceptionParams};
-use lampyr::lighting::{illuminance, IlluminanceMethod, IlluminanceParams, LightScene, PointSource, SurfaceSource};
+use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, PointSource, SurfaceSource};
 use lampyr::photometry::IntensityDistribution;
 use lampyr::progress::Progress;
 use lampyr::{Error, Mesh, Result};
@@ -151,21 +151,7 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     names::check_receiver_names(setup.receivers.iter().map(|r| r.name.as_str()))?;
     let mut timings = Vec::new();
     let analysis = &setup.analysis;
-    let method = match analysis.illuminance_method {
-        crate::scene_file::IlluminanceMethod::Focused => IlluminanceMethod::Focused,
-        crate::scene_file::IlluminanceMethod::Analytic => {
-            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Analytic)
-        }
-        crate::scene_file::IlluminanceMethod::Hemicube => {
-            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Hemicube)
-        }
-        crate::scene_file::IlluminanceMethod::CubicTetrahedron => {
-            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::CubicTetrahedron)
-        }
-        crate::scene_file::IlluminanceMethod::Hemisphere => {
-            IlluminanceMethod::FormFactor(lampyr::formfactor::Method::Hemisphere)
-        }
-    };
+    let method = analysis.illuminance_method;
     let params = IlluminanceParams { method, resolution: analysis.resolution, seed: setup.seed, ..Default::default() };
 
     // Emitters, blockers and point sources.

@@ -20,16 +20,34 @@ use crate::photometry::illuminance_from_point_source;
 use crate::progress::Progress;
 use crate::{Error, Result};
 
-/// How the surface emitters' form factors are computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How the surface emitters' form factors are computed: one enum for scene files
+/// (`[analysis] illuminance_method`), the command line (`--method`) and Python (`method=`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "String", into = "String")]
 pub enum IlluminanceMethod {
     /// One view aimed at the emitters; exact for triangles in full view ([`FocusedView`]).
+    #[default]
     Focused,
     /// A method of [`crate::formfactor`]: `Analytic` (exact, slow) or a sampling method.
     FormFactor(Method),
 }
 
 impl IlluminanceMethod {
+    /// Every method, the default first (the paper's biased pixel count is no illuminance method).
+    pub const ALL: [IlluminanceMethod; 5] = [
+        IlluminanceMethod::Focused,
+        IlluminanceMethod::FormFactor(Method::Analytic),
+        IlluminanceMethod::FormFactor(Method::Hemicube),
+        IlluminanceMethod::FormFactor(Method::CubicTetrahedron),
+        IlluminanceMethod::FormFactor(Method::Hemisphere),
+    ];
+
+    /// The names of [`IlluminanceMethod::ALL`], joined for messages.
+    pub fn names() -> String {
+        IlluminanceMethod::ALL.map(IlluminanceMethod::name).join(", ")
+    }
+
+    /// The name used in scene files, on the command line and in Python.
     pub fn name(self) -> &'static str {
         match self {
             IlluminanceMethod::Focused => "focused",
@@ -41,15 +59,25 @@ impl IlluminanceMethod {
 impl std::str::FromStr for IlluminanceMethod {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        if s == "focused" {
-            return Ok(IlluminanceMethod::Focused);
-        }
-        match s.parse::<Method>() {
-            Ok(Method::PixelCount) | Err(_) => Err(Error::InvalidParameter(format!(
-                "unknown illuminance method {s:?} (expected focused, analytic, hemicube, cubic-tetrahedron or hemisphere)"
-            ))),
-            Ok(m) => Ok(IlluminanceMethod::FormFactor(m)),
-        }
+        IlluminanceMethod::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            Error::InvalidParameter(format!(
+                "unknown illuminance method {s:?} (expected {})",
+                IlluminanceMethod::names()
+            ))
+        })
+    }
+}
+
+impl TryFrom<String> for IlluminanceMethod {
+    type Error = Error;
+    fn try_from(s: String) -> Result<Self> {
+        s.parse()
+    }
+}
+
+impl From<IlluminanceMethod> for String {
+    fn from(m: IlluminanceMethod) -> String {
+        m.name().to_string()
     }
 }
 
