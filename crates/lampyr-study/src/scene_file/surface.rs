@@ -131,7 +131,8 @@ mod tests {
         assert!((r * DVec3::Y - DVec3::Z).length() < 1e-12);
         // +x: untouched by x, then taken to +y by z.
         assert!((r * DVec3::X - DVec3::Y).length() < 1e-12);
-        let expected = DMat3::from_rotation_z(FRAC_PI_2) * DMat3::from_rotation_x(FRAC_PI_2);
+        let expected =
+            lampyr::geometry::DMat3::from_rotation_z(FRAC_PI_2) * lampyr::geometry::DMat3::from_rotation_x(FRAC_PI_2);
         assert!(r.abs_diff_eq(expected, 1e-12));
     }
 
