@@ -3,7 +3,7 @@
 //! every error names the scene file.
 #![no_main]
 
-use lampyr::scene_file::SceneFile;
+use lampyr_study::scene_file::SceneFile;
 use libfuzzer_sys::fuzz_target;
 
 const PATH: &str = "/nonexistent-fuzz-folder/scene.toml";

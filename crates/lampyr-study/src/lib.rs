@@ -10,5 +10,8 @@
 //! The engine cannot import this crate, so scene files and studies stay above everything they
 //! use (`docs/architecture.md`).
 
+// A library does not print: the command line and the Python package present what it returns.
+#![cfg_attr(not(test), deny(clippy::print_stdout, clippy::print_stderr, clippy::dbg_macro))]
+
 pub mod scene_file;
 pub mod study;

@@ -14,6 +14,9 @@
 //! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm,
 //! illuminances in lx.
 
+// A library does not print: the command line and the Python package present what it returns.
+#![cfg_attr(not(test), deny(clippy::print_stdout, clippy::print_stderr, clippy::dbg_macro))]
+
 pub mod bvh;
 pub mod device;
 pub mod error;

@@ -3,7 +3,7 @@
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use super::{check_resolution, emitter as emitter_of, method as method_of, rotation, DISTANCE_DIRECTIONS};
+use super::{check_resolution, emitter as emitter_of, first_stage, method as method_of, rotation, DISTANCE_DIRECTIONS};
 use crate::errors;
 use crate::mesh::PyMesh;
 use crate::progress;
@@ -149,9 +149,9 @@ pub(crate) fn photometric_distance<'py>(
     }
     let orientation = rotate_deg.map(rotation);
     let params = IlluminanceParams { method, resolution, seed, ..Default::default() };
-    let first = lamp.first_stage("photometric distance");
+    let first = first_stage(&lamp, "photometric distance");
     let found = progress::run(py, progress.as_ref(), first, 0, |monitor| {
-        let scene = lamp.scene(&[], vec![], monitor)?;
+        let scene = lamp.light_scene(&[], vec![], monitor)?;
         monitor.stage("photometric distance", 0);
         engine_distance(&scene, &directions, orientation, samples, tolerance, &params)
     })?;

@@ -4,7 +4,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use super::{
-    check_resolution, emitter as emitter_of, method as method_of, PyPointSource, INTERREFLECTION, MAX_SAMPLES,
+    check_resolution, emitter as emitter_of, first_stage, method as method_of, PyPointSource, INTERREFLECTION, MAX_SAMPLES,
 };
 use crate::arrays::points_and_normals;
 use crate::errors;
@@ -84,11 +84,11 @@ pub(crate) fn illuminance<'py>(
     let sources: Vec<PointSource> = point_sources.iter().map(|s| s.inner.clone()).collect();
     let params = IlluminanceParams { method, resolution, samples, seed };
     let total = queries.len() as u64;
-    let first = lamp.as_ref().map_or("illuminance", |l| l.first_stage("illuminance"));
+    let first = lamp.as_ref().map_or("illuminance", |l| first_stage(l, "illuminance"));
     let first_total = if first == INTERREFLECTION { 0 } else { total };
     let values = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
         let scene = match &lamp {
-            Some(lamp) => lamp.scene(&blockers, sources, monitor)?,
+            Some(lamp) => lamp.light_scene(&blockers.iter().collect::<Vec<_>>(), sources, monitor)?,
             None => {
                 let blockers: Vec<&Mesh> = blockers.iter().collect();
                 LightScene::new(&[], &blockers, sources)?

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use super::{check_resolution, emitter as emitter_of, rotation, INTERREFLECTION};
+use super::{check_resolution, emitter as emitter_of, first_stage, rotation, INTERREFLECTION};
 use crate::mesh::PyMesh;
 use crate::photometry::PyDistribution;
 use crate::progress;
@@ -55,10 +55,10 @@ pub(crate) fn intensity_distribution<'py>(
     check_resolution(py, resolution)?;
     let orientation = rotate_deg.map(rotation);
     let planes = if c_step > 0.0 && c_step.is_finite() { (360.0 / c_step).round() as u64 } else { 0 };
-    let first = lamp.first_stage("intensity distribution");
+    let first = first_stage(&lamp, "intensity distribution");
     let first_total = if first == INTERREFLECTION { 0 } else { planes };
     let d = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
-        let scene = lamp.scene(&[], vec![], monitor)?;
+        let scene = lamp.light_scene(&[], vec![], monitor)?;
         monitor.stage("intensity distribution", planes);
         engine_intensity(&scene, c_step, gamma_step, orientation, resolution, monitor)
     })?;

@@ -15,6 +15,7 @@
 //! flux lm (or W, W/m², W/sr and W/m² throughout for radiometric work).
 
 pub mod distance;
+pub mod emitter;
 pub mod focused;
 pub mod illuminance;
 pub mod intensity;
@@ -25,6 +26,7 @@ pub mod sources;
 mod view;
 mod visible;
 
+pub use emitter::{Emission, Emitter, EmitterSpec, PerTriangle};
 pub use focused::FocusedView;
 pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
 pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
