@@ -376,7 +376,7 @@ mod tests {
     #[test]
     fn options_that_do_not_apply_or_conflict_are_named() {
         let e = spec(LampKind::Globe, LampOptions { pitch_mm: Some(20.0), ..Default::default() }).lamp().unwrap_err();
-        assert_eq!(e.to_string(), "invalid parameter: pitch_mm does not apply to a globe lamp (only to spiral)");
+        assert_eq!(e.to_string(), "pitch_mm does not apply to a globe lamp (only to spiral)");
         let e = spec(LampKind::Straight, LampOptions { base: Some(true), ..Default::default() }).check().unwrap_err();
         assert!(
             e.to_string().contains("base does not apply to a straight lamp (only to spiral, u-tube, globe)"),
