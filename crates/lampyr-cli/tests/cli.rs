@@ -185,3 +185,36 @@ fn matrix_of_a_closed_cube_is_closed_and_reciprocal() {
     let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
     assert!((row[3].parse::<f64>().unwrap() - 1.0).abs() < 1e-9, "{row:?}");
 }
+
+#[test]
+fn every_command_that_writes_checks_its_output_before_any_work() {
+    // A path under a regular file can be written by no one, root included.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("somefile");
+    std::fs::write(&file, "not a folder").unwrap();
+    let square = square(dir.path(), "lamp.obj", 0.0, false);
+    let cube = inward_cube(dir.path());
+    let (lamp, cube, under) = (square.to_str().unwrap(), cube.to_str().unwrap(), file.join("out"));
+    let under = under.to_str().unwrap();
+    let (ies, csv, obj) = (format!("{under}.ies"), format!("{under}.csv"), format!("{under}.obj"));
+    let commands: [Vec<&str>; 5] = [
+        // The default scene computes for many seconds before it writes.
+        vec!["run", "-o", under],
+        vec!["room", "-o", under],
+        vec!["photometry", lamp, "--flux", "100", "-o", &ies],
+        vec!["view-factor-matrix", cube, "-o", &csv],
+        vec!["lamp", "spiral", "--preset", "23W", "-o", &obj],
+    ];
+    for args in commands {
+        let start = std::time::Instant::now();
+        let out = lampyr(&args);
+        let seconds = start.elapsed().as_secs_f64();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.starts_with("lampyr: cannot write"), "{args:?}: {err}");
+        assert!(err.contains("somefile"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert!(seconds < 5.0, "{args:?}: the error came after {seconds:.1} s");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+}

@@ -173,6 +173,7 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
     if !matches!(extension.as_deref(), Some("ies") | Some("ldt")) {
         bail!("{}: the output must end in .ies or .ldt", args.output.display());
     }
+    super::check_output_file(&args.output)?;
     let (mesh, scene) = args.emitter.scene(&[])?;
     let planes = (360.0 / args.c_step).round().max(1.0) as u64;
     let bar = crate::progress::bar("intensity distribution", planes);

@@ -277,6 +277,7 @@ impl Args {
 
 pub fn run(args: Args) -> Result<()> {
     let lamp = args.lamp()?;
+    super::check_output_file(&args.output)?;
     let mesh = lamp.mesh()?;
     lampyr::io::save_mesh(&args.output, &mesh).with_context(|| format!("cannot write {}", args.output.display()))?;
     let emitter = if matches!(lamp, Lamp::Globe(_)) { lampyr::lamp::GLOBE_OBJECT } else { lampyr::lamp::TUBE_OBJECT };

@@ -43,11 +43,7 @@ pub fn run(args: Args) -> Result<()> {
     if ext != "csv" && ext != "npy" {
         bail!("{}: the output must end in .csv or .npy", args.output.display());
     }
-    if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if !dir.is_dir() {
-            bail!("{}: the output folder {} does not exist", args.output.display(), dir.display());
-        }
-    }
+    super::check_output_file(&args.output)?;
     // One mesh of all inputs; surface names are "file:object".
     let mut all = Mesh { name: "the scene".into(), ..Mesh::default() };
     let mut surface_names = Vec::new();

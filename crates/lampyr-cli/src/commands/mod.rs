@@ -11,7 +11,7 @@ pub mod view_factor;
 
 use std::path::Path;
 
-use anyhow::Result;
+use anyhow::{bail, Context, Result};
 use lampyr::formfactor::area::AreaParams;
 use lampyr::formfactor::{Method, PointMethodParams};
 use lampyr::io::{load_mesh, LoadOptions};
@@ -76,4 +76,36 @@ pub fn read_mesh(path: &Path, unit: &str) -> Result<Mesh> {
     }
     anyhow::ensure!(!mesh.is_empty(), "{}: the mesh has no triangles", path.display());
     Ok(mesh)
+}
+
+/// Makes sure files can be written into `folder` before any work is done: creates it when missing,
+/// then writes a probe file in it and removes the probe.
+pub fn check_output_folder(folder: &Path) -> Result<()> {
+    std::fs::create_dir_all(folder).with_context(|| format!("cannot write into {}", folder.display()))?;
+    probe(folder)
+}
+
+/// Makes sure `file` can be written before any work is done: its folder must exist and take a probe
+/// file.
+pub fn check_output_file(file: &Path) -> Result<()> {
+    let folder = match file.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !folder.exists() {
+        bail!("cannot write {}: the folder {} does not exist", file.display(), folder.display());
+    }
+    if !folder.is_dir() {
+        bail!("cannot write {}: {} is not a folder", file.display(), folder.display());
+    }
+    probe(folder).with_context(|| format!("cannot write {}", file.display()))
+}
+
+/// Creates and removes a probe file (under a temporary name, which a later run clears if this one
+/// is killed in between) in `folder`.
+fn probe(folder: &Path) -> Result<()> {
+    let probe = lampyr::io::atomic::temporary_path(&folder.join("write-check"))?;
+    std::fs::write(&probe, b"").with_context(|| format!("cannot write into {}", folder.display()))?;
+    std::fs::remove_file(&probe).with_context(|| format!("cannot remove {}", probe.display()))?;
+    Ok(())
 }

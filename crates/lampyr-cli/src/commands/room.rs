@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use lampyr::lamp::{SpiralCfl, TUBE_OBJECT};
 use lampyr::scene_file::SceneFile;
 
@@ -146,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
         crate::outln!("{}", text.trim_end());
         return Ok(());
     }
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    super::check_output_folder(&args.out)?;
     let path = args.out.join("room.toml");
     lampyr::io::write_atomically(&path, text.as_bytes())?;
     let setup = SceneFile::parse(&text, &path)?.build()?;

@@ -88,6 +88,7 @@ pub fn run(args: Args) -> Result<()> {
             ),
         }
     }
+    super::check_output_folder(&args.out)?;
     let need = memory_need(&setup);
     eprintln!(
         "lampyr: {} triangles, {} receiver points; the run needs about {:.0} MiB",
