@@ -24,28 +24,38 @@ struct Cli {
     command: Command,
 }
 
+// Every subcommand with numbers takes negative ones as values (`--flux -5`), so that lampyr's own
+// checks, which name the option and its range, see them instead of clap taking them for options.
 #[derive(Subcommand)]
 enum Command {
     /// The main job: a lamp's self-interception, escape efficiency, intensity distribution and the
     /// illuminance on every receiver of a scene (or of the built-in default), into a folder.
+    #[command(allow_negative_numbers = true)]
     Run(commands::run::Args),
     /// A lamp in a box room with interreflection between all surfaces: the work plane with and
     /// without it, every surface's light and the energy balance.
+    #[command(allow_negative_numbers = true)]
     Room(commands::room::Args),
     /// Illuminance at points from a lamp mesh of a given flux, its self-shadowing included.
+    #[command(allow_negative_numbers = true)]
     Illuminance(commands::emitter::IlluminanceArgs),
     /// The intensity distribution of a lamp mesh of a given flux, as IES LM-63-2019 or EULUMDAT.
+    #[command(allow_negative_numbers = true)]
     Photometry(commands::emitter::PhotometryArgs),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
+    #[command(allow_negative_numbers = true)]
     ViewFactor(commands::view_factor::Args),
     /// The view-factor matrix between all patches, or between surfaces, to CSV or NPY.
+    #[command(allow_negative_numbers = true)]
     ViewFactorMatrix(commands::matrix::Args),
     /// Runs the closed-form catalogue with every method and prints value, reference and error.
+    #[command(allow_negative_numbers = true)]
     Validate(commands::validate::Args),
     /// Mesh files.
     #[command(subcommand)]
     Mesh(MeshCommand),
     /// Writes a parametric lamp (spiral, u-tube, straight, globe) as a mesh file in metres.
+    #[command(allow_negative_numbers = true)]
     Lamp(commands::lamp::Args),
 }
 

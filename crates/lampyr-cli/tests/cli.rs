@@ -218,3 +218,25 @@ fn every_command_that_writes_checks_its_output_before_any_work() {
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
 }
+
+#[test]
+fn negative_numbers_reach_lampyr_s_own_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let lamp = square(dir.path(), "lamp.obj", 0.0, false);
+    let (lamp, ies) = (lamp.to_str().unwrap(), dir.path().join("lamp.ies"));
+    let ies = ies.to_str().unwrap();
+    let out_dir = dir.path().join("room");
+    let room = out_dir.to_str().unwrap();
+    for (args, says) in [
+        (vec!["photometry", lamp, "--flux", "-5", "-o", ies], "the flux must be positive and finite, got -5"),
+        (vec!["room", "--ceiling", "-0.5", "-o", room], "--ceiling is a reflectance between 0 and 1, got -0.5"),
+        (vec!["room", "--flux", "-1500", "-o", room], "--flux must be positive, got -1500 lm"),
+    ] {
+        let out = lampyr(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.starts_with("lampyr: ") && err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("'--"), "{args:?}: clap's tip: {err}");
+    }
+    assert!(!dir.path().join("lamp.ies").exists());
+}

@@ -141,6 +141,11 @@ device = "{device}"
 }
 
 pub fn run(args: Args) -> Result<()> {
+    // The options' own ranges, checked here to name the option rather than the scene file's key.
+    for (option, value) in [("--ceiling", args.ceiling), ("--walls", args.walls), ("--floor", args.floor)] {
+        anyhow::ensure!((0.0..=1.0).contains(&value), "{option} is a reflectance between 0 and 1, got {value}");
+    }
+    anyhow::ensure!(args.flux.is_finite() && args.flux > 0.0, "--flux must be positive, got {} lm", args.flux);
     let text = scene_toml(&args)?;
     if args.print_scene {
         crate::outln!("{}", text.trim_end());
