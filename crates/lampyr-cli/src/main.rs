@@ -14,6 +14,7 @@ macro_rules! outln {
 pub(crate) use outln;
 
 mod commands;
+mod interrupt;
 mod progress;
 
 /// lampyr: how light leaves a lamp of any shape and lands on the surfaces around it.
@@ -66,6 +67,7 @@ enum MeshCommand {
 }
 
 fn main() -> ExitCode {
+    interrupt::install();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),

@@ -195,3 +195,31 @@ fn killed_runs_leave_only_complete_files_and_clearly_temporary_ones() {
     assert!(after.keys().eq(reference.keys()), "{:?}", after.keys());
     assert!(after.iter().all(|(name, bytes)| is_complete(name, bytes, &reference)));
 }
+
+/// Ctrl-C before the first file is written: status 130, a message that says nothing was written,
+/// and nothing left behind, not even the output folder (`lampyr room` used to leave its room.toml).
+#[test]
+fn ctrl_c_while_computing_says_so_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
+    // The scene computes for about a second before it writes, the room for much longer.
+    for (args, out) in
+        [(&["run", "scene.toml", "--out"][..], "run-out"), (&["room", "--patch-size", "0.5", "--out"], "room-out")]
+    {
+        let child = Command::new(env!("CARGO_BIN_EXE_lampyr"))
+            .args(args)
+            .arg(out)
+            .current_dir(dir.path())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary starts");
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+        let output = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(130), "{out}: {:?}: {err}", output.status);
+        assert!(err.trim_end().ends_with("lampyr: interrupted, nothing written"), "{out}: {err}");
+        assert!(!dir.path().join(out).exists(), "{out}: {:?}", files(&dir.path().join(out)).keys());
+    }
+}

@@ -78,10 +78,16 @@ pub fn read_mesh(path: &Path, unit: &str) -> Result<Mesh> {
     Ok(mesh)
 }
 
-/// Makes sure files can be written into `folder` before any work is done: creates it when missing,
-/// then writes a probe file in it and removes the probe.
+/// Makes sure files can be written into `folder` before any work is done: creates it when missing
+/// (to be removed again if the command is interrupted before it writes there), then writes a probe
+/// file in it and removes the probe.
 pub fn check_output_folder(folder: &Path) -> Result<()> {
+    let missing: Vec<&Path> =
+        folder.ancestors().filter(|a| !a.as_os_str().is_empty()).take_while(|a| !a.exists()).collect();
     std::fs::create_dir_all(folder).with_context(|| format!("cannot write into {}", folder.display()))?;
+    for created in missing.iter().rev() {
+        crate::interrupt::created_folder(created);
+    }
     probe(folder)
 }
 

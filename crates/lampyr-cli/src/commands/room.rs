@@ -152,8 +152,8 @@ pub fn run(args: Args) -> Result<()> {
         return Ok(());
     }
     super::check_output_folder(&args.out)?;
+    // The scene file is written with the results, once the study is done.
     let path = args.out.join("room.toml");
-    lampyr::io::write_atomically(&path, text.as_bytes())?;
     let setup = SceneFile::parse(&text, &path)?.build()?;
-    super::run::run_and_report(setup, &path.display().to_string(), &args.out)
+    super::run::run_and_report(setup, &path.display().to_string(), &args.out, Some(("room.toml", &text)))
 }

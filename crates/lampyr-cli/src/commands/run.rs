@@ -97,11 +97,17 @@ pub fn run(args: Args) -> Result<()> {
         need.bytes as f64 / (1 << 20) as f64
     );
     let title = args.scene.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string());
-    run_and_report(setup, &title, &args.out)
+    run_and_report(setup, &title, &args.out, None)
 }
 
-/// Runs the study of `setup`, writes its files into `out` and prints the summary.
-pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> Result<()> {
+/// Runs the study of `setup`, writes its files into `out` (first `scene_file`, a name and its text,
+/// where given) and prints the summary.
+pub fn run_and_report(
+    setup: SceneSetup,
+    title: &str,
+    out: &std::path::Path,
+    scene_file: Option<(&str, &str)>,
+) -> Result<()> {
     let bars = Bars { bar: Mutex::new(None) };
     let study = run_study(setup, &bars);
     bars.finish();
@@ -125,6 +131,10 @@ pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> 
         if let Some(w) = r.warning(inter.options.tolerance) {
             eprintln!("lampyr: warning: {w}");
         }
+    }
+    crate::interrupt::writing_into(out);
+    if let Some((name, text)) = scene_file {
+        lampyr::io::write_atomically(&out.join(name), text.as_bytes())?;
     }
     let files = write_outputs(&study, out).with_context(|| format!("writing into {}", out.display()))?;
 
