@@ -219,6 +219,30 @@ fn every_command_that_writes_checks_its_output_before_any_work() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
 }
 
+/// The last line of stdout, and the two counts of a verdict "K of N within tolerance".
+fn verdict(out: &Output) -> (usize, usize) {
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let last = stdout.lines().last().unwrap_or_default().to_string();
+    let counts = last.strip_suffix(" within tolerance").and_then(|c| c.split_once(" of "));
+    let (k, n) = counts.unwrap_or_else(|| panic!("no verdict: {last:?}"));
+    (k.parse().unwrap(), n.parse().unwrap())
+}
+
+#[test]
+fn validate_ends_with_a_verdict_and_fails_when_a_result_misses_its_tolerance() {
+    let out = lampyr(&["validate", "--only", "analytic"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (k, n) = verdict(&out);
+    assert!(n >= 10 && k == n, "{k} of {n}");
+    // Hemicubes of 4 pixels a face edge miss their 0.5 %.
+    let out = lampyr(&["validate", "--only", "hemicube", "--resolution", "4"]);
+    assert_eq!(out.status.code(), Some(1));
+    let (k, n) = verdict(&out);
+    assert!(n >= 10 && k < n, "{k} of {n}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with("lampyr: ") && err.contains(&format!("{} outside tolerance", n - k)), "{err}");
+}
+
 #[test]
 fn negative_numbers_reach_lampyr_s_own_checks() {
     let dir = tempfile::tempdir().unwrap();

@@ -159,7 +159,24 @@ pub struct CaseResult {
     pub catalogue: f64,
     /// (value − closed form) / closed form.
     pub relative_error: f64,
+    /// The largest |relative error| the method is held to ([`tolerance`]); `None` where it is not
+    /// judged (pixel-count).
+    pub tolerance: Option<f64>,
+    /// |relative error| ≤ tolerance; `None` where the method is not judged.
+    pub within_tolerance: Option<bool>,
     pub seconds: f64,
+}
+
+/// The largest |relative error| a method is held to on the catalogue: 1e-6 for the analytic method
+/// (exact up to the disks' polygons and rounding), 0.5 % for the sampling methods (what they meet at
+/// their default resolution and sample count; coarser settings may miss it). `None` for
+/// pixel-count, the paper's biased variant, which is shown but not judged.
+pub fn tolerance(method: Method) -> Option<f64> {
+    match method {
+        Method::Analytic => Some(1e-6),
+        Method::Hemicube | Method::CubicTetrahedron | Method::Hemisphere => Some(5e-3),
+        Method::PixelCount => None,
+    }
 }
 
 /// Computes `case` with `params`.
@@ -176,13 +193,17 @@ pub fn run_case(case: &Case, params: &AreaParams) -> Result<CaseResult> {
     if !value.is_finite() {
         return Err(Error::InvalidParameter(format!("case {}: the {} method gave {value}", case.name, params.method)));
     }
+    let relative_error = (value - case.geometry.closed_form()) / case.geometry.closed_form();
+    let tolerance = tolerance(params.method);
     Ok(CaseResult {
         name: case.name.clone(),
         method: params.method,
         value,
         reference: case.geometry.closed_form(),
         catalogue: case.reference,
-        relative_error: (value - case.geometry.closed_form()) / case.geometry.closed_form(),
+        relative_error,
+        tolerance,
+        within_tolerance: tolerance.map(|t| relative_error.abs() <= t),
         seconds: start.elapsed().as_secs_f64(),
     })
 }
@@ -227,6 +248,20 @@ mod tests {
     #[ignore = "slow (about a minute): run with cargo test --release -- --ignored"]
     fn sampling_methods_meet_half_a_percent_on_the_disks_too() {
         sampling_methods_within_half_a_percent(true);
+    }
+
+    #[test]
+    fn results_are_judged_against_their_method_s_tolerance() {
+        let case = &catalogue()[0];
+        let exact = run_case(case, &AreaParams::default()).unwrap();
+        assert_eq!((exact.tolerance, exact.within_tolerance), (Some(1e-6), Some(true)));
+        // A hemicube of 4 pixels a face edge misses 0.5 %.
+        let point = crate::formfactor::PointMethodParams { resolution: 4, ..Default::default() };
+        let coarse = run_case(case, &AreaParams { method: Method::Hemicube, point, ..Default::default() }).unwrap();
+        assert!(coarse.relative_error.abs() > 5e-3, "{}", coarse.relative_error);
+        assert_eq!((coarse.tolerance, coarse.within_tolerance), (Some(5e-3), Some(false)));
+        let biased = run_case(case, &AreaParams { method: Method::PixelCount, ..Default::default() }).unwrap();
+        assert_eq!((biased.tolerance, biased.within_tolerance), (None, None));
     }
 
     #[test]

@@ -51,27 +51,56 @@ pub fn run(args: Args) -> Result<()> {
     bar.finish_and_clear();
     if args.json {
         crate::outln!("{}", serde_json::to_string_pretty(&results)?);
-        return Ok(());
-    }
-    crate::outln!(
-        "{:<36} {:<18} {:>12} {:>12} {:>11} {:>9}",
-        "case",
-        "method",
-        "value",
-        "reference",
-        "rel. error",
-        "seconds"
-    );
-    for r in &results {
+    } else {
         crate::outln!(
-            "{:<36} {:<18} {:>12.7} {:>12.6} {:>11.2e} {:>9.3}",
-            r.name,
-            r.method.name(),
-            r.value,
-            r.reference,
-            r.relative_error,
-            r.seconds
+            "{:<36} {:<18} {:>12} {:>12} {:>11} {:>9} {:>9}",
+            "case",
+            "method",
+            "value",
+            "reference",
+            "rel. error",
+            "tolerance",
+            "seconds"
         );
+        for r in &results {
+            let tolerance = match (r.tolerance, r.within_tolerance) {
+                (Some(t), Some(true)) => format!("{t:.0e}"),
+                (Some(t), _) => format!("{t:.0e} (!)"),
+                (None, _) => "-".to_string(),
+            };
+            crate::outln!(
+                "{:<36} {:<18} {:>12.7} {:>12.6} {:>11.2e} {:>9} {:>9.3}",
+                r.name,
+                r.method.name(),
+                r.value,
+                r.reference,
+                r.relative_error,
+                tolerance,
+                r.seconds
+            );
+        }
+    }
+    // The verdict: every judged result within its method's tolerance, or an error naming the others.
+    let judged: Vec<_> = results.iter().filter(|r| r.within_tolerance.is_some()).collect();
+    let outside: Vec<String> = judged
+        .iter()
+        .filter(|r| r.within_tolerance == Some(false))
+        .map(|r| format!("{} by {} ({:+.2e})", r.name, r.method, r.relative_error))
+        .collect();
+    let unjudged = results.len() - judged.len();
+    let note = if unjudged > 0 {
+        format!(" ({unjudged} by pixel-count not judged: the method is biased)")
+    } else {
+        String::new()
+    };
+    let verdict = format!("{} of {} within tolerance{note}", judged.len() - outside.len(), judged.len());
+    if args.json {
+        eprintln!("lampyr: {verdict}");
+    } else {
+        crate::outln!("{verdict}");
+    }
+    if !outside.is_empty() {
+        anyhow::bail!("{} outside tolerance: {}", outside.len(), outside.join(", "));
     }
     Ok(())
 }
