@@ -264,3 +264,35 @@ fn negative_numbers_reach_lampyr_s_own_checks() {
     }
     assert!(!dir.path().join("lamp.ies").exists());
 }
+
+#[test]
+fn pixel_count_warns_on_every_use() {
+    let dir = tempfile::tempdir().unwrap();
+    let from = square(dir.path(), "from.obj", 0.0, true);
+    let to = square(dir.path(), "to.obj", 1.0, false);
+    let cube = inward_cube(dir.path());
+    let csv = dir.path().join("f.csv");
+    let (from, to, cube, csv) =
+        (from.to_str().unwrap(), to.to_str().unwrap(), cube.to_str().unwrap(), csv.to_str().unwrap());
+    let out = lampyr(&["view-factor", from, to, "-m", "pixel-count", "--json"]);
+    let v = json(&out);
+    let warning = v["warning"].as_str().expect("a warning in the JSON").to_string();
+    assert!(warning.contains("biased") && warning.contains("--method analytic"), "{warning}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("lampyr: warning: {warning}")), "{err}");
+    // The text output, the matrix and the catalogue warn too.
+    for args in [
+        vec!["view-factor", from, to, "-m", "pixel-count"],
+        vec!["view-factor-matrix", cube, "-m", "pixel-count", "--resolution", "32", "-o", csv],
+        vec!["validate", "--only", "pixel-count", "--resolution", "32"],
+    ] {
+        let out = lampyr(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        assert!(err.contains(&format!("lampyr: warning: {warning}")), "{args:?}: {err}");
+    }
+    // The exact method warns of nothing.
+    let out = lampyr(&["view-factor", from, to, "--json"]);
+    assert!(json(&out)["warning"].is_null());
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+}

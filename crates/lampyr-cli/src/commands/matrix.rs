@@ -39,6 +39,9 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let params = args.method.params()?;
+    if let Some(w) = params.method.warning() {
+        eprintln!("lampyr: warning: {w}");
+    }
     let ext = args.output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if ext != "csv" && ext != "npy" {
         bail!("{}: the output must end in .csv or .npy", args.output.display());

@@ -37,6 +37,9 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         args.only.iter().map(|m| m.parse()).collect::<Result<_, _>>()?
     };
+    for warning in methods.iter().filter_map(|m| m.warning()) {
+        eprintln!("lampyr: warning: {warning}");
+    }
     let cases = catalogue();
     let bar = indicatif::ProgressBar::new((cases.len() * methods.len()) as u64);
     let mut results = Vec::new();

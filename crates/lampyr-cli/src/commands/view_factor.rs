@@ -30,6 +30,10 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let params = args.method.params()?;
+    let warning = params.method.warning();
+    if let Some(w) = warning {
+        eprintln!("lampyr: warning: {w}");
+    }
     let from = read_mesh(&args.from, &args.unit)?;
     let same = std::fs::canonicalize(&args.from).ok() == std::fs::canonicalize(&args.to).ok();
     let to = if same { None } else { Some(read_mesh(&args.to, &args.unit)?) };
@@ -61,6 +65,7 @@ pub fn run(args: Args) -> Result<()> {
             "view_factor": f,
             "reciprocal_view_factor": if to_area > 0.0 { f * from_area / to_area } else { 0.0 },
             "method": params.method,
+            "warning": warning,
             "resolution": params.point.resolution,
             "samples": params.point.samples,
             "from": args.from,

@@ -119,6 +119,19 @@ impl Method {
             Method::Analytic => "analytic",
         }
     }
+
+    /// What every use of a biased method must be told, pointing to the exact one; `None` for the
+    /// methods that converge to the exact value.
+    pub fn warning(self) -> Option<&'static str> {
+        match self {
+            Method::PixelCount => Some(
+                "pixel-count is the paper's hemicube variant (covered pixels over all pixels, without the \
+                 delta form factors), kept to reproduce the paper: it is biased and does not converge to \
+                 the view factor; the analytic method is exact (--method analytic, the default)",
+            ),
+            _ => None,
+        }
+    }
 }
 
 impl std::fmt::Display for Method {
