@@ -160,3 +160,64 @@ fn photometry_of_a_lamp_mesh_reads_back() {
     let out = lampyr(&["photometry", "globe.obj", "--flux", "1000", "-o", "globe.txt"], dir.path());
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(".ies or .ldt"));
 }
+
+#[test]
+fn the_photometric_distance_names_its_worst_direction_and_the_range_over_directions() {
+    let dir = tempfile::tempdir().unwrap();
+    // A spiral lamp: its near field differs from direction to direction.
+    let scene = r#"
+[[surface]]
+name = "lamp"
+generator = { kind = "spiral", preset = "15W", segments_around = 6, base = false }
+emit = { flux_lm = 900 }
+
+[[receiver]]
+name = "floor"
+kind = "grid"
+centre_m = [0, 0, -1]
+size_m = [1, 1]
+cells = [2, 2]
+
+[analysis]
+self_interception = false
+c_step_deg = 30
+gamma_step_deg = 10
+
+[output]
+report = true
+ies = false
+ldt = false
+png = false
+csv = false
+ply = false
+"#;
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let stdout = ok(&lampyr(&["run", "scene.toml", "--out", "out"], dir.path()));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/report.json")).unwrap()).unwrap();
+    let d = &report["photometric_distance"];
+    let distance = d["distance_m"].as_f64().unwrap();
+    let by_direction: Vec<(f64, f64, f64)> = d["directions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let m = c["photometric_distance_m"].as_f64().unwrap();
+            (c["c_deg"].as_f64().unwrap(), c["gamma_deg"].as_f64().unwrap(), m)
+        })
+        .collect();
+    let low = by_direction.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
+    let high = by_direction.iter().map(|c| c.2).fold(0.0, f64::max);
+    assert!(low < high, "{by_direction:?}");
+    assert_eq!(distance, high);
+    assert_eq!(d["range_m"], serde_json::json!([low, high]));
+    let worst = by_direction.iter().find(|c| c.2 == high).unwrap();
+    assert_eq!(d["worst_direction"], serde_json::json!({ "c_deg": worst.0, "gamma_deg": worst.1 }));
+    // The summary says which direction the distance is of, and the range.
+    let line = stdout.lines().find(|l| l.contains("photometric distance")).unwrap();
+    assert!(
+        line.contains(&format!("{distance:.3} m    in the worst direction, C = {}°, γ = {}°", worst.0, worst.1)),
+        "{stdout}"
+    );
+    assert!(stdout.contains(&format!("{low:.3} to {high:.3} m over the 6 directions sampled")), "{stdout}");
+}

@@ -169,12 +169,22 @@ pub fn run_and_report(
             );
         }
         if let Some(d) = &study.distance {
-            match d.photometric_distance_m {
-                Some(m) => crate::outln!(
-                    "  photometric distance     {m:8.3} m    (point-source law within {:.0} %)",
-                    100.0 * d.tolerance
-                ),
-                None => crate::outln!("  photometric distance     not reached within the distances sampled"),
+            // The largest of the directions' distances, the direction it comes from, and the range.
+            match (d.photometric_distance_m, d.worst_direction(), d.range_m()) {
+                (Some(m), Some(worst), Some((low, high))) => {
+                    crate::outln!(
+                        "  photometric distance     {m:8.3} m    in the worst direction, C = {}°, γ = {}° \
+                         (point-source law within {:.0} %)",
+                        worst.c_deg,
+                        worst.gamma_deg,
+                        100.0 * d.tolerance
+                    );
+                    crate::outln!(
+                        "                           {low:.3} to {high:.3} m over the {} directions sampled",
+                        d.curves.len()
+                    );
+                }
+                _ => crate::outln!("  photometric distance     not reached within the distances sampled"),
             }
         }
     }

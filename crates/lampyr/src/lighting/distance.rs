@@ -42,6 +42,23 @@ pub struct PhotometricDistance {
     pub photometric_distance_m: Option<f64>,
 }
 
+impl PhotometricDistance {
+    /// The direction that sets the photometric distance: the one whose own distance is the largest
+    /// (`None` if a direction did not reach it).
+    pub fn worst_direction(&self) -> Option<&DistanceCurve> {
+        let reached = self.photometric_distance_m?;
+        self.curves.iter().find(|c| c.photometric_distance_m == Some(reached))
+    }
+
+    /// The smallest and the largest of the directions' distances, m (`None` if a direction did not
+    /// reach it).
+    pub fn range_m(&self) -> Option<(f64, f64)> {
+        self.curves.iter().try_fold((f64::INFINITY, 0.0f64), |(low, high), c| {
+            c.photometric_distance_m.map(|d| (low.min(d), high.max(d)))
+        })
+    }
+}
+
 /// Samples near and far field at `samples` distances spaced geometrically from 1.5 R to 200 R
 /// (R the radius of the emitters' bounding sphere) along each direction `(C, γ)` of the
 /// photometric frame (taken into the world by `orientation`).
@@ -97,6 +114,33 @@ pub fn photometric_distance(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn curve(c_deg: f64, gamma_deg: f64, photometric_distance_m: Option<f64>) -> DistanceCurve {
+        DistanceCurve {
+            c_deg,
+            gamma_deg,
+            intensity_cd: 1.0,
+            distance_m: vec![],
+            near_field_lx: vec![],
+            far_field_lx: vec![],
+            photometric_distance_m,
+        }
+    }
+
+    #[test]
+    fn the_worst_direction_and_the_range_over_directions() {
+        let curves = vec![curve(0.0, 0.0, Some(0.5)), curve(0.0, 90.0, Some(2.5)), curve(90.0, 90.0, Some(1.0))];
+        let study = PhotometricDistance { tolerance: 0.01, curves, photometric_distance_m: Some(2.5) };
+        let worst = study.worst_direction().unwrap();
+        assert_eq!((worst.c_deg, worst.gamma_deg), (0.0, 90.0));
+        assert_eq!(study.range_m(), Some((0.5, 2.5)));
+        // One direction not reached: no worst direction, no range.
+        let mut open = study.clone();
+        open.curves.push(curve(0.0, 180.0, None));
+        open.photometric_distance_m = None;
+        assert!(open.worst_direction().is_none());
+        assert_eq!(open.range_m(), None);
+    }
     use crate::lamp::{Resolution, SpiralCfl, TUBE_OBJECT};
     use crate::lighting::intensity::intensity_distribution;
     use crate::lighting::interception::{interception, InterceptionParams};

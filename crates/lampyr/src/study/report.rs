@@ -188,6 +188,11 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             json!({
                 "tolerance": d.tolerance,
                 "distance_m": d.photometric_distance_m.map_or(Value::Null, num),
+                "worst_direction": d.worst_direction().map_or(Value::Null, |c| json!({
+                    "c_deg": c.c_deg,
+                    "gamma_deg": c.gamma_deg,
+                })),
+                "range_m": d.range_m().map_or(Value::Null, |(low, high)| json!([num(low), num(high)])),
                 "directions": curves,
             }),
         );
