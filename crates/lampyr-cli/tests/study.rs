@@ -221,3 +221,22 @@ ply = false
     );
     assert!(stdout.contains(&format!("{low:.3} to {high:.3} m over the 6 directions sampled")), "{stdout}");
 }
+
+#[test]
+fn the_printed_default_scene_reproduces_the_built_in_one_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = ok(&lampyr(&["run", "--print-default-scene"], dir.path()));
+    std::fs::write(dir.path().join("default.toml"), toml).unwrap();
+    ok(&lampyr(&["run", "--out", "built-in"], dir.path()));
+    ok(&lampyr(&["run", "default.toml", "--out", "printed"], dir.path()));
+    let report = |folder: &str| {
+        let text = std::fs::read_to_string(dir.path().join(folder).join("report.json")).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        // All but the scene's name and the timings.
+        let root = v.as_object_mut().unwrap();
+        assert!(root.remove("scene").is_some() && root.remove("timings_s").is_some());
+        v
+    };
+    let (built_in, printed) = (report("built-in"), report("printed"));
+    assert!(built_in == printed, "the reports differ:\n{built_in:#}\n{printed:#}");
+}

@@ -15,8 +15,9 @@ pub const DEFAULT_SCENE_TOML: &str = r#"# The default scene: a 23 W spiral lamp 
 [[surface]]
 name = "lamp"
 generator = { kind = "spiral", preset = "23W", segments_around = 16 }
-# Tube down; 1.05314907881 m = 1 m plus half the tube's height (0.10629815762 m).
-transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 1.05314907881] }
+# Tube down; 1 m plus half the tube's height (0.10629815762 m), every digit of it: the lamp's
+# patches, and so every result, change with a shift of 1e-12 m.
+transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 1.053149078810233] }
 emit = { flux_lm = 1500 }
 
 [[surface.part]]
@@ -93,5 +94,27 @@ impl SceneSetup {
             analysis: AnalysisOptions { c_step_deg: 15.0, ..AnalysisOptions::default() },
             output: OutputOptions::default(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_scene_file_holds_the_lamp_s_height_to_the_last_bit() {
+        // The tube's height range, as `default_scene` measures it before hanging the lamp.
+        let mut spiral = SpiralCfl::preset("23W").unwrap();
+        spiral.resolution.segments_around = SEGMENTS_AROUND;
+        let mesh = Lamp::Spiral(spiral).mesh().unwrap();
+        let tube = of_object(&mesh, TUBE_OBJECT);
+        let (low, high) = (0..mesh.len())
+            .filter(|&t| tube[t])
+            .flat_map(|t| mesh.triangle(t))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), p| (low.min(p.z), high.max(p.z)));
+        let lift = MOUNTING_HEIGHT_M + 0.5 * (low + high);
+        // Rust prints the shortest decimal that reads back as the same f64.
+        let line = format!("translate_m = [0, 0, {lift}]");
+        assert!(DEFAULT_SCENE_TOML.contains(&line), "the default scene file lacks {line}");
     }
 }

@@ -239,9 +239,14 @@ mod tests {
         assert_eq!(a.mesh.len(), b.mesh.len());
         assert_eq!(a.mesh.triangles, b.mesh.triangles);
         assert_eq!(a.mesh.vertices.len(), b.mesh.vertices.len());
-        for (p, q) in a.mesh.vertices.iter().zip(&b.mesh.vertices) {
-            assert!((*p - *q).length() < 1e-9, "{p} vs {q}");
-        }
+        // The same bits: a shift of 1e-12 m changes the lamp's patches, and so every number after.
+        let differing = a.mesh.vertices.iter().zip(&b.mesh.vertices).filter(|(p, q)| p != q).count();
+        let first = a.mesh.vertices.iter().zip(&b.mesh.vertices).find(|(p, q)| p != q);
+        assert_eq!(differing, 0, "{differing} vertices differ, the first: {first:?}");
+        assert_eq!(a.mesh.objects, b.mesh.objects);
+        assert_eq!(a.mesh.triangle_object, b.mesh.triangle_object);
+        assert_eq!(a.mesh.triangle_face, b.mesh.triangle_face);
+        assert_eq!(a.mesh.name, b.mesh.name);
         assert_eq!(a.lamp, b.lamp);
         assert_eq!(a.emission, b.emission);
         assert_eq!(a.emitting, b.emitting);
@@ -252,14 +257,15 @@ mod tests {
         assert_eq!((g.name.as_str(), g.kind, g.occludes), (h.name.as_str(), h.kind, h.occludes));
         assert_eq!(g.grid, h.grid);
         assert_eq!(g.points.len(), h.points.len());
-        for (p, q) in g.points.iter().zip(&h.points) {
-            assert!((*p - *q).length() < 1e-12);
-        }
+        assert_eq!(g.points, h.points);
         assert_eq!(g.normals, h.normals);
         assert_eq!(g.areas, h.areas);
         assert_eq!(parsed.analysis, built.analysis);
         assert_eq!(parsed.output, built.output);
         assert_eq!((parsed.seed, parsed.radiometric), (built.seed, built.radiometric));
+        assert!(parsed.room.is_none() && built.room.is_none());
+        assert!(parsed.radiosity.is_none() && built.radiosity.is_none());
+        assert!(parsed.point_sources.is_empty() && built.point_sources.is_empty());
     }
 
     #[test]
