@@ -296,3 +296,36 @@ fn pixel_count_warns_on_every_use() {
     assert!(json(&out)["warning"].is_null());
     assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
 }
+
+/// `--device gpu` on an adapter that renders in software (Mesa's llvmpipe, where the machine has
+/// no graphics card) says so before the work, and on a graphics card says nothing of it.
+#[cfg(feature = "gpu")]
+#[test]
+fn a_software_graphics_adapter_is_named_before_the_work() {
+    // The adapter the command will find: the same environment (WGPU_BACKEND) in this process.
+    let gpu = match lampyr::gpu::Gpu::shared() {
+        Ok(gpu) => gpu,
+        Err(e) if std::env::var_os("LAMPYR_REQUIRE_GPU").is_none() => {
+            eprintln!("skipping the GPU test: {e}");
+            return;
+        }
+        Err(e) => panic!("LAMPYR_REQUIRE_GPU is set and there is no GPU: {e}"),
+    };
+    let name = gpu.description().to_ascii_lowercase();
+    let software = name.contains("llvmpipe") || name.contains("lavapipe") || name.contains("software");
+    let dir = tempfile::tempdir().unwrap();
+    let cube = inward_cube(dir.path());
+    let csv = dir.path().join("f.csv");
+    let (cube, csv) = (cube.to_str().unwrap(), csv.to_str().unwrap());
+    let out =
+        lampyr(&["view-factor-matrix", cube, "-m", "hemicube", "--resolution", "16", "--device", "gpu", "-o", csv]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let note = err.lines().find(|l| l.starts_with("lampyr: note: the graphics adapter"));
+    assert_eq!(note.is_some(), software, "{name}: {err}");
+    if let Some(note) = note {
+        assert!(note.contains(&gpu.description()) && note.contains("slower than --device cpu"), "{note}");
+        // Before the work: ahead of the matrix's own report.
+        assert!(err.find(note).unwrap() < err.find("rendered on the GPU").unwrap(), "{err}");
+    }
+}

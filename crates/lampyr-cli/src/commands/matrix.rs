@@ -47,6 +47,10 @@ pub fn run(args: Args) -> Result<()> {
         bail!("{}: the output must end in .csv or .npy", args.output.display());
     }
     super::check_output_file(&args.output)?;
+    // Only the hemicube and the cubic tetrahedron are rendered on a device.
+    if matches!(params.method, lampyr::formfactor::Method::Hemicube | lampyr::formfactor::Method::CubicTetrahedron) {
+        super::note_software_gpu(args.device);
+    }
     // One mesh of all inputs; surface names are "file:object".
     let mut all = Mesh { name: "the scene".into(), ..Mesh::default() };
     let mut surface_names = Vec::new();

@@ -115,3 +115,22 @@ fn probe(folder: &Path) -> Result<()> {
     std::fs::remove_file(&probe).with_context(|| format!("cannot remove {}", probe.display()))?;
     Ok(())
 }
+
+/// Says, before the work, when `device` is the GPU and the graphics adapter renders in software on
+/// the CPU (Mesa's llvmpipe): hemicubes there take longer than on the CPU path.
+pub fn note_software_gpu(device: lampyr::device::Device) {
+    #[cfg(feature = "gpu")]
+    if device == lampyr::device::Device::Gpu {
+        if let Ok(gpu) = lampyr::gpu::Gpu::shared() {
+            if gpu.is_software() {
+                eprintln!(
+                    "lampyr: note: the graphics adapter, {}, renders in software on the CPU, \
+                     which is usually slower than --device cpu",
+                    gpu.description()
+                );
+            }
+        }
+    }
+    #[cfg(not(feature = "gpu"))]
+    let _ = device;
+}

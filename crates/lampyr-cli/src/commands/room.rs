@@ -155,5 +155,6 @@ pub fn run(args: Args) -> Result<()> {
     // The scene file is written with the results, once the study is done.
     let path = args.out.join("room.toml");
     let setup = SceneFile::parse(&text, &path)?.build()?;
+    super::note_software_gpu(args.device);
     super::run::run_and_report(setup, &path.display().to_string(), &args.out, Some(("room.toml", &text)))
 }

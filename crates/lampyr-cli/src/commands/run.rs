@@ -89,6 +89,9 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     super::check_output_folder(&args.out)?;
+    if let Some(r) = &setup.radiosity {
+        super::note_software_gpu(r.device);
+    }
     let need = memory_need(&setup);
     eprintln!(
         "lampyr: {} triangles, {} receiver points; the run needs about {:.0} MiB",

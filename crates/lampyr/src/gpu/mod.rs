@@ -31,6 +31,13 @@ pub use projector::{Projector, Solid};
 use crate::{Error, Result};
 use std::sync::{Arc, Mutex, OnceLock};
 
+/// Whether an adapter renders on the CPU: wgpu says so ([`wgpu::DeviceType::Cpu`]), or it is
+/// Mesa's llvmpipe (or lavapipe, its Vulkan driver) by name.
+fn is_software_adapter(info: &wgpu::AdapterInfo) -> bool {
+    let name = info.name.to_ascii_lowercase();
+    info.device_type == wgpu::DeviceType::Cpu || name.contains("llvmpipe") || name.contains("lavapipe")
+}
+
 /// An opened graphics device and its queue.
 pub struct Gpu {
     device: wgpu::Device,
@@ -95,9 +102,10 @@ impl Gpu {
         format!("{} ({:?}{kind})", self.info.name, self.info.backend)
     }
 
-    /// Whether the adapter renders on the CPU (Mesa's llvmpipe, for one).
+    /// Whether the adapter renders on the CPU (Mesa's llvmpipe, for one, which some drivers report
+    /// as another device type).
     pub fn is_software(&self) -> bool {
-        self.info.device_type == wgpu::DeviceType::Cpu
+        is_software_adapter(&self.info)
     }
 
     /// Waits for the device to finish its work, failing with the device's error.

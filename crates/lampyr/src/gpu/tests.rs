@@ -368,3 +368,15 @@ fn a_batch_that_overflows_the_list_is_split_and_gives_the_same_factors() {
     let e = tight.factors(&points[..1], &mut |_, _, _, _| {}).unwrap_err().to_string();
     assert!(e.contains("accumulators"), "{e}");
 }
+
+#[test]
+fn software_adapters_are_told_by_type_or_by_name() {
+    use wgpu::{AdapterInfo, Backend, DeviceType};
+    let named =
+        |name: &str, device_type| AdapterInfo { name: name.into(), ..AdapterInfo::new(device_type, Backend::Gl) };
+    assert!(super::is_software_adapter(&named("anything", DeviceType::Cpu)));
+    // Mesa's OpenGL driver reports llvmpipe as another type.
+    assert!(super::is_software_adapter(&named("llvmpipe (LLVM 15.0.6, 256 bits)", DeviceType::Other)));
+    assert!(super::is_software_adapter(&named("lavapipe", DeviceType::VirtualGpu)));
+    assert!(!super::is_software_adapter(&named("NVIDIA H100", DeviceType::DiscreteGpu)));
+}
