@@ -329,3 +329,27 @@ fn a_software_graphics_adapter_is_named_before_the_work() {
         assert!(err.find(note).unwrap() < err.find("rendered on the GPU").unwrap(), "{err}");
     }
 }
+
+/// The README's error example is the command's own message; the default output folders of
+/// `lampyr run` and `lampyr room` are kept out of git.
+#[test]
+fn the_readme_shows_the_real_error_and_git_ignores_the_default_outputs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let (_, after) = readme.split_once("`lampyr mesh info bad.obj` prints").expect("the README's error example");
+    let shown = after.split("```text\n").nth(1).and_then(|b| b.split("\n```").next()).expect("a text block");
+    let dir = tempfile::tempdir().unwrap();
+    // The README's bad.obj: its fourth line, `f 1 2 9`, names a vertex it does not have.
+    std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_lampyr"))
+        .args(["mesh", "info", "bad.obj"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).trim_end(), shown);
+    let ignored = std::fs::read_to_string(root.join(".gitignore")).unwrap();
+    for folder in ["lampyr-out/", "lampyr-room/"] {
+        assert!(ignored.lines().any(|l| l == folder), ".gitignore lacks {folder}");
+    }
+}

@@ -89,11 +89,10 @@ impl lampyr::study::Observer for Monitor {
     }
 }
 
-/// The progress display `progress` asks for (`lampyr._progress.display`), or `None`.
+/// The progress display `progress` asks for (`lampyr._progress.display`; not given, a bar when
+/// stderr is a terminal), or `None`.
 fn display<'py>(py: Python<'py>, progress: Option<&Bound<'py, PyAny>>) -> PyResult<Option<Bound<'py, PyAny>>> {
-    let Some(progress) = progress else {
-        return Ok(None);
-    };
+    let progress = progress.cloned().unwrap_or_else(|| py.None().into_bound(py));
     let shown = py.import("lampyr._progress")?.call_method1("display", (progress,))?;
     Ok((!shown.is_none()).then_some(shown))
 }

@@ -1,6 +1,7 @@
 """Long calls: the GIL released while they run, progress reported, Ctrl-C raising KeyboardInterrupt,
 and a panic in the engine raised as InternalError."""
 
+import io
 import os
 import signal
 import sys
@@ -118,6 +119,25 @@ def test_progress_true_draws_a_bar_on_stderr(globe, capsys, monkeypatch):
     lampyr.illuminance(pts, nrm, globe, flux_lm=1500.0, progress=True)
     last = capsys.readouterr().err.split("\r")[-1]
     assert last.startswith("illuminance") and "[==============================] 200/200" in last
+
+
+def test_progress_is_shown_by_default_on_a_terminal_only(globe, monkeypatch):
+    pts, nrm = points_round(200)
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    for stream, shown in [(Terminal(), True), (io.StringIO(), False)]:
+        monkeypatch.setattr(sys, "stderr", stream)
+        lampyr.illuminance(pts, nrm, globe, flux_lm=1500.0)
+        assert ("200/200" in stream.getvalue()) == shown, stream.getvalue()
+    # progress=False: none, on a terminal too.
+    monkeypatch.setattr(sys, "stderr", Terminal())
+    lampyr.illuminance(pts, nrm, globe, flux_lm=1500.0, progress=False)
+    assert sys.stderr.getvalue() == ""
 
 
 def test_a_progress_callback_that_raises_stops_the_call(spiral):

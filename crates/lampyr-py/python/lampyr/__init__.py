@@ -15,7 +15,8 @@
 - Plots with matplotlib: ``lampyr.plot`` (``pip install 'lampyr[plot]'``).
 
 Units: m, m², lm, lx, cd, cd/m², lm/m²; angles in degrees. Long calls release the GIL, run in
-parallel, take ``progress=True`` and stop on Ctrl-C (KeyboardInterrupt).
+parallel, show progress on stderr when it is a terminal (``progress=True`` or ``False`` to choose)
+and stop on Ctrl-C (KeyboardInterrupt).
 """
 
 from .errors import (

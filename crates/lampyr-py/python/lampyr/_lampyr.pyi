@@ -12,7 +12,8 @@ DEFAULT_SCENE_TOML: str
 _Path = Union[str, PathLike[str]]
 _Vec3 = Tuple[float, float, float]
 _Floats = npt.NDArray[np.float64]
-#: False or None: none; True: tqdm if installed, else a bar on stderr; or progress(stage, done, total).
+#: True: tqdm if installed, else a bar on stderr; None (the default): that on a terminal, else none;
+#: False: none; or progress(stage, done, total).
 #: Reflectance and transmittance None mean 0.
 _Progress = Union[bool, None, Callable[[str, int, int], object]]
 

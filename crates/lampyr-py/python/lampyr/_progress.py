@@ -1,5 +1,7 @@
 """Progress displays of long calls (``progress=True``): tqdm when it is installed, else a
-one-line bar on stderr; or a callable ``progress(stage, done, total)``.
+one-line bar on stderr; or a callable ``progress(stage, done, total)``. By default
+(``progress=None``) the display of ``progress=True`` is shown when stderr is a terminal, and none
+otherwise; ``progress=False`` shows none.
 
 The native layer calls ``update(stage, done, total)`` from the calling thread about every
 50 ms while the engine works (``total`` is 0 when unknown), and ``close()`` at the end.
@@ -77,10 +79,20 @@ class _Callback:
         pass
 
 
+def _stderr_is_a_terminal():
+    stream = sys.stderr
+    try:
+        return stream is not None and stream.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
 def display(progress):
-    """The display ``progress`` asks for: None for False or None, a callable's wrapper, tqdm or the
-    stderr bar for True."""
-    if progress is None or progress is False:
+    """The display ``progress`` asks for: None for False, a callable's wrapper, tqdm or the stderr
+    bar for True, and for None (the default) what True gives when stderr is a terminal, else None."""
+    if progress is None:
+        progress = _stderr_is_a_terminal()
+    if progress is False:
         return None
     if callable(progress):
         return _Callback(progress)
