@@ -185,3 +185,171 @@ fn matrix_of_a_closed_cube_is_closed_and_reciprocal() {
     let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
     assert!((row[3].parse::<f64>().unwrap() - 1.0).abs() < 1e-9, "{row:?}");
 }
+
+#[test]
+fn every_command_that_writes_checks_its_output_before_any_work() {
+    // A path under a regular file can be written by no one, root included.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("somefile");
+    std::fs::write(&file, "not a folder").unwrap();
+    let square = square(dir.path(), "lamp.obj", 0.0, false);
+    let cube = inward_cube(dir.path());
+    let (lamp, cube, under) = (square.to_str().unwrap(), cube.to_str().unwrap(), file.join("out"));
+    let under = under.to_str().unwrap();
+    let (ies, csv, obj) = (format!("{under}.ies"), format!("{under}.csv"), format!("{under}.obj"));
+    let commands: [Vec<&str>; 5] = [
+        // The default scene computes for many seconds before it writes.
+        vec!["run", "-o", under],
+        vec!["room", "-o", under],
+        vec!["photometry", lamp, "--flux", "100", "-o", &ies],
+        vec!["view-factor-matrix", cube, "-o", &csv],
+        vec!["lamp", "spiral", "--preset", "23W", "-o", &obj],
+    ];
+    for args in commands {
+        let start = std::time::Instant::now();
+        let out = lampyr(&args);
+        let seconds = start.elapsed().as_secs_f64();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.starts_with("lampyr: cannot write"), "{args:?}: {err}");
+        assert!(err.contains("somefile"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert!(seconds < 5.0, "{args:?}: the error came after {seconds:.1} s");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+}
+
+/// The last line of stdout, and the two counts of a verdict "K of N within tolerance".
+fn verdict(out: &Output) -> (usize, usize) {
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let last = stdout.lines().last().unwrap_or_default().to_string();
+    let counts = last.strip_suffix(" within tolerance").and_then(|c| c.split_once(" of "));
+    let (k, n) = counts.unwrap_or_else(|| panic!("no verdict: {last:?}"));
+    (k.parse().unwrap(), n.parse().unwrap())
+}
+
+#[test]
+fn validate_ends_with_a_verdict_and_fails_when_a_result_misses_its_tolerance() {
+    let out = lampyr(&["validate", "--only", "analytic"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (k, n) = verdict(&out);
+    assert!(n >= 10 && k == n, "{k} of {n}");
+    // Hemicubes of 4 pixels a face edge miss their 0.5 %.
+    let out = lampyr(&["validate", "--only", "hemicube", "--resolution", "4"]);
+    assert_eq!(out.status.code(), Some(1));
+    let (k, n) = verdict(&out);
+    assert!(n >= 10 && k < n, "{k} of {n}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with("lampyr: ") && err.contains(&format!("{} outside tolerance", n - k)), "{err}");
+}
+
+#[test]
+fn negative_numbers_reach_lampyr_s_own_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let lamp = square(dir.path(), "lamp.obj", 0.0, false);
+    let (lamp, ies) = (lamp.to_str().unwrap(), dir.path().join("lamp.ies"));
+    let ies = ies.to_str().unwrap();
+    let out_dir = dir.path().join("room");
+    let room = out_dir.to_str().unwrap();
+    for (args, says) in [
+        (vec!["photometry", lamp, "--flux", "-5", "-o", ies], "the flux must be positive and finite, got -5"),
+        (vec!["room", "--ceiling", "-0.5", "-o", room], "--ceiling is a reflectance between 0 and 1, got -0.5"),
+        (vec!["room", "--flux", "-1500", "-o", room], "--flux must be positive, got -1500 lm"),
+    ] {
+        let out = lampyr(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.starts_with("lampyr: ") && err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("'--"), "{args:?}: clap's tip: {err}");
+    }
+    assert!(!dir.path().join("lamp.ies").exists());
+}
+
+#[test]
+fn pixel_count_warns_on_every_use() {
+    let dir = tempfile::tempdir().unwrap();
+    let from = square(dir.path(), "from.obj", 0.0, true);
+    let to = square(dir.path(), "to.obj", 1.0, false);
+    let cube = inward_cube(dir.path());
+    let csv = dir.path().join("f.csv");
+    let (from, to, cube, csv) =
+        (from.to_str().unwrap(), to.to_str().unwrap(), cube.to_str().unwrap(), csv.to_str().unwrap());
+    let out = lampyr(&["view-factor", from, to, "-m", "pixel-count", "--json"]);
+    let v = json(&out);
+    let warning = v["warning"].as_str().expect("a warning in the JSON").to_string();
+    assert!(warning.contains("biased") && warning.contains("--method analytic"), "{warning}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("lampyr: warning: {warning}")), "{err}");
+    // The text output, the matrix and the catalogue warn too.
+    for args in [
+        vec!["view-factor", from, to, "-m", "pixel-count"],
+        vec!["view-factor-matrix", cube, "-m", "pixel-count", "--resolution", "32", "-o", csv],
+        vec!["validate", "--only", "pixel-count", "--resolution", "32"],
+    ] {
+        let out = lampyr(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        assert!(err.contains(&format!("lampyr: warning: {warning}")), "{args:?}: {err}");
+    }
+    // The exact method warns of nothing.
+    let out = lampyr(&["view-factor", from, to, "--json"]);
+    assert!(json(&out)["warning"].is_null());
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+}
+
+/// `--device gpu` on an adapter that renders in software (Mesa's llvmpipe, where the machine has
+/// no graphics card) says so before the work, and on a graphics card says nothing of it.
+#[cfg(feature = "gpu")]
+#[test]
+fn a_software_graphics_adapter_is_named_before_the_work() {
+    // The adapter the command will find: the same environment (WGPU_BACKEND) in this process.
+    let gpu = match lampyr::gpu::Gpu::shared() {
+        Ok(gpu) => gpu,
+        Err(e) if std::env::var_os("LAMPYR_REQUIRE_GPU").is_none() => {
+            eprintln!("skipping the GPU test: {e}");
+            return;
+        }
+        Err(e) => panic!("LAMPYR_REQUIRE_GPU is set and there is no GPU: {e}"),
+    };
+    let name = gpu.description().to_ascii_lowercase();
+    let software = name.contains("llvmpipe") || name.contains("lavapipe") || name.contains("software");
+    let dir = tempfile::tempdir().unwrap();
+    let cube = inward_cube(dir.path());
+    let csv = dir.path().join("f.csv");
+    let (cube, csv) = (cube.to_str().unwrap(), csv.to_str().unwrap());
+    let out =
+        lampyr(&["view-factor-matrix", cube, "-m", "hemicube", "--resolution", "16", "--device", "gpu", "-o", csv]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let note = err.lines().find(|l| l.starts_with("lampyr: note: the graphics adapter"));
+    assert_eq!(note.is_some(), software, "{name}: {err}");
+    if let Some(note) = note {
+        assert!(note.contains(&gpu.description()) && note.contains("slower than --device cpu"), "{note}");
+        // Before the work: ahead of the matrix's own report.
+        assert!(err.find(note).unwrap() < err.find("rendered on the GPU").unwrap(), "{err}");
+    }
+}
+
+/// The README's error example is the command's own message; the default output folders of
+/// `lampyr run` and `lampyr room` are kept out of git.
+#[test]
+fn the_readme_shows_the_real_error_and_git_ignores_the_default_outputs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let (_, after) = readme.split_once("`lampyr mesh info bad.obj` prints").expect("the README's error example");
+    let shown = after.split("```text\n").nth(1).and_then(|b| b.split("\n```").next()).expect("a text block");
+    let dir = tempfile::tempdir().unwrap();
+    // The README's bad.obj: its fourth line, `f 1 2 9`, names a vertex it does not have.
+    std::fs::write(dir.path().join("bad.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_lampyr"))
+        .args(["mesh", "info", "bad.obj"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).trim_end(), shown);
+    let ignored = std::fs::read_to_string(root.join(".gitignore")).unwrap();
+    for folder in ["lampyr-out/", "lampyr-room/"] {
+        assert!(ignored.lines().any(|l| l == folder), ".gitignore lacks {folder}");
+    }
+}

@@ -40,14 +40,17 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let params = args.method.params()?;
+    if let Some(w) = params.method.warning() {
+        eprintln!("lampyr: warning: {w}");
+    }
     let ext = args.output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if ext != "csv" && ext != "npy" {
         bail!("{}: the output must end in .csv or .npy", args.output.display());
     }
-    if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if !dir.is_dir() {
-            bail!("{}: the output folder {} does not exist", args.output.display(), dir.display());
-        }
+    super::check_output_file(&args.output)?;
+    // Only the hemicube and the cubic tetrahedron are rendered on a device.
+    if matches!(params.method, lampyr::formfactor::Method::Hemicube | lampyr::formfactor::Method::CubicTetrahedron) {
+        super::note_software_gpu(args.device);
     }
     // One mesh of all inputs; surface names are "file:object".
     let mut all = Mesh { name: "the scene".into(), ..Mesh::default() };

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use lampyr::lamp::{SpiralCfl, TUBE_OBJECT};
 use lampyr_study::scene_file::SceneFile;
 
@@ -141,14 +141,20 @@ device = "{device}"
 }
 
 pub fn run(args: Args) -> Result<()> {
+    // The options' own ranges, checked here to name the option rather than the scene file's key.
+    for (option, value) in [("--ceiling", args.ceiling), ("--walls", args.walls), ("--floor", args.floor)] {
+        anyhow::ensure!((0.0..=1.0).contains(&value), "{option} is a reflectance between 0 and 1, got {value}");
+    }
+    anyhow::ensure!(args.flux.is_finite() && args.flux > 0.0, "--flux must be positive, got {} lm", args.flux);
     let text = scene_toml(&args)?;
     if args.print_scene {
         crate::outln!("{}", text.trim_end());
         return Ok(());
     }
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    super::check_output_folder(&args.out)?;
+    // The scene file is written with the results, once the study is done.
     let path = args.out.join("room.toml");
-    lampyr::io::write_atomically(&path, text.as_bytes())?;
     let setup = SceneFile::parse(&text, &path)?.build()?;
-    super::run::run_and_report(setup, &path.display().to_string(), &args.out)
+    super::note_software_gpu(args.device);
+    super::run::run_and_report(setup, &path.display().to_string(), &args.out, Some(("room.toml", &text)))
 }

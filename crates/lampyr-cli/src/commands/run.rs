@@ -89,6 +89,10 @@ pub fn run(args: Args) -> Result<()> {
             ),
         }
     }
+    super::check_output_folder(&args.out)?;
+    if let Some(r) = &setup.radiosity {
+        super::note_software_gpu(r.device);
+    }
     let need = memory_need(&setup);
     eprintln!(
         "lampyr: {} triangles, {} receiver points; the run needs about {:.0} MiB",
@@ -97,11 +101,17 @@ pub fn run(args: Args) -> Result<()> {
         need.bytes as f64 / (1 << 20) as f64
     );
     let title = args.scene.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string());
-    run_and_report(setup, &title, &args.out)
+    run_and_report(setup, &title, &args.out, None)
 }
 
-/// Runs the study of `setup`, writes its files into `out` and prints the summary.
-pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> Result<()> {
+/// Runs the study of `setup`, writes its files into `out` (first `scene_file`, a name and its text,
+/// where given) and prints the summary.
+pub fn run_and_report(
+    setup: SceneSetup,
+    title: &str,
+    out: &std::path::Path,
+    scene_file: Option<(&str, &str)>,
+) -> Result<()> {
     let bars = Bars { bar: Mutex::new(None) };
     let study = run_study(setup, &bars);
     bars.finish();
@@ -125,6 +135,10 @@ pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> 
         if let Some(w) = r.warning(inter.options.tolerance) {
             eprintln!("lampyr: warning: {w}");
         }
+    }
+    crate::interrupt::writing_into(out);
+    if let Some((name, text)) = scene_file {
+        lampyr::io::write_atomically(&out.join(name), text.as_bytes())?;
     }
     let files = write_outputs(&study, out).with_context(|| format!("writing into {}", out.display()))?;
 
@@ -159,12 +173,22 @@ pub fn run_and_report(setup: SceneSetup, title: &str, out: &std::path::Path) -> 
             );
         }
         if let Some(d) = &study.distance {
-            match d.photometric_distance_m {
-                Some(m) => crate::outln!(
-                    "  photometric distance     {m:8.3} m    (point-source law within {:.0} %)",
-                    100.0 * d.tolerance
-                ),
-                None => crate::outln!("  photometric distance     not reached within the distances sampled"),
+            // The largest of the directions' distances, the direction it comes from, and the range.
+            match (d.photometric_distance_m, d.worst_direction(), d.range_m()) {
+                (Some(m), Some(worst), Some((low, high))) => {
+                    crate::outln!(
+                        "  photometric distance     {m:8.3} m    in the worst direction, C = {}°, γ = {}° \
+                         (point-source law within {:.0} %)",
+                        worst.c_deg,
+                        worst.gamma_deg,
+                        100.0 * d.tolerance
+                    );
+                    crate::outln!(
+                        "                           {low:.3} to {high:.3} m over the {} directions sampled",
+                        d.curves.len()
+                    );
+                }
+                _ => crate::outln!("  photometric distance     not reached within the distances sampled"),
             }
         }
     }
