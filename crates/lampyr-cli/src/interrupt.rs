@@ -7,12 +7,7 @@
 //! says which folder holds the complete files written so far.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
-use std::time::Duration;
-
-/// Set by the signal handler; read by the watcher thread.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// What an interruption leaves: the folders the command created for its output, and the folder it
 /// is writing into (none before the first file).
@@ -56,85 +51,12 @@ fn clean_up_and_describe() -> String {
     }
 }
 
-/// Installs the SIGINT handler and the thread that acts on it: it prints what was written and exits
-/// with [`INTERRUPTED_STATUS`].
+/// Installs the Ctrl-C handler (the `ctrlc` crate, which runs it on a thread of its own, so it may
+/// print and exit): it says what was written and exits with [`INTERRUPTED_STATUS`]. Where no handler
+/// can be installed, Ctrl-C keeps its default action (the command stops silently).
 pub fn install() {
-    if !handle_sigint() {
-        return;
-    }
-    let watcher = std::thread::Builder::new().name("interrupt".into()).spawn(|| loop {
-        if INTERRUPTED.load(Ordering::SeqCst) {
-            eprintln!("\nlampyr: {}", clean_up_and_describe());
-            std::process::exit(INTERRUPTED_STATUS);
-        }
-        std::thread::sleep(Duration::from_millis(20));
+    let _ = ctrlc::set_handler(|| {
+        eprintln!("\nlampyr: {}", clean_up_and_describe());
+        std::process::exit(INTERRUPTED_STATUS);
     });
-    if watcher.is_err() {
-        // Without the watcher, Ctrl-C keeps its default action (the command stops silently).
-        restore_default();
-    }
 }
-
-#[cfg(unix)]
-mod unix {
-    use super::INTERRUPTED;
-    use std::sync::atomic::Ordering;
-
-    /// SIGINT, 2 on every Unix.
-    pub const SIGINT: i32 = 2;
-    /// `SIG_DFL`.
-    pub const DEFAULT_ACTION: usize = 0;
-    /// `SIG_IGN`.
-    pub const IGNORE: usize = 1;
-    /// `SIG_ERR`.
-    pub const ERROR: usize = usize::MAX;
-
-    /// Sets the flag and nothing else: the only thing a signal handler may safely do here.
-    pub extern "C" fn on_sigint(_signal: i32) {
-        INTERRUPTED.store(true, Ordering::SeqCst);
-    }
-
-    #[allow(unsafe_code)]
-    extern "C" {
-        /// The C library's `signal(2)`; its handler argument and result are `sighandler_t`, a
-        /// function pointer, passed as an address.
-        pub fn signal(signum: i32, handler: usize) -> usize;
-    }
-}
-
-/// Points SIGINT at the handler; false where that is not possible (not Unix, or refused) or where
-/// the command was started with SIGINT ignored (`nohup`, a background job), which stays so.
-#[cfg(unix)]
-fn handle_sigint() -> bool {
-    let handler = unix::on_sigint as extern "C" fn(i32) as usize;
-    // SAFETY: `signal` is the C library's, declared with its ABI; the handler only stores to an
-    // atomic, which is async-signal-safe.
-    #[allow(unsafe_code)]
-    let previous = unsafe { unix::signal(unix::SIGINT, handler) };
-    if previous == unix::IGNORE {
-        // SAFETY: as above; SIG_IGN is a valid action.
-        #[allow(unsafe_code)]
-        unsafe {
-            unix::signal(unix::SIGINT, unix::IGNORE);
-        }
-        return false;
-    }
-    previous != unix::ERROR
-}
-
-#[cfg(unix)]
-fn restore_default() {
-    // SAFETY: as in `handle_sigint`; SIG_DFL is a valid action.
-    #[allow(unsafe_code)]
-    unsafe {
-        unix::signal(unix::SIGINT, unix::DEFAULT_ACTION);
-    }
-}
-
-#[cfg(not(unix))]
-fn handle_sigint() -> bool {
-    false
-}
-
-#[cfg(not(unix))]
-fn restore_default() {}

@@ -326,6 +326,9 @@ impl PyReport {
     }
 }
 
+/// Names, values and areas of every patch: (names (P,), values (P,), areas (P,)).
+type PatchValues<'py> = (Vec<String>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 #[pymethods]
 impl PyReport {
     /// The lamp (None when no surface emits).
@@ -410,15 +413,12 @@ impl PyReport {
     }
     /// With interreflection: the radiosity B (lm/m²) of every patch's front side, with the patch's
     /// surface name and area (m²), as (names (P,), B (P,), area (P,)); None without.
-    fn patch_radiosity<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> Option<(Vec<String>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    fn patch_radiosity<'py>(&self, py: Python<'py>) -> Option<PatchValues<'py>> {
         let inter = self.study.interreflection.as_ref()?;
         let system = &inter.system;
         let names = system.patch_surfaces().iter().map(|&s| system.surfaces()[s as usize].name.clone()).collect();
         let b: Vec<f64> = inter.solution.radiosity.iter().step_by(2).copied().collect();
-        Some((names, PyArray1::from_vec(py, b), PyArray1::from_slice(py, &system.patch_areas())))
+        Some((names, PyArray1::from_vec(py, b), PyArray1::from_slice(py, system.patch_areas())))
     }
     /// Writes the files of `lampyr run --out` into `folder` (created if missing); returns their names.
     fn write(&self, py: Python<'_>, folder: PathBuf) -> PyResult<Vec<String>> {

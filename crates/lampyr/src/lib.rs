@@ -7,9 +7,10 @@
 //! catalogue of closed forms ([`validation`]); light from lamps onto receivers, the lamps'
 //! self-interception and far field ([`lighting`]); interreflection between all surfaces, rooms and
 //! work planes ([`radiosity`]); lamps' intensity distributions and their IES and
-//! EULUMDAT files ([`photometry`]); scene files ([`scene_file`]) and whole studies with their report
-//! and files ([`study`]); PNG pictures of results ([`render`]); and its errors ([`error`]).
-//! It knows nothing of a terminal or of Python.
+//! EULUMDAT files ([`photometry`]); PNG pictures of results ([`render`]); one progress reporter for
+//! long work ([`progress`]); and its errors ([`error`]). Scene files and whole studies stand above
+//! it, in the crate `lampyr-study` (`docs/architecture.md`). It knows nothing of a terminal or of
+//! Python.
 //!
 //! Units: lengths in metres, areas in m², form factors dimensionless, intensities in cd, fluxes in lm,
 //! illuminances in lx.

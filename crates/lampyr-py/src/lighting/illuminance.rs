@@ -4,7 +4,8 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use super::{
-    check_resolution, emitter as emitter_of, first_stage, method as method_of, PyPointSource, INTERREFLECTION, MAX_SAMPLES,
+    check_resolution, emitter as emitter_of, first_stage, method as method_of, PyPointSource, INTERREFLECTION,
+    MAX_SAMPLES,
 };
 use crate::arrays::points_and_normals;
 use crate::errors;

@@ -132,7 +132,7 @@ fn split_by_line(poly: &[P2], a: P2, b: P2, inside: &mut Vec<P2>, outside: &mut 
     }
 }
 
-/// Scratch space and the result of [`visible_parts`]: the visible region of a convex target
+/// Scratch space and the result of the visible-part clipping: the visible region of a convex target
 /// polygon as convex pieces in its own plane.
 #[derive(Default)]
 pub struct VisibleRegion {

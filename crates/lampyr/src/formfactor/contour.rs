@@ -80,7 +80,7 @@ impl Edge {
     }
 }
 
-/// ∫_{[a,b]} ∫_{[c,d]} ln r dx₁·dx₂ for two straight edges, m².
+/// ∫ over edge ab ∫ over edge cd of ln r dx₁·dx₂ for two straight edges, m².
 pub fn edge_pair_log_integral(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
     edge_pair(&Edge::new(a, b), &Edge::new(c, d))
 }

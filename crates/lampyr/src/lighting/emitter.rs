@@ -194,7 +194,8 @@ mod tests {
         let mesh = rectangle(1.0, 1.0, 1, 1).unwrap();
         let e = EmitterSpec::flux(-5.0).emitter(mesh.clone()).unwrap_err().to_string();
         assert!(e.contains("flux_lm: the flux must be positive and finite, got -5"), "{e}");
-        let spec = EmitterSpec { emission: Emission::Exitance(PerTriangle::Each(vec![1.0, -1.0])), ..EmitterSpec::flux(1.0) };
+        let spec =
+            EmitterSpec { emission: Emission::Exitance(PerTriangle::Each(vec![1.0, -1.0])), ..EmitterSpec::flux(1.0) };
         let e = spec.emitter(mesh.clone()).unwrap_err().to_string();
         assert!(e.contains("exitance of triangle 1 is negative"), "{e}");
         let spec = EmitterSpec { reflectance: PerTriangle::Each(vec![0.5]), ..EmitterSpec::flux(1.0) };

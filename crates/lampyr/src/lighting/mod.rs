@@ -5,7 +5,7 @@
 //! - [`sources`]: surface emitters (exitance per triangle), point sources, occluders.
 //! - [`focused`]: point form factors to the visible parts of the emitters from one view aimed at
 //!   them (exact for triangles in full view).
-//! - [`illuminance`]: E = Σ_t M_t F_t + Σ_s I_s cos θ / d², lx, at many points in parallel.
+//! - [`mod@illuminance`]: E = Σ_t M_t F_t + Σ_s I_s cos θ / d², lx, at many points in parallel.
 //! - [`interception`]: the share of emitted flux that lands on the lamp itself, and what escapes
 //!   when the tube reflects and transmits.
 //! - [`intensity`]: I(C, γ) = Σ_t L_t A_t,visible,projected(ω), cd.
