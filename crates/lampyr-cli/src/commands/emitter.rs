@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use lampyr::lighting::intensity::intensity_distribution;
-use lampyr::lighting::interception::{interception, InterceptionParams};
+use lampyr::lighting::emitter::INTERREFLECTION_STAGE;
+use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
-    emitting_triangles, illuminance, uniform_exitance, IlluminanceMethod, IlluminanceParams, LightScene, SurfaceSource,
+    illuminance, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
 };
 use lampyr::photometry::eulumdat::{LampSet, LdtFile};
 use lampyr::photometry::ies::{file_generation_type, IesFile};
@@ -53,19 +54,25 @@ impl EmitterArgs {
             self.resolution
         );
         let mesh = read_mesh(&self.emitter, &self.unit)?;
-        let emitting = emitting_triangles(&mesh, &self.emit_objects)
-            .with_context(|| format!("choosing the emitter of {}", self.emitter.display()))?;
-        let exitance = uniform_exitance(&mesh, &emitting, self.flux).map_err(|e| anyhow::anyhow!("--flux: {e}"))?;
-        let blocker_refs: Vec<&Mesh> = blockers.iter().collect();
-        let mut scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &blocker_refs, vec![])?;
-        if self.reflectance != 0.0 || self.transmittance != 0.0 {
-            let rho: Vec<f64> = emitting.iter().map(|&e| if e { self.reflectance } else { 0.0 }).collect();
-            let tau: Vec<f64> = emitting.iter().map(|&e| if e { self.transmittance } else { 0.0 }).collect();
-            let spinner = crate::progress::spinner("interreflection within the lamp");
-            let found = interception(&scene, &rho, &tau, &InterceptionParams::default(), &Silent)?;
+        let spec = EmitterSpec {
+            emission: Emission::Flux(self.flux),
+            emit_objects: self.emit_objects.clone(),
+            reflectance: PerTriangle::Uniform(self.reflectance),
+            transmittance: PerTriangle::Uniform(self.transmittance),
+            interception: InterceptionParams::default(),
+        };
+        let emitter = spec.emitter(mesh).map_err(|e| {
+            // The option of this command that sets the flux is --flux.
+            let message = e.to_string().replace("flux_lm:", "--flux:");
+            anyhow::anyhow!("the emitter {}: {message}", self.emitter.display())
+        })?;
+        let blockers: Vec<&Mesh> = blockers.iter().collect();
+        let spinner = emitter.interreflects().then(|| crate::progress::spinner(INTERREFLECTION_STAGE));
+        let scene = emitter.light_scene(&blockers, vec![], &Silent)?;
+        if let Some(spinner) = spinner {
             spinner.finish_and_clear();
-            scene.set_exitance(&found.exitance)?;
         }
+        let mesh = emitter.mesh;
         Ok((mesh, scene))
     }
 }

@@ -1,5 +1,8 @@
 //! Checks of a parsed scene that need no file: ranges, keys that exclude or need each other, keys
 //! that do not apply, unique names, one kind of emission. Each error names the key and its line.
+//!
+//! Longer than most files (about 800 lines, 210 of them tests): one concern whose parts share
+//! its private helpers; the tests beside them check each case the file handles.
 
 use super::locate::Context;
 use super::raw::{GeneratorKind, RawGenerator, RawPointSource, RawReceiver, RawScene, RawSurface, RawTransform, Shape};

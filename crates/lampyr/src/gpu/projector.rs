@@ -1,4 +1,8 @@
 //! Batches of projection solids rendered and weighted on the graphics card.
+//!
+//! Longer than most files (about 700 lines, no tests here: they are in `gpu/tests.rs`): the atlas,
+//! the render and compute passes and the read-back are one pipeline whose buffers must agree; split
+//! across files they would have to share every layout constant.
 
 use std::sync::mpsc;
 

@@ -1,5 +1,8 @@
 //! glTF 2.0 reader: .gltf (JSON, with external or embedded base64 buffers) and .glb (binary).
 //!
+//! Longer than most files (about 800 lines, 300 of them tests): one reader of one format, whose
+//! node walk, accessors and buffer bounds are checked together against hostile files.
+//!
 //! The node graph is walked from the default scene's roots (or every scene's roots, or every node
 //! that is nobody's child when there is no scene) with an explicit stack; a node reached twice
 //! (a cycle, or a node with two parents) or nesting deeper than [`MAX_NODE_DEPTH`] is an error.

@@ -1,5 +1,8 @@
 //! A luminous intensity distribution I(C, γ) in cd on a grid of C planes and γ angles.
 //!
+//! Its length (about 700 lines) is a third tests: the conventions, symmetries and interpolation
+//! below are checked against each other in one place.
+//!
 //! # Convention: the CIE C-γ system (type C photometry)
 //!
 //! In the luminaire's photometric frame, the z axis points up; γ = 0° is straight down along −z (nadir),

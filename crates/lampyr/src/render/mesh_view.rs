@@ -26,6 +26,9 @@
 //! A triangle's colour is the colour map's at its value (grey for NaN), times a flat Lambert term
 //! so that the shape reads: shade = A + (1 − A) |n·l| with A = [`AMBIENT`], n the triangle's unit
 //! normal and l a light over the viewer's left shoulder, l = normalise(d + ½ up' − ⅓ right).
+//!
+//! Longer than most files (about 700 lines, 280 of them tests): one concern whose parts share
+//! its private helpers; the tests beside them check each case the file handles.
 
 use glam::DVec3;
 
