@@ -4,14 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::emitter::INTERREFLECTION_STAGE;
+use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
     illuminance, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
 };
-use lampyr::photometry::eulumdat::{LampSet, LdtFile};
-use lampyr::photometry::ies::{file_generation_type, IesFile};
+use lampyr::photometry::computed::{today, ComputedLamp};
 use lampyr::progress::Silent;
 use lampyr::Mesh;
 
@@ -187,29 +186,20 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
     let progress = crate::progress::BarProgress(&bar);
     let d = intensity_distribution(&scene, args.c_step, args.gamma_step, None, args.emitter.resolution, &progress)?;
     bar.finish_and_clear();
-    let name = mesh.name.clone();
+    let bounds = mesh.bounds();
+    let computed = ComputedLamp {
+        name: mesh.name.clone(),
+        flux: args.emitter.flux,
+        flux_unit: "lm".into(),
+        input_watts: None,
+        size_m: bounds.max - bounds.min,
+        issue_date: today(),
+    };
     if extension.as_deref() == Some("ies") {
-        let mut ies = IesFile::new(d.clone());
-        ies.set_keyword("TEST", "computed by lampyr (no measurement)");
-        ies.set_keyword("TESTLAB", "lampyr");
-        ies.set_keyword("ISSUEDATE", concat!("lampyr ", env!("CARGO_PKG_VERSION")));
-        ies.set_keyword("MANUFAC", "lampyr lamp model");
-        ies.set_keyword("LUMINAIRE", name);
-        ies.file_generation_type = file_generation_type::COMPUTER_SIMULATION;
-        ies.write(&args.output)?;
+        computed.ies(&d).write(&args.output)?;
     } else {
-        let set = LampSet {
-            count: 1,
-            lamp_type: name.clone(),
-            total_flux: args.emitter.flux,
-            colour: String::new(),
-            colour_rendering: String::new(),
-            wattage: 0.0,
-        };
-        let mut ldt = LdtFile::new(&d, set)?;
-        ldt.company = "lampyr".into();
-        ldt.luminaire_name = name;
-        ldt.write(&args.output)?;
+        let file_name = args.output.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        computed.ldt(&d, &file_name)?.write(&args.output)?;
     }
     crate::outln!(
         "{}: I max {:.2} cd, nadir {:.2} cd; ∮ I dω = {:.2} lm of {:.2} lm emitted ({:.2} %)",

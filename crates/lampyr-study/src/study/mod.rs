@@ -30,6 +30,8 @@ pub struct LampResult {
     pub surfaces: Vec<String>,
     /// Every source triangle (all triangles of the emitting surfaces), for pictures and PLY files.
     pub mesh: Mesh,
+    /// Rated input power of the lamps, W, where every emitting surface is a preset lamp.
+    pub input_watts: Option<f64>,
     /// Flux leaving the emitting triangles, Σ M A, lm.
     pub flux: f64,
     /// Area of the emitting triangles, m².
@@ -203,7 +205,10 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         let mut reflectance = Vec::new();
         let mut transmittance = Vec::new();
         let mut names = Vec::new();
+        // The lamps' rated power, where every emitting surface is a preset lamp.
+        let mut input_watts = Some(0.0);
         for (s, _) in setup.surfaces.iter().zip(&is_source).filter(|(_, &src)| src) {
+            input_watts = input_watts.zip(s.lamp.as_ref().and_then(|l| l.nominal_power_w())).map(|(a, b)| a + b);
             mesh.append(&s.mesh);
             reflectance.extend(&s.reflectance);
             transmittance.extend(&s.transmittance);
@@ -224,6 +229,7 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         let mut result = LampResult {
             surfaces: names,
             mesh,
+            input_watts,
             flux,
             emitting_area,
             interception: None,

@@ -20,8 +20,7 @@ use crate::scene_file::{GridShape, ReceiverSetup};
 use lampyr::geometry::DVec3;
 use lampyr::io::atomic::remove_stale_temporaries;
 use lampyr::io::{write_atomically, write_ply_with_values};
-use lampyr::photometry::eulumdat::{LampSet, LdtFile};
-use lampyr::photometry::ies::{file_generation_type, IesFile, LuminousOpening};
+use lampyr::photometry::computed::{today, ComputedLamp};
 use lampyr::{Error, Mesh, MeshBuilder, Result};
 
 /// Writes every file the study's output options ask for into `folder` (created if missing) and
@@ -40,38 +39,21 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
 
     if let (Some(intensity), Some(lamp)) = (&study.intensity, &study.lamp) {
         let d = &intensity.distribution;
-        let name = lamp.surfaces.join("+");
         let bounds = lamp.mesh.bounds();
-        let size = bounds.max - bounds.min;
+        let computed = ComputedLamp {
+            name: lamp.surfaces.join("+"),
+            flux: lamp.flux,
+            flux_unit: u.flux.to_string(),
+            input_watts: lamp.input_watts,
+            size_m: bounds.max - bounds.min,
+            issue_date: today(),
+        };
         if out.ies {
-            let mut ies = IesFile::new(d.clone());
-            ies.set_keyword("TEST", "computed by lampyr (no measurement)");
-            ies.set_keyword("TESTLAB", "lampyr");
-            ies.set_keyword("ISSUEDATE", concat!("lampyr ", env!("CARGO_PKG_VERSION")));
-            ies.set_keyword("MANUFAC", "lampyr lamp model");
-            ies.set_keyword("LUMINAIRE", name.clone());
-            ies.set_keyword("LAMP", format!("{name}, {:.1} {}", lamp.flux, u.flux));
-            ies.file_generation_type = file_generation_type::COMPUTER_SIMULATION;
-            ies.opening = LuminousOpening::vertical_cylinder(size.x.max(size.y), size.z);
-            let path = folder.join(names::IES);
-            ies.write(&path)?;
+            computed.ies(d).write(folder.join(names::IES))?;
             files.push(names::IES.into());
         }
         if out.ldt {
-            let set = LampSet {
-                count: 1,
-                lamp_type: name.clone(),
-                total_flux: lamp.flux,
-                colour: String::new(),
-                colour_rendering: String::new(),
-                wattage: 0.0,
-            };
-            let mut ldt = LdtFile::new(d, set)?;
-            ldt.company = "lampyr".into();
-            ldt.luminaire_name = name.clone();
-            ldt.file_name = names::LDT.into();
-            ldt.date_user = concat!("lampyr ", env!("CARGO_PKG_VERSION")).into();
-            ldt.write(folder.join(names::LDT))?;
+            computed.ldt(d, names::LDT)?.write(folder.join(names::LDT))?;
             files.push(names::LDT.into());
         }
     }

@@ -199,6 +199,15 @@ impl Lamp {
             Lamp::Globe(l) => l.nominal_flux_lm(),
         }
     }
+    /// Rated input power of the preset, W (None for a custom lamp).
+    pub fn nominal_power_w(&self) -> Option<f64> {
+        match self {
+            Lamp::Spiral(l) => l.nominal_power_w,
+            Lamp::UTube(l) => l.nominal_power_w,
+            Lamp::Straight(l) => l.nominal_power_w,
+            Lamp::Globe(l) => l.nominal_power_w,
+        }
+    }
     /// The kind's name: "spiral", "u-tube", "straight" or "globe".
     pub fn kind(&self) -> &'static str {
         match self {

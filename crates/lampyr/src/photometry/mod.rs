@@ -6,11 +6,13 @@
 //! - [`ies`]: IES LM-63-2019 writer; reader of LM-63-2019, -2002, -1995 and -1991 files.
 //! - [`eulumdat`]: EULUMDAT (.ldt) writer and reader.
 //! - [`point_source`]: E = I cos θ / d² from a point source with a distribution.
+//! - [`computed`]: the IES and EULUMDAT files of a lamp lampyr computed, alike from every command.
 //!
 //! Units: intensities in cd (EULUMDAT's cd/klm converted with the lamp flux), fluxes in lm, angles in
 //! degrees, lengths in metres (EULUMDAT's millimetres and IES feet converted where said), illuminance in lx.
 //! Readers never panic: every error names the file and the line.
 
+pub mod computed;
 pub mod distribution;
 pub mod eulumdat;
 pub mod ies;
