@@ -11,6 +11,8 @@ use pyo3::types::{PyBytes, PyDict, PyString};
 
 use crate::arrays::{array_2d, vectors};
 use crate::errors;
+use crate::mesh::PyMesh;
+use lampyr::photometry::computed::{today, ComputedLamp};
 use lampyr::photometry::eulumdat::{LuminaireDimensions, LuminousArea};
 use lampyr::photometry::ies::{file_generation_type, REQUIRED_KEYWORDS};
 use lampyr::photometry::{IesFile, IesVersion, IntensityDistribution, LampSet, LdtFile, Symmetry};
@@ -241,7 +243,7 @@ fn version_name(v: IesVersion) -> &'static str {
 fn default_keywords(ies: &mut IesFile, luminaire: &str) {
     ies.set_keyword("TEST", "computed by lampyr (no measurement)");
     ies.set_keyword("TESTLAB", "lampyr");
-    ies.set_keyword("ISSUEDATE", concat!("lampyr ", env!("CARGO_PKG_VERSION")));
+    ies.set_keyword("ISSUEDATE", today());
     ies.set_keyword("MANUFAC", "lampyr lamp model");
     if !luminaire.is_empty() {
         ies.set_keyword("LUMINAIRE", luminaire);
@@ -633,41 +635,35 @@ fn read_photometry(py: Python<'_>, path: PathBuf) -> PyResult<PyDistribution> {
 }
 
 /// Writes `distribution` (cd) as .ies (LM-63-2019) or .ldt (EULUMDAT) by the extension, with the
-/// header `lampyr photometry` writes: `name` as the luminaire, `flux_lm` the lamp flux (lm) that
-/// sets EULUMDAT's cd/klm (default: the distribution's own Φ).
+/// header `lampyr photometry` writes (`photometry::computed`): `name` as the luminaire, `flux_lm`
+/// the lamp flux (lm) that sets EULUMDAT's cd/klm (default: the distribution's own Φ), today's
+/// date, and the luminous dimensions of `emitter` (a mesh, m) where it is given.
 #[pyfunction]
-#[pyo3(signature = (path, distribution, flux_lm = None, name = "lamp"))]
+#[pyo3(signature = (path, distribution, flux_lm = None, name = "lamp", emitter = None))]
 fn write_photometry(
     py: Python<'_>,
     path: PathBuf,
     distribution: PyRef<'_, PyDistribution>,
     flux_lm: Option<f64>,
     name: &str,
+    emitter: Option<PyRef<'_, PyMesh>>,
 ) -> PyResult<()> {
     let ldt = is_ldt(&path)
         .ok_or_else(|| errors::parameter(py, format!("{}: the output must end in .ies or .ldt", path.display())))?;
     let d = distribution.inner.clone();
-    let name = name.to_string();
-    errors::detached(py, move || {
-        if ldt {
-            let set = LampSet {
-                count: 1,
-                lamp_type: name.clone(),
-                total_flux: flux_lm.unwrap_or_else(|| d.total_flux()),
-                colour: String::new(),
-                colour_rendering: String::new(),
-                wattage: 0.0,
-            };
-            let mut ldt = LdtFile::new(&d, set)?;
-            ldt.company = "lampyr".into();
-            ldt.luminaire_name = name;
-            ldt.write(&path)
-        } else {
-            let mut ies = IesFile::new(d);
-            default_keywords(&mut ies, &name);
-            ies.write(&path)
-        }
-    })
+    let size_m = emitter.map_or(lampyr::geometry::DVec3::ZERO, |m| {
+        let b = m.inner.bounds();
+        b.max - b.min
+    });
+    let computed = ComputedLamp {
+        name: name.to_string(),
+        flux: flux_lm.unwrap_or_else(|| d.total_flux()),
+        flux_unit: "lm".into(),
+        input_watts: None,
+        size_m,
+        issue_date: today(),
+    };
+    errors::detached(py, move || if ldt { computed.ldt(&d, "")?.write(&path) } else { computed.ies(&d).write(&path) })
 }
 
 /// The keywords an IES LM-63-2019 file must carry.

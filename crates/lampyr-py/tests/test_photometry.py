@@ -110,8 +110,8 @@ def test_python_writes_the_files_the_command_line_writes(cli, tmp_path):
     cli("photometry", tmp_path / "globe.obj", "--flux", "1000", "--c-step", "30", "--gamma-step", "15", "-o", tmp_path / "cli.ldt")
     globe = lampyr.Mesh.load(tmp_path / "globe.obj")
     d = lampyr.intensity_distribution(globe, flux_lm=1000.0, c_step=30.0, gamma_step=15.0)
-    lampyr.write_photometry(tmp_path / "py.ies", d, flux_lm=1000.0, name=globe.name)
-    lampyr.write_photometry(tmp_path / "py.ldt", d, flux_lm=1000.0, name=globe.name)
+    lampyr.write_photometry(tmp_path / "py.ies", d, flux_lm=1000.0, name=globe.name, emitter=globe)
+    lampyr.write_photometry(tmp_path / "py.ldt", d, flux_lm=1000.0, name=globe.name, emitter=globe)
     assert (tmp_path / "py.ies").read_bytes() == (tmp_path / "cli.ies").read_bytes()
     assert (tmp_path / "py.ldt").read_bytes() == (tmp_path / "cli.ldt").read_bytes()
     # A convex globe: I = Φ / 4π everywhere.

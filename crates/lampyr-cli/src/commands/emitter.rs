@@ -198,8 +198,7 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
     if extension.as_deref() == Some("ies") {
         computed.ies(&d).write(&args.output)?;
     } else {
-        let file_name = args.output.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        computed.ldt(&d, &file_name)?.write(&args.output)?;
+        computed.ldt(&d, "")?.write(&args.output)?;
     }
     crate::outln!(
         "{}: I max {:.2} cd, nadir {:.2} cd; ∮ I dω = {:.2} lm of {:.2} lm emitted ({:.2} %)",

@@ -446,7 +446,11 @@ class LdtFile:
 
 def read_photometry(path: _Path) -> IntensityDistribution: ...
 def write_photometry(
-    path: _Path, distribution: IntensityDistribution, flux_lm: Optional[float] = None, name: str = "lamp"
+    path: _Path,
+    distribution: IntensityDistribution,
+    flux_lm: Optional[float] = None,
+    name: str = "lamp",
+    emitter: Optional[Mesh] = None,
 ) -> None: ...
 def ies_required_keywords() -> list[str]: ...
 

@@ -46,7 +46,8 @@ impl ComputedLamp {
         ies.set_keyword("LAMP", format!("{}, {:.1} {}", self.name, self.flux, self.flux_unit));
         ies.file_generation_type = file_generation_type::COMPUTER_SIMULATION;
         let (diameter, height) = self.cylinder();
-        ies.opening = LuminousOpening::vertical_cylinder(diameter, height);
+        ies.opening =
+            if diameter > 0.0 { LuminousOpening::vertical_cylinder(diameter, height) } else { LuminousOpening::POINT };
         ies.input_watts = self.input_watts.unwrap_or(0.0);
         ies
     }
