@@ -15,5 +15,5 @@ venv="$here/.venv"
 
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-(cd "$root" && cargo run --quiet -p lampyr --example write_photometry -- "$out" >/dev/null)
+(cd "$root" && cargo run --release --quiet --example write_photometry -- "$out" >/dev/null)
 "$venv/bin/python" "$here/check_luxpy.py" "$out"
