@@ -2,6 +2,9 @@
 //! `make_corpus.py`), each with the error it must give: the file's name, the line and the key at
 //! fault, and what is wrong. Every scene file of the corpus must be listed here.
 
+#[path = "../../lampyr/tests/support/expected_errors.rs"]
+mod expected_errors;
+
 use std::path::{Path, PathBuf};
 
 use lampyr_study::scene_file::SceneFile;
@@ -28,22 +31,11 @@ const BROKEN: &[(&str, &str)] = &[
 
 #[test]
 fn every_broken_scene_file_gives_its_error_naming_the_file_line_and_key() {
-    let mut wrong = Vec::new();
-    for &(name, expected) in BROKEN {
-        let path = corpus().join(name);
-        let message = match SceneFile::read(&path).and_then(|s| s.build()) {
+    let wrong =
+        expected_errors::mismatches(&corpus(), BROKEN, |path| match SceneFile::read(path).and_then(|s| s.build()) {
             Ok(_) => "(read without error)".to_string(),
             Err(e) => e.to_string(),
-        };
-        let want = format!("{}{expected}", path.display());
-        let fits = match want.split_once('…') {
-            Some((start, end)) => message.starts_with(start) && message[start.len()..].ends_with(end),
-            None => message == want,
-        };
-        if !fits {
-            wrong.push(format!("{name}:\n   got  {message}\n   want {want}"));
-        }
-    }
+        });
     assert!(wrong.is_empty(), "{} of {} files gave another message:\n{}", wrong.len(), BROKEN.len(), wrong.join("\n"));
 }
 

@@ -5,6 +5,9 @@
 //! Every file of the corpus must be listed here, but the scene files, which the studies crate reads
 //! (`crates/lampyr-study/tests/broken_scene_files.rs`).
 
+#[path = "support/expected_errors.rs"]
+mod expected_errors;
+
 use std::path::{Path, PathBuf};
 
 use lampyr::io::{load_mesh, LoadOptions};
@@ -17,13 +20,12 @@ fn corpus() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/broken")
 }
 
-/// The error reading `name` of the corpus gives, by the reader its extension names.
-fn error_of(name: &str) -> String {
-    let path = corpus().join(name);
+/// The error reading the file at `path` gives, by the reader its extension names.
+fn error_of(path: &Path) -> String {
     let result: lampyr::Result<()> = match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
-        "ies" => IesFile::read(&path).map(drop),
-        "ldt" => LdtFile::read(&path).map(drop),
-        _ => load_mesh(&path, LoadOptions::default()).map(drop),
+        "ies" => IesFile::read(path).map(drop),
+        "ldt" => LdtFile::read(path).map(drop),
+        _ => load_mesh(path, LoadOptions::default()).map(drop),
     };
     match result {
         Ok(()) => "(read without error)".to_string(),
@@ -103,19 +105,7 @@ const BROKEN: &[(&str, &str)] = &[
 
 #[test]
 fn every_broken_file_gives_its_error_naming_the_file_and_the_element() {
-    let mut wrong = Vec::new();
-    for &(name, expected) in BROKEN {
-        let path = corpus().join(name);
-        let message = error_of(name);
-        let want = format!("{}{expected}", path.display());
-        let fits = match want.split_once('…') {
-            Some((start, end)) => message.starts_with(start) && message[start.len()..].ends_with(end),
-            None => message == want,
-        };
-        if !fits {
-            wrong.push(format!("{name}:\n   got  {message}\n   want {want}"));
-        }
-    }
+    let wrong = expected_errors::mismatches(&corpus(), BROKEN, error_of);
     assert!(wrong.is_empty(), "{} of {} files gave another message:\n{}", wrong.len(), BROKEN.len(), wrong.join("\n"));
 }
 
