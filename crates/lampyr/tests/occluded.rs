@@ -19,10 +19,11 @@ mod cases;
 
 use cases::*;
 use lampyr::formfactor::analytic::{clip_polygon, VisibleRegion};
-use lampyr::formfactor::area::{view_factor, AreaParams};
+use lampyr::formfactor::area::{view_factor, view_factor_with, AreaParams};
 use lampyr::formfactor::{point_view_factor, Method, PointMethodParams};
 use lampyr::geometry::DVec3;
 use lampyr::mesh::NO_MATERIAL;
+use lampyr::progress::{Counter, Silent};
 use lampyr::validation::Geometry;
 use lampyr::{Mesh, MeshBuilder, Scene};
 use std::f64::consts::PI;
@@ -521,4 +522,53 @@ fn a_box_with_a_baffle_closes_for_the_sampling_methods() {
         let tolerance = if method == Method::Hemicube { 5e-6 } else { 1e-12 };
         assert!((everything - 1.0).abs() < tolerance, "{method}: {everything}");
     }
+}
+
+#[test]
+fn doubling_the_subdivision_of_shaded_pairs_bounds_the_error_it_leaves() {
+    // What `lampyr view-factor` reports: the value at twice the subdivision, and its change as the
+    // error. Measured (centred, off-centre blocker): estimates 5.5e-4 and 8.1e-6 of F, errors of
+    // the finer value 1.1e-5 and 2.4e-6.
+    for blocker in PARTIAL_BLOCKERS {
+        let case = parallel_squares_blocked(Some(blocker));
+        let exact = case.exact.unwrap();
+        let p = params(Method::Analytic, None);
+        let at = |scale| view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &p, scale, &Silent).unwrap();
+        let ((coarse, tally), (fine, fine_tally)) = (at(1), at(2));
+        assert_eq!(coarse, area_factor(&case, Method::Analytic, None));
+        assert!(tally.shaded_pairs > 0 && tally.shaded_pairs == fine_tally.shaded_pairs, "{tally:?}");
+        assert_eq!(fine_tally.subdivision, (2 * tally.subdivision.0, 2 * tally.subdivision.1));
+        let estimate = (fine - coarse).abs();
+        assert!((fine - exact).abs() <= estimate, "{}: {fine} ± {estimate:e} vs {exact}", case.name);
+    }
+    // In full view nothing is integrated over the source.
+    let free = parallel_squares_blocked(None);
+    let (f, tally) =
+        view_factor_with(&free.scene, free.from.clone(), free.to.clone(), &params(Method::Analytic, None), 1, &Silent)
+            .unwrap();
+    assert_eq!((tally.shaded_pairs, tally.subdivision), (0, (0, 0)));
+    assert!(relative(f, free.exact.unwrap()).abs() < 1e-12);
+}
+
+#[test]
+fn a_mesh_seen_from_itself_is_sampled_at_one_point_set_a_triangle_and_can_be_stopped() {
+    // The target lies at every distance from the source, so no subdivision by distance applies:
+    // 7 points a triangle. Measured on the 90° groove cut into 3 × 3 quads a plate: hemicube
+    // +2.8e-4, cubic tetrahedron +1.3e-5, hemisphere −1.3e-5 of C-14.
+    let c14 = Geometry::PerpendicularRectangles { l: 1.0, w: 1.0, h: 1.0 }.closed_form();
+    let case = v_groove_self(90.0, 1.0, 1.0, 3);
+    for method in SAMPLING {
+        let progress = Counter::default();
+        let (f, tally) =
+            view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &params(method, None), 1, &progress)
+                .unwrap();
+        assert_eq!(tally.points, 7 * case.from.len() as u64);
+        assert_eq!(progress.done.load(std::sync::atomic::Ordering::Relaxed), case.from.len() as u64);
+        assert!(relative(f, c14).abs() < 1e-3, "{method}: {f} vs {c14}");
+    }
+    let stop = Counter::default();
+    stop.cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+    let stopped =
+        view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &params(Method::Analytic, None), 1, &stop);
+    assert!(matches!(stopped, Err(lampyr::Error::Cancelled)));
 }

@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use lampyr::progress::Progress;
 use lampyr_study::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
+use lampyr_study::study::report::percent;
 use lampyr_study::study::{memory_need, output::write_outputs, run as run_study};
 
 #[derive(clap::Args)]
@@ -156,11 +157,11 @@ pub fn run_and_report(
             lamp.mesh.len()
         );
         if let Some(i) = &lamp.interception {
-            crate::outln!("  self-interception        {:8.3} %", 100.0 * i.self_interception);
+            crate::outln!("  self-interception        {:>10}", percent(i.self_interception, 3));
             crate::outln!(
-                "  escape efficiency        {:8.3} %   (black tube {:.3} %)",
-                100.0 * i.escape_efficiency,
-                100.0 * i.geometric_escape_efficiency
+                "  escape efficiency        {:>10}   (if it were black: {})",
+                percent(i.escape_efficiency, 3),
+                percent(i.geometric_escape_efficiency, 3)
             );
             crate::outln!("  escaped flux             {:8.1} {flux_unit}", i.escaped_flux);
         }

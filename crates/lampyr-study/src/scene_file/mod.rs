@@ -38,6 +38,8 @@ mod validate;
 use std::path::{Path, PathBuf};
 
 pub use default::DEFAULT_SCENE_TOML;
+#[cfg(test)]
+pub(crate) use receiver::grid_frame;
 pub use receiver::{grid_spacing_m, MAX_RECEIVER_POINTS};
 pub use setup::{
     AnalysisOptions, Emission, GridShape, IlluminanceMethod, OutputOptions, PointSourceSetup, RadiosityOptions,

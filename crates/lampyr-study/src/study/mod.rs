@@ -6,6 +6,7 @@
 //! (tube reflectance and transmittance), and the point sources. Interreflection between the lamp and
 //! the other surfaces is not part of this study; every other surface only blocks.
 
+pub mod grid_view;
 pub mod interreflection;
 pub mod names;
 pub mod output;
@@ -39,6 +40,8 @@ pub struct LampResult {
     pub interception: Option<Interception>,
     /// The exitance of each source triangle after interreflection within the lamp, lm/m².
     pub exitance: Vec<f64>,
+    /// Whether each source triangle emits (the tube does, a lamp's base does not).
+    pub emitting: Vec<bool>,
 }
 
 impl LampResult {
@@ -234,6 +237,7 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
             emitting_area,
             interception: None,
             exitance: scene.exitance().to_vec(),
+            emitting: scene.exitance().iter().map(|&m| m > 0.0).collect(),
         };
         if analysis.self_interception {
             let started = Instant::now();

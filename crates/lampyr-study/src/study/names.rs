@@ -5,12 +5,6 @@ use lampyr::{Error, Result};
 
 /// Every number of the study (written last).
 pub const REPORT: &str = "report.json";
-/// The intensity distribution as IES LM-63-2019.
-pub const IES: &str = "lamp.ies";
-/// The intensity distribution as EULUMDAT.
-pub const LDT: &str = "lamp.ldt";
-/// The lamp's triangles with their self-interception and exitance per vertex.
-pub const LAMP_PLY: &str = "lamp.ply";
 /// Every surface of the interreflection with its luminance and illuminance per vertex.
 pub const ROOM_PLY: &str = "room.ply";
 /// The same as binary glTF with vertex colours.
@@ -19,8 +13,45 @@ pub const ROOM_GLB: &str = "room.glb";
 pub const ROOM_PNG: &str = "room.png";
 /// The polar intensity diagram.
 pub const POLAR_PNG: &str = "intensity_polar.png";
-/// The view of the lamp coloured by self-interception.
-pub const LAMP_PNG: &str = "lamp_self_interception.png";
+/// The stem of the lamp's files when it is not one surface's name.
+pub const LAMP: &str = "lamp";
+
+/// The files of the lamp, named after its emitting surface (`panel.ies` for a surface "panel"),
+/// or `lamp.*` when several surfaces emit or the name is one the study's other files take.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LampFiles {
+    /// The intensity distribution as IES LM-63-2019.
+    pub ies: String,
+    /// The intensity distribution as EULUMDAT.
+    pub ldt: String,
+    /// The lamp's triangles with their self-interception and exitance per vertex.
+    pub ply: String,
+    /// The view of the lamp coloured by self-interception.
+    pub self_interception_png: String,
+}
+
+/// The names of the files of a lamp made of the emitting `surfaces`.
+pub fn lamp_files(surfaces: &[String]) -> LampFiles {
+    let stem = match surfaces {
+        [one] if !one.is_empty() => {
+            let stem = file_stem(one);
+            // room.ply and room.png are the interreflection's; illuminance_* (irradiance_*) the receivers'.
+            let taken = ["illuminance_", "irradiance_"].iter().any(|q| stem.starts_with(q));
+            if taken || stem == "room" || stem == "intensity_polar" {
+                LAMP.to_string()
+            } else {
+                stem
+            }
+        }
+        _ => LAMP.to_string(),
+    };
+    LampFiles {
+        ies: format!("{stem}.ies"),
+        ldt: format!("{stem}.ldt"),
+        ply: format!("{stem}.ply"),
+        self_interception_png: format!("{stem}_self_interception.png"),
+    }
+}
 
 /// A receiver's name as a file-name part: letters, digits, '-' and '_' kept, the rest '_'.
 pub fn file_stem(name: &str) -> String {
@@ -66,6 +97,18 @@ mod tests {
         assert_eq!(file_stem("wall-1_a"), "wall-1_a");
         assert_eq!(file_stem(""), "receiver");
         assert_eq!(receiver_stem("illuminance", "desk 1"), "illuminance_desk_1");
+    }
+
+    #[test]
+    fn the_lamp_files_take_the_emitting_surface_s_name_unless_another_file_has_it() {
+        let files = |names: &[&str]| lamp_files(&names.iter().map(|n| n.to_string()).collect::<Vec<_>>());
+        assert_eq!(files(&["panel"]).ies, "panel.ies");
+        assert_eq!(files(&["flat panel"]).self_interception_png, "flat_panel_self_interception.png");
+        assert_eq!(files(&["lamp"]).ldt, "lamp.ldt");
+        assert_eq!(files(&["a", "b"]).ply, "lamp.ply");
+        for taken in ["room", "illuminance_floor", "irradiance_floor", "intensity_polar", ""] {
+            assert_eq!(files(&[taken]).ply, "lamp.ply");
+        }
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //! - `report.json` ([`super::report`]), written last: a report from an earlier run is removed
 //!   before the first file is written, so a folder that holds `report.json` holds the files of a run
 //!   that finished writing (those it lists);
-//! - `lamp.ies` (LM-63-2019) and `lamp.ldt` (EULUMDAT): the intensity distribution;
+//! - `lamp.ies` (LM-63-2019) and `lamp.ldt` (EULUMDAT): the intensity distribution (named after
+//!   the emitting surface where one emits: [`names::lamp_files`]);
 //! - `illuminance_NAME.csv` for every receiver: its points and their illuminance;
 //! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (per-vertex
 //!   `self_interception` and `exitance_lm_m2`) for MeshLab or ParaView;
@@ -48,13 +49,14 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
             size_m: bounds.max - bounds.min,
             issue_date: today(),
         };
+        let names = names::lamp_files(&lamp.surfaces);
         if out.ies {
-            computed.ies(d).write(folder.join(names::IES))?;
-            files.push(names::IES.into());
+            computed.ies(d).write(folder.join(&names.ies))?;
+            files.push(names.ies);
         }
         if out.ldt {
-            computed.ldt(d, names::LDT)?.write(folder.join(names::LDT))?;
-            files.push(names::LDT.into());
+            computed.ldt(d, &names.ldt)?.write(folder.join(&names.ldt))?;
+            files.push(names.ldt);
         }
     }
 
@@ -82,12 +84,9 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         let si = vertex_values(&lamp.mesh, &per_triangle_si);
         let exitance = vertex_values(&lamp.mesh, &lamp.exitance);
         let key = format!("exitance_{}", u.exitance);
-        write_ply_with_values(
-            &folder.join(names::LAMP_PLY),
-            &lamp.mesh,
-            &[("self_interception", &si), (&key, &exitance)],
-        )?;
-        files.push(names::LAMP_PLY.into());
+        let name = names::lamp_files(&lamp.surfaces).ply;
+        write_ply_with_values(&folder.join(&name), &lamp.mesh, &[("self_interception", &si), (&key, &exitance)])?;
+        files.push(name);
     }
     if let (true, Some(inter)) = (out.ply, &study.interreflection) {
         let (mesh, luminance, illuminance) = super::interreflection::room_mesh(inter);

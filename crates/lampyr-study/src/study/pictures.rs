@@ -1,10 +1,12 @@
 //! PNG pictures of a study: a false-colour map of every grid receiver with iso-lux lines and a
-//! colour bar, the polar intensity diagram (C0–C180 and C90–C270, cd/klm), and a view of the lamp
-//! coloured by self-interception; with interreflection, a cut-away view of the room coloured by
-//! illuminance.
+//! colour bar, drawn as a person facing it sees it ([`GridView`]) and saying whether it holds the
+//! interreflected light; the polar intensity diagram (C0–C180 and C90–C270, cd/klm); a view of the
+//! lamp coloured by the self-interception of its emitting triangles (in %, the others grey); with
+//! interreflection, a cut-away view of the room coloured by illuminance.
 
 use std::path::Path;
 
+use super::grid_view::GridView;
 use super::names::{self, receiver_stem};
 use super::report::Units;
 use super::Study;
@@ -20,10 +22,11 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
     let (e_unit, i_unit) = if study.setup.radiometric { ("W/m²", "W/sr/kW") } else { ("lx", "cd/klm") };
     let mut files = Vec::new();
 
-    // Every grid receiver as a map in its own plane.
+    // Every grid receiver as a map, seen from the side it measures, up up, in room coordinates.
+    let light = if study.interreflection.is_some() { "direct and interreflected light" } else { "direct light" };
     for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
         let Some(g) = &setup.grid else { continue };
-        let (hu, hv) = (0.5 * g.size_m[0], 0.5 * g.size_m[1]);
+        let view = GridView::of(g);
         let opts = MapOpts {
             title: format!(
                 "{}: {} (mean {:.1} {e_unit}, U0 {:.2})",
@@ -32,12 +35,14 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                 r.mean,
                 r.uniformity
             ),
+            subtitle: format!("{light}, {}", view.seen_from),
             unit: e_unit.to_string(),
-            u_label: "u (m)".into(),
-            v_label: "v (m)".into(),
+            u_label: view.labels[0].clone(),
+            v_label: view.labels[1].clone(),
+            reversed: view.reversed,
             ..Default::default()
         };
-        let image = illuminance_map(&r.illuminance, g.nx, g.ny, [-hu, hu, -hv, hv], &opts)?;
+        let image = illuminance_map(&view.reorder(&r.illuminance), view.nx, view.ny, view.extent_m, &opts)?;
         let name = format!("{}.png", receiver_stem(u.illuminance_name(), &r.name));
         image.save_png(folder.join(&name))?;
         files.push(name);
@@ -90,15 +95,23 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
 
     if let Some(lamp) = &study.lamp {
         if let Some(i) = &lamp.interception {
-            let values: Vec<f64> = i.patch_of_triangle.iter().map(|&p| i.patch_self_interception[p as usize]).collect();
+            // In %, on the emitting triangles only: the base does not emit, and is grey.
+            let values: Vec<f64> = (i.patch_of_triangle.iter().zip(&lamp.emitting))
+                .map(|(&p, &emits)| if emits { 100.0 * i.patch_self_interception[p as usize] } else { f64::NAN })
+                .collect();
             let opts = MeshViewOpts {
-                title: format!("{}: self-interception {:.1} %", lamp.surfaces.join(" + "), 100.0 * i.self_interception),
-                value_label: "self-interception".into(),
-                range: Some((0.0, values.iter().copied().fold(0.0, f64::max).max(1e-12))),
+                title: format!(
+                    "{}: self-interception {}",
+                    lamp.surfaces.join(" + "),
+                    super::report::percent(i.self_interception, 1)
+                ),
+                value_label: "self-interception (%)".into(),
+                range: Some((0.0, values.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-10))),
                 ..Default::default()
             };
-            mesh_view(&lamp.mesh, &values, &opts)?.save_png(folder.join(names::LAMP_PNG))?;
-            files.push(names::LAMP_PNG.into());
+            let name = names::lamp_files(&lamp.surfaces).self_interception_png;
+            mesh_view(&lamp.mesh, &values, &opts)?.save_png(folder.join(&name))?;
+            files.push(name);
         }
     }
     Ok(files)

@@ -34,6 +34,14 @@ impl Units {
     }
 }
 
+/// A fraction as a percentage with `decimals` decimals and " %" ("12.5 %"); what rounds to zero
+/// prints as "0.000 %", never "-0.000 %".
+pub fn percent(fraction: f64, decimals: usize) -> String {
+    let text = format!("{:.*}", decimals, 100.0 * fraction);
+    let zero = text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
+    format!("{} %", if zero { text.trim_start_matches('-') } else { &text })
+}
+
 /// Finite numbers as numbers, others as null (JSON has no NaN).
 fn num(v: f64) -> Value {
     if v.is_finite() {
@@ -300,4 +308,18 @@ pub fn report(study: &Study, files: &[String]) -> Value {
     root.insert("timings_s".into(), Value::Object(timings));
     root.insert("files".into(), json!(files));
     Value::Object(root)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::percent;
+
+    #[test]
+    fn percentages_round_and_never_show_a_negative_zero() {
+        assert_eq!(percent(0.125, 1), "12.5 %");
+        assert_eq!(percent(1.0, 3), "100.000 %");
+        assert_eq!(percent(-0.0, 3), "0.000 %");
+        assert_eq!(percent(-2e-9, 3), "0.000 %");
+        assert_eq!(percent(-0.02, 1), "-2.0 %");
+    }
 }

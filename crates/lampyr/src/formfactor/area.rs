@@ -17,6 +17,7 @@ use super::quadrature::for_each_triangle_point;
 use super::Method;
 use crate::geometry::DVec3;
 use crate::patch::Patch;
+use crate::progress::{Progress, Silent};
 use crate::Scene;
 
 /// Parameters of an area-to-area computation.
@@ -100,6 +101,46 @@ pub fn polygon_pair_analytic(
     to: PolygonSide<'_>,
     subdivision: Option<usize>,
 ) -> f64 {
+    pair_analytic(occluders, from, to, subdivision, 1, &mut Quadrature::default())
+}
+
+/// What the quadrature over the sources did: with the analytic method, how many pairs some
+/// triangle may shade (integrated over the source; the others are exact contour integrals); with a
+/// sampling method, how many points it sampled; and the smallest and largest subdivision of a
+/// source triangle it used ((0, 0) when none).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Quadrature {
+    pub shaded_pairs: u64,
+    pub points: u64,
+    pub subdivision: (usize, usize),
+}
+
+impl Quadrature {
+    fn used(&mut self, m: usize) {
+        self.subdivision =
+            if self.subdivision.1 == 0 { (m, m) } else { (self.subdivision.0.min(m), self.subdivision.1.max(m)) };
+    }
+    fn merge(mut self, other: Quadrature) -> Quadrature {
+        self.shaded_pairs += other.shaded_pairs;
+        self.points += other.points;
+        if other.subdivision.1 > 0 {
+            self.used(other.subdivision.0);
+            self.used(other.subdivision.1);
+        }
+        self
+    }
+}
+
+/// [`polygon_pair_analytic`] with each shaded source's subdivision (given or chosen) times `scale`,
+/// counting in `tally`.
+fn pair_analytic(
+    occluders: &Occluders,
+    from: PolygonSide<'_>,
+    to: PolygonSide<'_>,
+    subdivision: Option<usize>,
+    scale: usize,
+    tally: &mut Quadrature,
+) -> f64 {
     let (p, np, q, nq) = (from.outline, from.normal, to.outline, to.normal);
     // Each must have some part strictly in front of the other's plane: coplanar polygons
     // (a two-sided plate's faces) exchange nothing.
@@ -114,11 +155,13 @@ pub fn polygon_pair_analytic(
         return polygon_area_factor(&pc, &qc).max(0.0);
     }
     // Shaded: quadrature over the source triangles with the visible part of each target triangle.
+    tally.shaded_pairs += 1;
     let mut region = VisibleRegion::default();
     let mut total = 0.0;
     for src in from.triangles {
         let Some(sp) = front_part(src, q[0], nq) else { continue };
-        let m = subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc)));
+        let m = scale * subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc)));
+        tally.used(m);
         for k in 1..sp.len() - 1 {
             for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| {
                 let mut f = 0.0;
@@ -221,38 +264,60 @@ pub fn view_factor(
     to: std::ops::Range<usize>,
     params: &AreaParams,
 ) -> f64 {
+    view_factor_with(scene, from, to, params, 1, &Silent).map_or(0.0, |(f, _)| f)
+}
+
+/// [`view_factor`] with each source's subdivision (given or chosen) times `scale`, one unit of
+/// `progress` a source triangle and a stop between them ([`crate::Error::Cancelled`]); with what
+/// the analytic method's quadrature did.
+///
+/// With a sampling method a source triangle that is part of the target (the view factor of a mesh
+/// to itself) is sampled at one set of 7 points (times `scale`) unless a subdivision is given: its
+/// target lies at every distance from it, down to its own edges, so that no subdivision by
+/// distance applies, and the sampling error of each point outweighs the quadrature's.
+pub fn view_factor_with(
+    scene: &Scene,
+    from: std::ops::Range<usize>,
+    to: std::ops::Range<usize>,
+    params: &AreaParams,
+    scale: usize,
+    progress: &dyn Progress,
+) -> crate::Result<(f64, Quadrature)> {
     let from_area: f64 = scene.areas[from.clone()].iter().sum();
     if from_area <= 0.0 {
-        return 0.0;
+        return Ok((0.0, Quadrature::default()));
     }
-    let total: f64 = match params.method {
+    let stopped = || if progress.cancelled() { Err(crate::Error::Cancelled) } else { Ok(()) };
+    let (total, tally) = match params.method {
         Method::Analytic => {
             let occluders = Occluders::new(scene);
             from.clone()
                 .into_par_iter()
                 .map(|s| {
+                    stopped()?;
                     let p = &scene.triangles[s];
                     let np = scene.normals[s];
-                    to.clone()
-                        .map(|t| {
-                            if t == s {
-                                return 0.0;
-                            }
-                            let q = &scene.triangles[t];
-                            let id = [t as u32];
-                            let from =
-                                PolygonSide { outline: p, normal: np, triangles: std::slice::from_ref(p), ids: &[] };
-                            let to = PolygonSide {
-                                outline: q,
-                                normal: scene.normals[t],
-                                triangles: std::slice::from_ref(q),
-                                ids: &id,
-                            };
-                            polygon_pair_analytic(&occluders, from, to, params.source_subdivision)
-                        })
-                        .sum::<f64>()
+                    let mut tally = Quadrature::default();
+                    let mut sum = 0.0;
+                    for t in to.clone() {
+                        if t == s {
+                            continue;
+                        }
+                        let q = &scene.triangles[t];
+                        let id = [t as u32];
+                        let from = PolygonSide { outline: p, normal: np, triangles: std::slice::from_ref(p), ids: &[] };
+                        let to = PolygonSide {
+                            outline: q,
+                            normal: scene.normals[t],
+                            triangles: std::slice::from_ref(q),
+                            ids: &id,
+                        };
+                        sum += pair_analytic(&occluders, from, to, params.source_subdivision, scale, &mut tally);
+                    }
+                    progress.advance(1);
+                    Ok((sum, tally))
                 })
-                .sum()
+                .try_reduce(|| (0.0, Quadrature::default()), |a, b| Ok((a.0 + b.0, a.1.merge(b.1))))?
         }
         _ => {
             let mut target_of = vec![u32::MAX; scene.len()];
@@ -263,18 +328,26 @@ pub fn view_factor(
             from.clone()
                 .into_par_iter()
                 .map(|s| {
+                    stopped()?;
                     let tri = scene.triangles[s];
-                    let m = params.source_subdivision.unwrap_or_else(|| {
-                        let c = (tri[0] + tri[1] + tri[2]) / 3.0;
-                        let d = (c - c.clamp(to_bounds.min, to_bounds.max)).length();
-                        auto_subdivision(quadrature_size(&tri), d)
-                    });
+                    let m = scale
+                        * params.source_subdivision.unwrap_or_else(|| {
+                            if to.contains(&s) {
+                                return 1;
+                            }
+                            let c = (tri[0] + tri[1] + tri[2]) / 3.0;
+                            let d = (c - c.clamp(to_bounds.min, to_bounds.max)).length();
+                            auto_subdivision(quadrature_size(&tri), d)
+                        });
                     let mut out = [0.0];
                     sampled_area_factors(scene, &[tri], scene.normals[s], &target_of, params, m, &mut out);
-                    out[0]
+                    progress.advance(1);
+                    let mut tally = Quadrature { points: (7 * m * m) as u64, ..Default::default() };
+                    tally.used(m);
+                    Ok((out[0], tally))
                 })
-                .sum()
+                .try_reduce(|| (0.0, Quadrature::default()), |a, b| Ok((a.0 + b.0, a.1.merge(b.1))))?
         }
     };
-    total / from_area
+    Ok((total / from_area, tally))
 }

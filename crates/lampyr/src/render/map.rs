@@ -38,11 +38,18 @@ pub struct MapOpts {
     pub height: usize,
     /// Written centred at the top; empty for none.
     pub title: String,
+    /// Written centred under the title, smaller (where the plane is seen from, what light it
+    /// holds); empty for none.
+    pub subtitle: String,
     /// The field's unit, written above the colour bar.
     pub unit: String,
     /// Names of the axes, written below the u axis and above the v axis.
     pub u_label: String,
     pub v_label: String,
+    /// Whether the ticks along u and along v are labelled with minus the plot coordinate: the
+    /// named coordinate falls to the right or upward (a wall seen from the front, its room's y
+    /// decreasing to the right). The extent stays increasing.
+    pub reversed: [bool; 2],
     /// Values at the ends of the colour bar; `None` for the smallest and largest finite value.
     pub range: Option<(f64, f64)>,
     /// Iso-line levels; `None` for 5 to 8 nice levels inside the field's range, empty for none.
@@ -60,9 +67,11 @@ impl Default for MapOpts {
             width: 900,
             height: 700,
             title: "Illuminance".into(),
+            subtitle: String::new(),
             unit: "lx".into(),
             u_label: "x (m)".into(),
             v_label: "y (m)".into(),
+            reversed: [false, false],
             range: None,
             levels: None,
             interpolation: Interpolation::Bilinear,
@@ -167,10 +176,10 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
         let x = layout.pixel_of(&extent_m, u, v_min).0.floor() as i64;
         let x = x.min(layout.plot_x + layout.plot_w - 1);
         image.fill_rect(x, axis_y + 1, 1, tick, BLACK);
-        let label = format_tick(u, u_step);
+        let label = format_tick(if opts.reversed[0] { -u } else { u }, u_step);
         image.draw_text_aligned(x, axis_y + 2 * tick, &label, BLACK, opts.font_scale, (HAlign::Centre, VAlign::Top));
     }
-    for (v, label) in v_tick_labels(v_min, v_max, layout.plot_h, opts.font_scale) {
+    for (v, label) in v_tick_labels(v_min, v_max, layout.plot_h, opts.font_scale, opts.reversed[1]) {
         let y = layout.pixel_of(&extent_m, u_min, v).1.floor() as i64;
         let y = y.min(layout.plot_y + layout.plot_h - 1);
         image.fill_rect(layout.plot_x - 1 - tick, y, tick, 1, BLACK);
@@ -192,6 +201,10 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
     if !opts.title.is_empty() {
         let x = opts.width as i64 / 2;
         image.draw_text_aligned(x, 8 * s, &opts.title, BLACK, opts.font_scale + 1, (HAlign::Centre, VAlign::Top));
+    }
+    if !opts.subtitle.is_empty() {
+        let (x, y) = (opts.width as i64 / 2, 8 * s + subtitle_top(opts));
+        image.draw_text_aligned(x, y, &opts.subtitle, BLACK, opts.font_scale, (HAlign::Centre, VAlign::Top));
     }
 
     // The colour bar, with the levels marked.
@@ -300,6 +313,16 @@ fn label_levels(image: &mut Image, layout: &Layout, levels: &[f64], lines: &[Vec
     }
 }
 
+/// Pixels from the title's top to the subtitle's (the title's height and gap).
+fn subtitle_top(opts: &MapOpts) -> i64 {
+    let s = opts.font_scale as i64;
+    if opts.title.is_empty() {
+        0
+    } else {
+        CAP_HEIGHT as i64 * (s + 1) + 8 * s
+    }
+}
+
 /// The smallest and largest finite value (NaN, NaN where there is none).
 fn finite_range(values: &[f64]) -> (f64, f64) {
     let finite = values.iter().copied().filter(|v| v.is_finite());
@@ -311,11 +334,11 @@ fn finite_range(values: &[f64]) -> (f64, f64) {
     }
 }
 
-/// The v axis's ticks and labels for a plot `plot_h` pixels high.
-fn v_tick_labels(v_min: f64, v_max: f64, plot_h: i64, font_scale: usize) -> Vec<(f64, String)> {
+/// The v axis's ticks and labels for a plot `plot_h` pixels high (labels of −v when `reversed`).
+fn v_tick_labels(v_min: f64, v_max: f64, plot_h: i64, font_scale: usize, reversed: bool) -> Vec<(f64, String)> {
     let ticks = nice_ticks(v_min, v_max, (plot_h / (40 * font_scale as i64)).max(2) as usize);
     let step = tick_step(&ticks).unwrap_or(v_max - v_min);
-    ticks.iter().map(|&v| (v, format_tick(v, step))).collect()
+    ticks.iter().map(|&v| (v, format_tick(if reversed { -v } else { v }, step))).collect()
 }
 
 /// The colour bar of a layout.
@@ -353,11 +376,12 @@ fn layout(opts: &MapOpts, extent: &[f64; 4], low: f64, high: f64) -> Result<Layo
     let cap = CAP_HEIGHT as i64 * s;
     let [u_min, u_max, v_min, v_max] = *extent;
     // Room above: title, then the v axis's name and the bar's unit; below: ticks, labels, u's name.
-    let title = if opts.title.is_empty() { 0 } else { CAP_HEIGHT as i64 * (s + 1) + 8 * s };
-    let top = 8 * s + title + cap + 6 * s;
+    let title = subtitle_top(opts);
+    let subtitle = if opts.subtitle.is_empty() { 0 } else { cap + 6 * s };
+    let top = 8 * s + title + subtitle + cap + 6 * s;
     let bottom = 2 * 3 * s + cap + 6 * s + cap + 8 * s;
     let guess_h = opts.height as i64 - top - bottom;
-    let v_labels = v_tick_labels(v_min, v_max, guess_h.max(1), opts.font_scale);
+    let v_labels = v_tick_labels(v_min, v_max, guess_h.max(1), opts.font_scale, opts.reversed[1]);
     let widest_v = v_labels.iter().map(|(_, l)| text_width(l, opts.font_scale)).max().unwrap_or(0) as i64;
     let left = 6 * s + widest_v + 2 * 3 * s + 1;
     let bar = ColourBar {
@@ -447,6 +471,36 @@ mod tests {
         assert!(near(image.get(x1 - 1, y0 + 1).unwrap(), colour(1.0)));
         // The frame is black, one pixel outside the field.
         assert_eq!(image.get(x0 - 1, (y0 + y1) / 2), Some(BLACK));
+    }
+
+    #[test]
+    fn reversed_axes_label_minus_the_coordinate_and_a_subtitle_lowers_the_plot() {
+        let plain = v_tick_labels(1.0, 3.0, 400, 2, false);
+        let reversed = v_tick_labels(1.0, 3.0, 400, 2, true);
+        assert_eq!(plain.iter().map(|t| t.0).collect::<Vec<_>>(), reversed.iter().map(|t| t.0).collect::<Vec<_>>());
+        for ((v, a), (_, b)) in plain.iter().zip(&reversed) {
+            assert_eq!(*a, format_tick(*v, 0.5));
+            assert_eq!(*b, format_tick(-*v, 0.5), "the tick at {v}");
+        }
+        assert!(reversed.iter().any(|(_, l)| l.starts_with('−')));
+        let extent = [0.0, 4.0, 0.0, 4.0];
+        let values = vec![1.0; 16];
+        let opts = MapOpts::default();
+        let with = MapOpts { subtitle: "seen from above".into(), ..opts.clone() };
+        let (a, b) = (layout_of(&values, extent, &opts), layout_of(&values, extent, &with));
+        assert!(b.plot_y + b.plot_h / 2 > a.plot_y + a.plot_h / 2, "{a:?} {b:?}");
+        // The subtitle is drawn: the middle of the rows under the title holds ink only with it.
+        let ink = |o: &MapOpts, l: &Layout| {
+            let image = illuminance_map(&values, 4, 4, extent, o).unwrap();
+            let top = (8 * 2 + subtitle_top(o)) as usize;
+            let rows = top..(top + 2 * CAP_HEIGHT).min(l.plot_y as usize);
+            let columns = o.width / 2 - 50..o.width / 2 + 50;
+            rows.flat_map(|y| columns.clone().map(move |x| (x, y)))
+                .filter(|&(x, y)| image.get(x, y) == Some(BLACK))
+                .count()
+        };
+        assert!(ink(&with, &b) > 50);
+        assert_eq!(ink(&opts, &a), 0);
     }
 
     #[test]
