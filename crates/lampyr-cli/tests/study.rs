@@ -240,3 +240,79 @@ fn the_printed_default_scene_reproduces_the_built_in_one_exactly() {
     let (built_in, printed) = (report("built-in"), report("printed"));
     assert!(built_in == printed, "the reports differ:\n{built_in:#}\n{printed:#}");
 }
+
+/// The picture's pixels of the false-colour map (those of the colour table left of the colour bar),
+/// as (x, y, t) with t in [0, 1].
+fn map_pixels(path: &Path) -> Vec<(usize, usize, f64)> {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buffer = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buffer).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    let table = lampyr::render::colormap::table();
+    let mut out = Vec::new();
+    for y in 0..info.height as usize {
+        for x in 0..(info.width as usize * 2 / 3) {
+            let i = 3 * (x + info.width as usize * y);
+            let rgb = [buffer[i], buffer[i + 1], buffer[i + 2]];
+            if let Some(k) = table.iter().position(|c| *c == rgb) {
+                out.push((x, y, k as f64 / (table.len() - 1) as f64));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_wall_is_drawn_as_seen_from_its_lit_side_and_a_flat_panel_is_no_tube() {
+    // A wall at x = 0 facing −x, lit by a panel above its top and towards +y, which a person
+    // facing the wall (looking along +x) sees at the upper left: +y lies to the left.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("panel.obj"), "v -1 0.3 2.2\nv -1 1.3 2.2\nv -1 1.3 2.4\nv -1 0.3 2.4\nf 1 2 3 4\n")
+        .unwrap();
+    let scene = r#"
+[[surface]]
+name = "panel"
+mesh = "panel.obj"
+emit = { flux_lm = 1000 }
+
+[[receiver]]
+name = "wall"
+kind = "grid"
+centre_m = [0, 0, 1]
+normal = [-1, 0, 0]
+size_m = [2, 2]
+cells = [8, 8]
+
+[analysis]
+photometric_distance = false
+"#;
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let stdout = ok(&lampyr(&["run", "scene.toml", "--out", "out"], dir.path()));
+    // A flat panel: nothing of a tube, and no negative zero.
+    assert!(!stdout.contains("tube") && !stdout.contains("-0.0"), "{stdout}");
+    let line = stdout.lines().find(|l| l.trim_start().starts_with("self-interception")).unwrap();
+    assert!(line.ends_with(" 0.000 %"), "{line}");
+    assert!(stdout.contains("(if it were black: 100.000 %)"), "{stdout}");
+    let out = dir.path().join("out");
+    for name in ["panel.ies", "panel.ldt", "panel.ply", "panel_self_interception.png"] {
+        assert!(out.join(name).is_file(), "{name}");
+    }
+    assert!(!out.join("lamp.ies").exists());
+
+    let pixels = map_pixels(&out.join("illuminance_wall.png"));
+    assert!(pixels.len() > 100_000, "{} map pixels", pixels.len());
+    let (ys, xs): (Vec<usize>, Vec<usize>) = pixels.iter().map(|p| (p.1, p.0)).unzip();
+    let (y_mid, x_mid) = (
+        (ys.iter().min().unwrap() + ys.iter().max().unwrap()) / 2,
+        (xs.iter().min().unwrap() + xs.iter().max().unwrap()) / 2,
+    );
+    let mean = |keep: &dyn Fn(&(usize, usize, f64)) -> bool| {
+        let kept: Vec<f64> = pixels.iter().filter(|p| keep(p)).map(|p| p.2).collect();
+        kept.iter().sum::<f64>() / kept.len() as f64
+    };
+    let (top, bottom) = (mean(&|p| p.1 < y_mid), mean(&|p| p.1 > y_mid));
+    let (left, right) = (mean(&|p| p.0 < x_mid), mean(&|p| p.0 > x_mid));
+    assert!(top > bottom + 0.2, "the light comes from above: top {top}, bottom {bottom}");
+    assert!(left > right + 0.1, "and from +y, on the left: left {left}, right {right}");
+}

@@ -273,6 +273,35 @@ impl PyReceiverReport {
         d.set_item("size_m", g.size_m)?;
         Ok(Some(d))
     }
+    /// A grid as a person facing its measured side sees it (the study's pictures): dict of lx, an
+    /// (ny', nx') array with row 0 at the bottom; x_m (nx',) and y_m (ny',), the cell centres in
+    /// room coordinates along the picture's right and up; x_label and y_label ("y (m)");
+    /// x_reversed and y_reversed (the named coordinate falls to the right or upward); seen_from.
+    /// None for other receivers.
+    #[getter]
+    fn grid_view<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(g) = self.grid() else {
+            return Ok(None);
+        };
+        let view = lampyr_study::study::grid_view::GridView::of(g);
+        let [x0, x1, y0, y1] = view.extent_m;
+        // Picture coordinates, then the named coordinate: minus them where reversed.
+        let centres = |low: f64, high: f64, n: usize, reversed: bool| -> Vec<f64> {
+            let sign = if reversed { -1.0 } else { 1.0 };
+            (0..n).map(|i| sign * (low + (i as f64 + 0.5) * (high - low) / n as f64)).collect()
+        };
+        let d = PyDict::new(py);
+        let values = view.reorder(&self.result().illuminance);
+        d.set_item("lx", PyArray1::from_vec(py, values).reshape([view.ny, view.nx])?)?;
+        d.set_item("x_m", PyArray1::from_vec(py, centres(x0, x1, view.nx, view.reversed[0])))?;
+        d.set_item("y_m", PyArray1::from_vec(py, centres(y0, y1, view.ny, view.reversed[1])))?;
+        d.set_item("x_label", &view.labels[0])?;
+        d.set_item("y_label", &view.labels[1])?;
+        d.set_item("x_reversed", view.reversed[0])?;
+        d.set_item("y_reversed", view.reversed[1])?;
+        d.set_item("seen_from", &view.seen_from)?;
+        Ok(Some(d))
+    }
     /// With interreflection (`[radiosity]`): the direct light alone at each point, (N,) lx (the
     /// other figures are direct plus the light of every surface); None without.
     #[getter]

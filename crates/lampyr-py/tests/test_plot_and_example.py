@@ -61,6 +61,21 @@ def test_the_plots_draw_what_they_are_given(plt, tmp_path):
     floor = scene.run().receiver("floor")
     ax = lampyr.plot.illuminance_map(floor)
     assert np.asarray(ax.collections[0].get_array()).reshape(2, 4) == pytest.approx(floor.grid_lx)
+    # A wall facing −x: its grid's v points down (v = normal × u, u = +y), so the picture turns it
+    # half a turn: up is +z, and +y (the grid's u) lies to the left.
+    wall = lampyr.parse_scene(
+        '[[surface]]\nname = "p"\ngenerator = { kind = "rectangle", width_m = 1, height_m = 1 }\n'
+        'transform = { rotate_deg = [0, -90, 0], translate_m = [-1, 0, 2] }\nemit = { flux_lm = 1000 }\n'
+        '[[receiver]]\nname = "wall"\nkind = "grid"\ncentre_m = [0, 0, 1]\nnormal = [-1, 0, 0]\n'
+        "size_m = [2, 2]\ncells = [4, 3]\n[analysis]\nself_interception = false\nintensity = false\n"
+    ).run().receiver("wall")
+    view = wall.grid_view
+    assert view["lx"] == pytest.approx(wall.grid_lx[::-1, ::-1])
+    assert (view["x_label"], view["y_label"], view["x_reversed"], view["y_reversed"]) == ("y (m)", "z (m)", True, False)
+    assert list(view["x_m"]) == pytest.approx([0.75, 0.25, -0.25, -0.75])
+    assert view["y_m"][0] < view["y_m"][-1] and view["seen_from"] == "seen from the front, looking along +x"
+    ax = lampyr.plot.illuminance_map(wall)
+    assert ax.get_xlim()[0] > ax.get_xlim()[1] and ax.get_xlabel() == "y (m)"
     with pytest.raises(ValueError, match="lux must be"):
         lampyr.plot.illuminance_map([0.0, 1.0], [0.0], np.zeros((2, 2)))
     sphere = lampyr.geodesic_sphere(1.0, 2)

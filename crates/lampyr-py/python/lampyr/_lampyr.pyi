@@ -569,6 +569,8 @@ class ReceiverReport:
     @property
     def grid_frame(self) -> Optional[dict]: ...
     @property
+    def grid_view(self) -> Optional[dict]: ...
+    @property
     def direct_lx(self) -> Optional[_Floats]:
         """With interreflection: the direct light alone at each point, lx."""
     @property

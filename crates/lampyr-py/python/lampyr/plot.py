@@ -47,19 +47,19 @@ def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
 def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap="inferno"):
     """A false-colour map of illuminance on a grid with iso-lux lines and a colour bar in lx.
 
-    Either ``illuminance_map(receiver)`` with a grid ``ReceiverReport`` of ``run()`` (its cell
-    centres along u and v from its centre, m), or ``illuminance_map(x, y, lux)`` with x (nx,) and
+    Either ``illuminance_map(receiver)`` with a grid ``ReceiverReport`` of ``run()``, drawn as
+    ``lampyr run``'s picture is: as a person facing the measured side sees it, up up, the axes in
+    room coordinates (``receiver.grid_view``); or ``illuminance_map(x, y, lux)`` with x (nx,) and
     y (ny,) in m and lux of shape (ny, nx) (``Grid.reshape`` gives it).
     """
     plt = _pyplot()
-    if y is None and lux is None and hasattr(x, "grid_lx"):
+    view = None
+    if y is None and lux is None and hasattr(x, "grid_view"):
         receiver = x
-        if receiver.grid_lx is None:
+        view = receiver.grid_view
+        if view is None:
             raise ValueError(f"receiver {receiver.name!r} is not a grid")
-        (x, y), lux = receiver.grid_uv_m, receiver.grid_lx
-        title = receiver.name
-    else:
-        title = None
+        x, y, lux = view["x_m"], view["y_m"], view["lx"]
     x, y, lux = np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.asarray(lux, dtype=float)
     if lux.shape != (len(y), len(x)):
         raise ValueError(f"lux must be (len(y), len(x)) = ({len(y)}, {len(x)}), got {lux.shape}")
@@ -70,10 +70,16 @@ def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap="inferno"):
         lines = ax.contour(x, y, lux, levels=levels, colors="white", linewidths=0.6)
         ax.clabel(lines, fmt="%.0f")
     ax.set_aspect("equal")
-    ax.set_xlabel("u, m" if title else "x, m")
-    ax.set_ylabel("v, m" if title else "y, m")
-    if title:
-        ax.set_title(title)
+    if view is None:
+        ax.set_xlabel("x, m")
+        ax.set_ylabel("y, m")
+    else:
+        ax.set_xlabel(view["x_label"])
+        ax.set_ylabel(view["y_label"])
+        # The picture's right and up, whichever way the named coordinates run.
+        ax.set_xlim(*sorted(ax.get_xlim(), reverse=view["x_reversed"]))
+        ax.set_ylim(*sorted(ax.get_ylim(), reverse=view["y_reversed"]))
+        ax.set_title(f"{receiver.name}, {view['seen_from']}")
     plt.colorbar(mesh, ax=ax, label="illuminance, lx")
     return ax
 
