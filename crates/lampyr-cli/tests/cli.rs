@@ -36,6 +36,58 @@ fn view_factor_between_parallel_squares_matches_the_closed_form() {
 }
 
 #[test]
+fn the_analytic_method_says_whether_it_is_exact_and_else_the_subdivision_and_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let from = square(dir.path(), "from.obj", 0.0, true);
+    let to = square(dir.path(), "to.obj", 1.0, false);
+    let (from, to) = (from.to_str().unwrap(), to.to_str().unwrap());
+    let out = lampyr(&["view-factor", from, to]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("exact: no pair is shaded"), "{text}");
+    // A 0.3 m square halfway shades part of the view: integrated over the source.
+    let blocker = dir.path().join("blocker.obj");
+    std::fs::write(&blocker, "v -0.15 -0.15 0.5\nv 0.15 -0.15 0.5\nv 0.15 0.15 0.5\nv -0.15 0.15 0.5\nf 1 2 3 4\n")
+        .unwrap();
+    let blocker = blocker.to_str().unwrap();
+    let out = lampyr(&["view-factor", from, to, "-b", blocker]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("pairs shaded, integrated over the source at subdivision"), "{text}");
+    assert!(text.contains("twice the automatic") && text.contains("error ±"), "{text}");
+    let v = json(&lampyr(&["view-factor", from, to, "-b", blocker, "--json"]));
+    let converged = json(&lampyr(&["view-factor", from, to, "-b", blocker, "--source-subdivision", "32", "--json"]));
+    let (f, error, fine) = (
+        v["view_factor"].as_f64().unwrap(),
+        v["error_estimate"].as_f64().unwrap(),
+        converged["view_factor"].as_f64().unwrap(),
+    );
+    assert!(v["shaded_pairs"].as_u64().unwrap() > 0 && error > 0.0);
+    assert!((f - fine).abs() <= error, "{f} ± {error:e} against {fine}");
+    assert!(converged["error_estimate"].as_f64().unwrap() < error / 10.0);
+    let free = json(&lampyr(&["view-factor", from, to, "--json"]));
+    assert!(free["error_estimate"].is_null() && free["shaded_pairs"] == 0);
+}
+
+#[test]
+fn a_mesh_s_view_factor_to_itself_by_rays_says_its_standard_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("groove.obj");
+    std::fs::write(&path, "v 0 -10 0\nv 1 -10 0\nv 1 10 0\nv 0 10 0\nv 0 -10 1\nv 0 10 1\nf 1 2 3 4\nf 1 4 6 5\n")
+        .unwrap();
+    let p = path.to_str().unwrap();
+    let out = lampyr(&["view-factor", p, p, "-m", "hemisphere", "--samples", "4096", "--json"]);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(stderr.contains("the view factor of a mesh to itself: 4 source triangles, 7 points each"), "{stderr}");
+    let v = json(&out);
+    let accuracy = v["accuracy"].as_str().unwrap();
+    // 4 triangles × 7 points (one point set a triangle: the source is part of the target).
+    assert!(accuracy.starts_with("sampled: 28 points (subdivision 1) of 4096 rays"), "{accuracy}");
+    let f = v["view_factor"].as_f64().unwrap();
+    let analytic = json(&lampyr(&["view-factor", p, p, "--json"]))["view_factor"].as_f64().unwrap();
+    let sigma = (f * (1.0 - f) / (28.0 * 4096.0)).sqrt();
+    assert!((f - analytic).abs() < 5.0 * sigma + 2e-3, "{f} against {analytic} (σ {sigma:e})");
+}
+
+#[test]
 fn a_blocker_that_covers_the_receiver_leaves_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let from = square(dir.path(), "from.obj", 0.0, true);
