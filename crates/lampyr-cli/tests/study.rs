@@ -75,6 +75,11 @@ fn the_default_scene_writes_its_report_and_files() {
     // The IES file reads back with the report's peak.
     let ies = std::fs::read_to_string(out.join("lamp.ies")).unwrap();
     assert!(ies.starts_with("IES:LM-63-2019"), "{}", &ies[..40]);
+    // The lamp's picture colours the emitting tube only: its base, which does not emit, is grey
+    // (shaded), not the bottom of the colour scale.
+    let (_, _, pixels) = rgb_pixels(&out.join("lamp_self_interception.png"));
+    let grey = pixels.iter().filter(|[r, g, b]| r == g && g == b && (40..=220).contains(r)).count();
+    assert!(grey > 10_000, "{grey} grey pixels");
 }
 
 #[test]
@@ -241,20 +246,26 @@ fn the_printed_default_scene_reproduces_the_built_in_one_exactly() {
     assert!(built_in == printed, "the reports differ:\n{built_in:#}\n{printed:#}");
 }
 
-/// The picture's pixels of the false-colour map (those of the colour table left of the colour bar),
-/// as (x, y, t) with t in [0, 1].
-fn map_pixels(path: &Path) -> Vec<(usize, usize, f64)> {
+/// A PNG's width, height and RGB pixels, row by row from the top.
+fn rgb_pixels(path: &Path) -> (usize, usize, Vec<[u8; 3]>) {
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
     let mut reader = decoder.read_info().unwrap();
     let mut buffer = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buffer).unwrap();
     assert_eq!(info.color_type, png::ColorType::Rgb);
+    let pixels = buffer[..info.buffer_size()].chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    (info.width as usize, info.height as usize, pixels)
+}
+
+/// The picture's pixels of the false-colour map (those of the colour table left of the colour bar),
+/// as (x, y, t) with t in [0, 1].
+fn map_pixels(path: &Path) -> Vec<(usize, usize, f64)> {
+    let (width, height, pixels) = rgb_pixels(path);
     let table = lampyr::render::colormap::table();
     let mut out = Vec::new();
-    for y in 0..info.height as usize {
-        for x in 0..(info.width as usize * 2 / 3) {
-            let i = 3 * (x + info.width as usize * y);
-            let rgb = [buffer[i], buffer[i + 1], buffer[i + 2]];
+    for y in 0..height {
+        for x in 0..(width * 2 / 3) {
+            let rgb = pixels[x + width * y];
             if let Some(k) = table.iter().position(|c| *c == rgb) {
                 out.push((x, y, k as f64 / (table.len() - 1) as f64));
             }
