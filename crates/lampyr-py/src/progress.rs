@@ -71,6 +71,13 @@ impl lampyr::progress::Progress for Monitor {
             }
         }
     }
+    fn set_total(&self, total: u64) {
+        if let Ok(mut stages) = self.stages.lock() {
+            if let Some(last) = stages.last_mut() {
+                last.1 = total;
+            }
+        }
+    }
     fn advance(&self, done: u64) {
         self.done.fetch_add(done, Ordering::Relaxed);
     }

@@ -9,9 +9,10 @@
 use crate::formfactor::area::AreaParams;
 #[cfg(feature = "gpu")]
 use crate::formfactor::matrix::{patch_of_triangles, MatrixStats};
-use crate::formfactor::matrix::{view_factor_matrix, ViewFactorMatrix};
+use crate::formfactor::matrix::{view_factor_matrix_with, ViewFactorMatrix};
 use crate::formfactor::Method;
 use crate::patch::Patch;
+use crate::progress::Progress;
 use crate::{Error, Result, Scene};
 
 /// The device that renders hemicubes and cubic tetrahedra.
@@ -65,13 +66,16 @@ pub(crate) fn no_gpu_support() -> Error {
 /// is one of those; returns the matrix and the device that did the work. Asked for the GPU where
 /// there is none (no adapter, a build without the `gpu` feature, a device that cannot take the
 /// scene or fails), it computes on the CPU and gives the reason as the third value; asked for it
-/// with a method that does not render, it computes on the CPU and says so there.
+/// with a method that does not render, it computes on the CPU and says so there. Progress goes to
+/// `progress` ([`view_factor_matrix_with`]; on the GPU a unit a row, in batches).
 pub fn view_factor_matrix_on(
     scene: &Scene,
     patches: &[Patch],
     params: &AreaParams,
     device: Device,
+    progress: &dyn Progress,
 ) -> crate::Result<(ViewFactorMatrix, Device, Option<String>)> {
+    let cpu = || view_factor_matrix_with(scene, patches, params, progress);
     let rendered = matches!(params.method, Method::Hemicube | Method::PixelCount | Method::CubicTetrahedron);
     if device == Device::Gpu && rendered {
         #[cfg(feature = "gpu")]
@@ -80,25 +84,23 @@ pub fn view_factor_matrix_on(
                 let n = patches.len();
                 let mut values = vec![0.0; n * n];
                 // A device that cannot take the scene, or fails on the way, hands the work to the CPU.
-                return match gpu_matrix(gpu, scene, patches, params, &mut values) {
+                return match gpu_matrix(gpu, scene, patches, params, &mut values, progress) {
                     Ok(()) => {
                         let areas = patches.iter().map(|p| p.area).collect();
                         Ok((ViewFactorMatrix { n, values, areas, stats: MatrixStats::default() }, Device::Gpu, None))
                     }
-                    Err(crate::Error::Device(e)) => {
-                        Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(e)))
-                    }
+                    Err(crate::Error::Device(e)) => Ok((cpu()?, Device::Cpu, Some(e))),
                     Err(e) => Err(e),
                 };
             }
-            Err(e) => return Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(e.to_string()))),
+            Err(e) => return Ok((cpu()?, Device::Cpu, Some(e.to_string()))),
         }
         #[cfg(not(feature = "gpu"))]
-        return Ok((view_factor_matrix(scene, patches, params), Device::Cpu, Some(no_gpu_support().to_string())));
+        return Ok((cpu()?, Device::Cpu, Some(no_gpu_support().to_string())));
     }
     let why = (device == Device::Gpu)
         .then(|| format!("the {} method does not render, so --device gpu changes nothing for it", params.method));
-    Ok((view_factor_matrix(scene, patches, params), Device::Cpu, why))
+    Ok((cpu()?, Device::Cpu, why))
 }
 
 /// The rows of the sampled matrix on the graphics card: every quadrature point of every patch in
@@ -110,6 +112,7 @@ fn gpu_matrix(
     patches: &[Patch],
     params: &AreaParams,
     values: &mut [f64],
+    progress: &dyn Progress,
 ) -> crate::Result<()> {
     use crate::formfactor::quadrature::for_each_triangle_point;
     use crate::gpu::{Projector, Solid};
@@ -124,7 +127,11 @@ fn gpu_matrix(
     let mut projector = Projector::new(gpu, scene, solid, false)?;
     let m = params.source_subdivision.unwrap_or(1);
     // A few thousand patches' points at a time keeps the list of points small.
+    progress.stage("view-factor rows", n as u64);
     for first in (0..n).step_by(4096) {
+        if progress.cancelled() {
+            return Err(Error::Cancelled);
+        }
         let mut points = Vec::new();
         let mut owner: Vec<(usize, f64)> = Vec::new();
         for (i, patch) in patches.iter().enumerate().skip(first).take(4096) {
@@ -142,6 +149,7 @@ fn gpu_matrix(
                 values[i * n + j as usize] += w * f;
             }
         })?;
+        progress.advance((n - first).min(4096) as u64);
     }
     for (i, patch) in patches.iter().enumerate() {
         if patch.area > 0.0 {
@@ -166,13 +174,14 @@ mod tests {
                 point: crate::formfactor::PointMethodParams { resolution: 64, ..Default::default() },
                 source_subdivision: Some(2),
             };
-            let (gpu, device, why) = view_factor_matrix_on(&scene, &patch_list, &params, Device::Gpu).unwrap();
+            let (gpu, device, why) =
+                view_factor_matrix_on(&scene, &patch_list, &params, Device::Gpu, &crate::progress::Silent).unwrap();
             if device != Device::Gpu {
                 assert!(std::env::var_os("LAMPYR_REQUIRE_GPU").is_none(), "LAMPYR_REQUIRE_GPU is set: {why:?}");
                 eprintln!("skipping the GPU matrix: {why:?}");
                 return;
             }
-            let cpu = view_factor_matrix(&scene, &patch_list, &params);
+            let cpu = crate::formfactor::matrix::view_factor_matrix(&scene, &patch_list, &params);
             // Rows sum alike (a closed cube: 1 less the pixels' rounding), and entries agree to the
             // share of a row that pixels at edges can move.
             for (a, b) in cpu.row_sums().iter().zip(gpu.row_sums()) {

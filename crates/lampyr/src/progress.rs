@@ -13,6 +13,9 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 pub trait Progress: Sync {
     /// A stage begins, with `total` units of work (0: unknown).
     fn stage(&self, _name: &str, _total: u64) {}
+    /// The current stage's units of work, once known (a stage announced with 0 before its work was
+    /// sized).
+    fn set_total(&self, _total: u64) {}
     /// `done` more units of the current stage are finished.
     fn advance(&self, _done: u64) {}
     /// Whether the caller wants the work to stop (checked between units of work).

@@ -4,14 +4,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use lampyr::lighting::emitter::INTERREFLECTION_STAGE;
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
     illuminance, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
 };
 use lampyr::photometry::computed::{today, ComputedLamp};
-use lampyr::progress::Silent;
 use lampyr::Mesh;
 
 use super::read_mesh;
@@ -66,11 +64,10 @@ impl EmitterArgs {
             anyhow::anyhow!("the emitter {}: {message}", self.emitter.display())
         })?;
         let blockers: Vec<&Mesh> = blockers.iter().collect();
-        let spinner = emitter.interreflects().then(|| crate::progress::spinner(INTERREFLECTION_STAGE));
-        let scene = emitter.light_scene(&blockers, vec![], &Silent)?;
-        if let Some(spinner) = spinner {
-            spinner.finish_and_clear();
-        }
+        let bars = crate::progress::StageBars::default();
+        let scene = emitter.light_scene(&blockers, vec![], &bars);
+        bars.finish();
+        let scene = scene?;
         let mesh = emitter.mesh;
         Ok((mesh, scene))
     }

@@ -79,13 +79,13 @@ pub fn run(args: Args) -> Result<()> {
         None => all,
     };
     let patch_list = patches(&mesh);
-    let n = patch_list.len();
-    let spinner = crate::progress::spinner(format!("view-factor matrix of {n} patches by {}", params.method));
     let start = Instant::now();
     let scene = Scene::new(&[&mesh]);
-    let (mut matrix, device, why) = view_factor_matrix_on(&scene, &patch_list, &params, args.device)?;
+    let bars = crate::progress::StageBars::default();
+    let found = view_factor_matrix_on(&scene, &patch_list, &params, args.device, &bars);
+    bars.finish();
+    let (mut matrix, device, why) = found?;
     let seconds = start.elapsed().as_secs_f64();
-    spinner.finish_and_clear();
     if let Some(why) = why {
         eprintln!("lampyr: {why}: the matrix is computed on the CPU");
     } else if device == lampyr::device::Device::Gpu {

@@ -2,11 +2,8 @@
 //! spiral lamp of 1,500 lm 1 m above a 2 m × 2 m work plane.
 
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
-use lampyr::progress::Progress;
 use lampyr_study::scene_file::{SceneFile, SceneSetup, DEFAULT_SCENE_TOML};
 use lampyr_study::study::report::percent;
 use lampyr_study::study::{memory_need, output::write_outputs, run as run_study};
@@ -25,52 +22,6 @@ pub struct Args {
     /// Print the built-in default scene as TOML (a start for your own) and exit.
     #[arg(long)]
     pub print_default_scene: bool,
-}
-
-/// A progress bar a stage, on stderr (hidden when stderr is not a terminal).
-struct Bars {
-    bar: Mutex<Option<ProgressBar>>,
-}
-
-impl Bars {
-    fn finish(&self) {
-        if let Some(bar) = self.bar.lock().expect("progress lock").take() {
-            bar.finish_and_clear();
-        }
-    }
-}
-
-impl Progress for Bars {
-    fn stage(&self, name: &str, total: u64) {
-        self.finish();
-        let bar = if total > 0 {
-            let bar = ProgressBar::new(total);
-            bar.set_style(
-                ProgressStyle::with_template("{msg:28} [{bar:30}] {pos}/{len} {elapsed} (eta {eta})")
-                    .expect("valid template")
-                    .progress_chars("=> "),
-            );
-            bar
-        } else {
-            let bar = ProgressBar::new_spinner();
-            bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").expect("valid template"));
-            bar.enable_steady_tick(std::time::Duration::from_millis(120));
-            bar
-        };
-        bar.set_message(name.to_string());
-        *self.bar.lock().expect("progress lock") = Some(bar);
-    }
-    fn advance(&self, done: u64) {
-        if let Some(bar) = self.bar.lock().expect("progress lock").as_ref() {
-            bar.inc(done);
-        }
-    }
-    fn note(&self, message: &str) {
-        match self.bar.lock().expect("progress lock").as_ref() {
-            Some(bar) => bar.suspend(|| eprintln!("lampyr: {message}")),
-            None => eprintln!("lampyr: {message}"),
-        }
-    }
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -113,7 +64,7 @@ pub fn run_and_report(
     out: &std::path::Path,
     scene_file: Option<(&str, &str)>,
 ) -> Result<()> {
-    let bars = Bars { bar: Mutex::new(None) };
+    let bars = crate::progress::StageBars::default();
     let study = run_study(setup, &bars);
     bars.finish();
     let study = study?;

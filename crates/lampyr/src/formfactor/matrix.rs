@@ -15,6 +15,7 @@ use super::occlusion::Occluders;
 use super::Method;
 use crate::geometry::{Aabb, DVec3};
 use crate::patch::Patch;
+use crate::progress::{Progress, Silent};
 use crate::Scene;
 
 /// A dense view-factor matrix with the patch areas.
@@ -111,17 +112,42 @@ enum PairWork {
 /// Computes the matrix between `patches`, whose triangles are those of `scene` at the indices
 /// `patch.triangle_indices` (the scene is what shades).
 pub fn view_factor_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams) -> ViewFactorMatrix {
+    view_factor_matrix_with(scene, patches, params, &Silent).expect("work that is never cancelled ends")
+}
+
+/// [`view_factor_matrix`], reporting to `progress` and stopping when it asks
+/// ([`crate::Error::Cancelled`]). The sampling methods have one stage, a unit a row; the analytic
+/// method three: sorting the pairs (a unit a row), the distinct contour integrals between pairs in
+/// full view, and the pairs something may shade (a unit a pair each).
+pub fn view_factor_matrix_with(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    progress: &dyn Progress,
+) -> crate::Result<ViewFactorMatrix> {
     let n = patches.len();
     let areas: Vec<f64> = patches.iter().map(|p| p.area).collect();
     let mut values = vec![0.0; n * n];
     let stats = match params.method {
-        Method::Analytic => analytic_matrix(scene, patches, params, &mut values),
+        Method::Analytic => analytic_matrix(scene, patches, params, &mut values, progress)?,
         _ => {
-            sampled_matrix(scene, patches, params, &mut values);
+            sampled_matrix(scene, patches, params, &mut values, progress)?;
             MatrixStats::default()
         }
     };
-    ViewFactorMatrix { n, values, areas, stats }
+    Ok(ViewFactorMatrix { n, values, areas, stats })
+}
+
+/// Work items between two looks at `progress`: few enough locks, often enough to stop soon.
+const BATCH: usize = 256;
+
+/// Err(Cancelled) when `progress` asks to stop.
+fn go_on(progress: &dyn Progress) -> crate::Result<()> {
+    if progress.cancelled() {
+        Err(crate::Error::Cancelled)
+    } else {
+        Ok(())
+    }
 }
 
 /// The patch of each triangle of `scene`, or `u32::MAX` for triangles in none.
@@ -135,11 +161,19 @@ pub(crate) fn patch_of_triangles(scene: &Scene, patches: &[Patch]) -> Vec<u32> {
     patch_of
 }
 
-fn sampled_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values: &mut [f64]) {
+fn sampled_matrix(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    values: &mut [f64],
+    progress: &dyn Progress,
+) -> crate::Result<()> {
     let n = patches.len();
     let target_of = patch_of_triangles(scene, patches);
     let m = params.source_subdivision.unwrap_or(1);
-    values.par_chunks_mut(n).enumerate().for_each(|(i, row)| {
+    progress.stage("view-factor rows", n as u64);
+    values.par_chunks_mut(n.max(1)).enumerate().try_for_each(|(i, row)| {
+        go_on(progress)?;
         let patch = &patches[i];
         sampled_area_factors(scene, &patch.triangles, patch.normal, &target_of, params, m, row);
         if patch.area > 0.0 {
@@ -147,7 +181,9 @@ fn sampled_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values:
                 *v /= patch.area;
             }
         }
-    });
+        progress.advance(1);
+        Ok(())
+    })
 }
 
 /// What the analytic method needs of each patch, precomputed.
@@ -158,7 +194,13 @@ struct PatchInfo {
     origin: DVec3,
 }
 
-fn analytic_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values: &mut [f64]) -> MatrixStats {
+fn analytic_matrix(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    values: &mut [f64],
+    progress: &dyn Progress,
+) -> crate::Result<MatrixStats> {
     let n = patches.len();
     let occluders = Occluders::new(scene);
     let bounds = Aabb::from_points(patches.iter().flat_map(|p| p.triangles.iter().flatten().copied()));
@@ -262,6 +304,7 @@ fn analytic_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values
     bounds_rows.push(n);
 
     // Pass 1, per block: classify each pair; give each distinct key a local slot; list direct pairs.
+    progress.stage("sorting pairs (rows)", n as u64);
     let mut slots = vec![ZERO_SLOT; pair_count];
     let mut chunks: Vec<&mut [u32]> = Vec::with_capacity(blocks);
     let mut rest: &mut [u32] = &mut slots;
@@ -279,13 +322,14 @@ fn analytic_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values
     let found: Vec<BlockKeys> = chunks
         .into_par_iter()
         .enumerate()
-        .map(|(b, chunk)| {
+        .map(|(b, chunk)| -> crate::Result<BlockKeys> {
             let mut map: FxHashMap<PairKey, u32> = FxHashMap::default();
             let mut local = Vec::new();
             let mut direct = Vec::new();
             let mut keyed_pairs = 0;
             let first = row_start(bounds_rows[b]);
             for i in bounds_rows[b]..bounds_rows[b + 1] {
+                go_on(progress)?;
                 for j in i + 1..n {
                     let at = row_start(i) + (j - i - 1) - first;
                     chunk[at] = match classify(i, j) {
@@ -303,10 +347,11 @@ fn analytic_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values
                         PairWork::Zero => ZERO_SLOT,
                     };
                 }
+                progress.advance(1);
             }
-            BlockKeys { local, direct, keyed_pairs }
+            Ok(BlockKeys { local, direct, keyed_pairs })
         })
-        .collect();
+        .collect::<crate::Result<_>>()?;
 
     // Merge the blocks' keys into global slots.
     let mut global: FxHashMap<PairKey, u32> = FxHashMap::default();
@@ -328,27 +373,38 @@ fn analytic_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values
         .collect();
 
     // Pass 2: each distinct key once, and each direct pair.
+    progress.stage("contour integrals (pairs in full view)", representatives.len() as u64);
     let keyed_values: Vec<f64> = representatives
-        .par_iter()
-        .map(|&(i, j)| polygon_area_factor(&patches[i as usize].polygons[0], &patches[j as usize].polygons[0]).max(0.0))
-        .collect();
+        .par_chunks(BATCH)
+        .map(|batch| -> crate::Result<Vec<f64>> {
+            go_on(progress)?;
+            let area_factor = |&(i, j): &(u32, u32)| {
+                polygon_area_factor(&patches[i as usize].polygons[0], &patches[j as usize].polygons[0]).max(0.0)
+            };
+            let values = batch.iter().map(area_factor).collect();
+            progress.advance(batch.len() as u64);
+            Ok(values)
+        })
+        .collect::<crate::Result<Vec<_>>>()?
+        .concat();
     let direct: Vec<(u32, u32)> = found.iter().flat_map(|b| b.direct.iter().copied()).collect();
+    progress.stage("shaded or clipped pairs", direct.len() as u64);
     let direct_values: FxHashMap<(u32, u32), f64> = direct
         .par_iter()
-        .map(|&(i, j)| {
+        .map(|&(i, j)| -> crate::Result<((u32, u32), f64)> {
+            go_on(progress)?;
             let pj = &patches[j as usize];
-            (
-                (i, j),
-                patch_pair_analytic(
-                    &occluders,
-                    &patches[i as usize],
-                    pj,
-                    &pj.triangle_indices,
-                    params.source_subdivision,
-                ),
-            )
+            let a_f = patch_pair_analytic(
+                &occluders,
+                &patches[i as usize],
+                pj,
+                &pj.triangle_indices,
+                params.source_subdivision,
+            );
+            progress.advance(1);
+            Ok(((i, j), a_f))
         })
-        .collect::<Vec<_>>()
+        .collect::<crate::Result<Vec<_>>>()?
         .into_iter()
         .collect();
 
@@ -392,12 +448,12 @@ fn analytic_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams, values
         }
     });
     let pairs_unshaded = found.iter().map(|b| b.keyed_pairs).sum();
-    MatrixStats {
+    Ok(MatrixStats {
         pairs_facing_away: pair_count - pairs_unshaded - direct.len(),
         pairs_unshaded,
         distinct_contours: representatives.len(),
         pairs_direct: direct.len(),
-    }
+    })
 }
 
 /// Where a set of points lies against a plane: some strictly in front, all weakly in front.
@@ -480,5 +536,50 @@ mod tests {
         assert!((f.get(0, 1) - 0.199_824_9).abs() < 1e-6, "{}", f.get(0, 1));
         assert!((f.get(0, 2) - 0.200_043_8).abs() < 1e-6, "{}", f.get(0, 2));
         assert_eq!(f.get(0, 0), 0.0);
+    }
+
+    /// Records the stages announced and the units done in each.
+    #[derive(Default)]
+    struct Stages {
+        seen: std::sync::Mutex<Vec<(String, u64, u64)>>,
+        cancel_after: Option<u64>,
+    }
+
+    impl Progress for Stages {
+        fn stage(&self, name: &str, total: u64) {
+            self.seen.lock().unwrap().push((name.to_string(), total, 0));
+        }
+        fn advance(&self, done: u64) {
+            self.seen.lock().unwrap().last_mut().unwrap().2 += done;
+        }
+        fn cancelled(&self) -> bool {
+            let seen = self.seen.lock().unwrap();
+            self.cancel_after.is_some_and(|after| seen.iter().map(|s| s.2).sum::<u64>() >= after)
+        }
+    }
+
+    #[test]
+    fn every_stage_counts_up_to_its_total_and_the_work_stops_when_asked() {
+        let mesh = subdivide(&inward_cube(), 0.5).unwrap();
+        let patches = patches_of(&mesh);
+        let n = patches.len() as u64;
+        let scene = Scene::new(&[&mesh]);
+        let analytic = Stages::default();
+        let m = view_factor_matrix_with(&scene, &patches, &AreaParams::default(), &analytic).unwrap();
+        let seen = analytic.seen.lock().unwrap().clone();
+        assert_eq!(seen.len(), 3, "{seen:?}");
+        assert_eq!(seen[0].1, n);
+        assert_eq!(seen[1].1, m.stats.distinct_contours as u64);
+        assert_eq!(seen[2].1, m.stats.pairs_direct as u64);
+        assert!(seen.iter().all(|(name, total, done)| total == done && !name.is_empty()), "{seen:?}");
+        let sampled = Stages::default();
+        let params = AreaParams { method: Method::Hemisphere, ..Default::default() };
+        view_factor_matrix_with(&scene, &patches, &params, &sampled).unwrap();
+        assert_eq!(sampled.seen.lock().unwrap().clone(), vec![("view-factor rows".to_string(), n, n)]);
+        for params in [AreaParams::default(), params] {
+            let stop = Stages { cancel_after: Some(2), ..Default::default() };
+            let stopped = view_factor_matrix_with(&scene, &patches, &params, &stop);
+            assert!(matches!(stopped, Err(crate::Error::Cancelled)), "{}", params.method);
+        }
     }
 }

@@ -158,6 +158,7 @@ pub fn interception(
         members[p as usize].push(t as u32);
     }
     let patch_area: Vec<f64> = members.iter().map(|m| m.iter().map(|&t| g.areas[t as usize]).sum()).collect();
+    progress.set_total(patches as u64);
 
     // Rays from each patch; hits counted per patch (the lamp alone shades: blockers are not the lamp).
     let triangles: Vec<[DVec3; 3]> = g.triangles.iter().map(|t| t.map(|v| g.vertices[v as usize])).collect();
