@@ -8,13 +8,16 @@ use indicatif::{ProgressBar, ProgressStyle};
 /// A bar of `total` steps with a message (hidden when stderr is not a terminal).
 pub fn bar(message: impl Into<String>, total: u64) -> ProgressBar {
     let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template("{msg:24} [{bar:30}] {pos}/{len} {elapsed} (eta {eta})")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
+    bar.set_style(bar_style());
     bar.set_message(message.into());
     bar
+}
+
+/// A bar with its count, the time spent and the time left.
+fn bar_style() -> ProgressStyle {
+    ProgressStyle::with_template("{msg:28} [{bar:30}] {pos}/{len} {elapsed} (eta {eta})")
+        .expect("valid template")
+        .progress_chars("=> ")
 }
 
 /// The engine's progress reports, shown on a bar.
@@ -44,21 +47,18 @@ impl StageBars {
 
 impl lampyr::progress::Progress for StageBars {
     fn set_total(&self, total: u64) {
-        let current = self.bar.lock().unwrap_or_else(|p| p.into_inner()).as_ref().map(|b| (b.message(), b.position()));
-        if let Some((name, done)) = current {
-            self.stage(&name, total);
-            self.advance(done);
+        // The same bar, sized: a spinner becomes a bar with the time left.
+        if let Some(bar) = self.bar.lock().unwrap_or_else(|p| p.into_inner()).as_ref() {
+            bar.disable_steady_tick();
+            bar.set_length(total);
+            bar.set_style(bar_style());
         }
     }
     fn stage(&self, name: &str, total: u64) {
         self.finish();
         let bar = if total > 0 {
             let bar = ProgressBar::new(total);
-            bar.set_style(
-                ProgressStyle::with_template("{msg:28} [{bar:30}] {pos}/{len} {elapsed} (eta {eta})")
-                    .expect("valid template")
-                    .progress_chars("=> "),
-            );
+            bar.set_style(bar_style());
             bar
         } else {
             let bar = ProgressBar::new_spinner();

@@ -52,9 +52,9 @@ fn the_analytic_method_says_whether_it_is_exact_and_else_the_subdivision_and_err
     let out = lampyr(&["view-factor", from, to, "-b", blocker]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("pairs shaded, integrated over the source at subdivision"), "{text}");
-    assert!(text.contains("twice the automatic") && text.contains("error ±"), "{text}");
+    assert!(text.contains("(automatic): estimated error ±"), "{text}");
     let v = json(&lampyr(&["view-factor", from, to, "-b", blocker, "--json"]));
-    let converged = json(&lampyr(&["view-factor", from, to, "-b", blocker, "--source-subdivision", "32", "--json"]));
+    let converged = json(&lampyr(&["view-factor", from, to, "-b", blocker, "--source-subdivision", "48", "--json"]));
     let (f, error, fine) = (
         v["view_factor"].as_f64().unwrap(),
         v["error_estimate"].as_f64().unwrap(),

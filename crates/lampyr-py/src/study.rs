@@ -42,7 +42,8 @@ pub fn run_setup(
 
 /// Runs the main job, as `lampyr run [SCENE] --out DIR` does: `scene` is a Scene, the path of a
 /// scene file, or None for the built-in default scene; `out`, when given, is the folder that gets
-/// report.json, lamp.ies, lamp.ldt, CSV, PLY and PNG files. Returns the Report.
+/// report.json, lamp.ies and lamp.ldt (named after the emitting surface when one emits), CSV,
+/// PLY and PNG files. Returns the Report.
 #[pyfunction]
 #[pyo3(signature = (scene = None, out = None, progress = None))]
 fn run<'py>(
@@ -276,7 +277,8 @@ impl PyReceiverReport {
     /// A grid as a person facing its measured side sees it (the study's pictures): dict of lx, an
     /// (ny', nx') array with row 0 at the bottom; x_m (nx',) and y_m (ny',), the cell centres in
     /// room coordinates along the picture's right and up; x_label and y_label ("y (m)");
-    /// x_reversed and y_reversed (the named coordinate falls to the right or upward); seen_from.
+    /// x_reversed and y_reversed (the named coordinate falls to the right or upward); seen_from;
+    /// caption (what light the map holds, and seen_from).
     /// None for other receivers.
     #[getter]
     fn grid_view<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
@@ -300,6 +302,7 @@ impl PyReceiverReport {
         d.set_item("x_reversed", view.reversed[0])?;
         d.set_item("y_reversed", view.reversed[1])?;
         d.set_item("seen_from", &view.seen_from)?;
+        d.set_item("caption", view.caption(self.result().direct.is_some()))?;
         Ok(Some(d))
     }
     /// With interreflection (`[radiosity]`): the direct light alone at each point, (N,) lx (the

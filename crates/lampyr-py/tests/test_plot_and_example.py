@@ -76,6 +76,7 @@ def test_the_plots_draw_what_they_are_given(plt, tmp_path):
     assert view["y_m"][0] < view["y_m"][-1] and view["seen_from"] == "seen from the front, looking along +x"
     ax = lampyr.plot.illuminance_map(wall)
     assert ax.get_xlim()[0] > ax.get_xlim()[1] and ax.get_xlabel() == "y (m)"
+    assert ax.get_title() == "wall: direct light only, seen from the front, looking along +x"
     with pytest.raises(ValueError, match="lux must be"):
         lampyr.plot.illuminance_map([0.0, 1.0], [0.0], np.zeros((2, 2)))
     sphere = lampyr.geodesic_sphere(1.0, 2)

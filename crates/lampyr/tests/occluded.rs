@@ -19,6 +19,7 @@ mod cases;
 
 use cases::*;
 use lampyr::formfactor::analytic::{clip_polygon, VisibleRegion};
+use lampyr::formfactor::area::Subdivision::{self, AsChosen};
 use lampyr::formfactor::area::{view_factor, view_factor_with, AreaParams};
 use lampyr::formfactor::{point_view_factor, Method, PointMethodParams};
 use lampyr::geometry::DVec3;
@@ -525,27 +526,29 @@ fn a_box_with_a_baffle_closes_for_the_sampling_methods() {
 }
 
 #[test]
-fn doubling_the_subdivision_of_shaded_pairs_bounds_the_error_it_leaves() {
-    // What `lampyr view-factor` reports: the value at twice the subdivision, and its change as the
-    // error. Measured (centred, off-centre blocker): estimates 5.5e-4 and 8.1e-6 of F, errors of
-    // the finer value 1.1e-5 and 2.4e-6.
+fn halving_the_subdivision_of_shaded_pairs_estimates_the_error_it_leaves() {
+    // What `lampyr view-factor` reports: the value at the subdivision, and its change from half
+    // that subdivision as the error. Measured (centred, off-centre blocker): estimates 5.5e-4 and
+    // 3.6e-4 of F, errors 5.4e-4 and 5.7e-6 (those of the test above).
     for blocker in PARTIAL_BLOCKERS {
         let case = parallel_squares_blocked(Some(blocker));
         let exact = case.exact.unwrap();
         let p = params(Method::Analytic, None);
-        let at = |scale| view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &p, scale, &Silent).unwrap();
-        let ((coarse, tally), (fine, fine_tally)) = (at(1), at(2));
-        assert_eq!(coarse, area_factor(&case, Method::Analytic, None));
-        assert!(tally.shaded_pairs > 0 && tally.shaded_pairs == fine_tally.shaded_pairs, "{tally:?}");
-        assert_eq!(fine_tally.subdivision, (2 * tally.subdivision.0, 2 * tally.subdivision.1));
-        let estimate = (fine - coarse).abs();
-        assert!((fine - exact).abs() <= estimate, "{}: {fine} ± {estimate:e} vs {exact}", case.name);
+        let at =
+            |refine| view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &p, refine, &Silent).unwrap();
+        let ((f, tally), (coarse, coarse_tally)) = (at(Subdivision::AsChosen), at(Subdivision::Halved));
+        assert_eq!(f, area_factor(&case, Method::Analytic, None));
+        assert!(tally.shaded_pairs > 0 && tally.shaded_pairs == coarse_tally.shaded_pairs, "{tally:?}");
+        let half = |m: usize| m.div_ceil(2);
+        assert_eq!(coarse_tally.subdivision, (half(tally.subdivision.0), half(tally.subdivision.1)));
+        let estimate = (f - coarse).abs();
+        assert!((f - exact).abs() <= estimate, "{}: {f} ± {estimate:e} vs {exact}", case.name);
     }
     // In full view nothing is integrated over the source.
     let free = parallel_squares_blocked(None);
+    let p = params(Method::Analytic, None);
     let (f, tally) =
-        view_factor_with(&free.scene, free.from.clone(), free.to.clone(), &params(Method::Analytic, None), 1, &Silent)
-            .unwrap();
+        view_factor_with(&free.scene, free.from.clone(), free.to.clone(), &p, Subdivision::AsChosen, &Silent).unwrap();
     assert_eq!((tally.shaded_pairs, tally.subdivision), (0, (0, 0)));
     assert!(relative(f, free.exact.unwrap()).abs() < 1e-12);
 }
@@ -559,16 +562,31 @@ fn a_mesh_seen_from_itself_is_sampled_at_one_point_set_a_triangle_and_can_be_sto
     let case = v_groove_self(90.0, 1.0, 1.0, 3);
     for method in SAMPLING {
         let progress = Counter::default();
-        let (f, tally) =
-            view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &params(method, None), 1, &progress)
-                .unwrap();
+        let (f, tally) = view_factor_with(
+            &case.scene,
+            case.from.clone(),
+            case.to.clone(),
+            &params(method, None),
+            AsChosen,
+            &progress,
+        )
+        .unwrap();
         assert_eq!(tally.points, 7 * case.from.len() as u64);
+        // Σ w² of the 7-point rule: 0.1508 of each triangle's area squared.
+        let squares: f64 = case.from.clone().map(|t| case.scene.areas[t].powi(2)).sum();
+        assert!((tally.weight_squares / squares - 0.150_79).abs() < 1e-4, "{}", tally.weight_squares / squares);
         assert_eq!(progress.done.load(std::sync::atomic::Ordering::Relaxed), case.from.len() as u64);
         assert!(relative(f, c14).abs() < 1e-3, "{method}: {f} vs {c14}");
     }
     let stop = Counter::default();
     stop.cancel.store(true, std::sync::atomic::Ordering::Relaxed);
-    let stopped =
-        view_factor_with(&case.scene, case.from.clone(), case.to.clone(), &params(Method::Analytic, None), 1, &stop);
+    let stopped = view_factor_with(
+        &case.scene,
+        case.from.clone(),
+        case.to.clone(),
+        &params(Method::Analytic, None),
+        AsChosen,
+        &stop,
+    );
     assert!(matches!(stopped, Err(lampyr::Error::Cancelled)));
 }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Result;
-use lampyr::formfactor::area::view_factor_with;
+use lampyr::formfactor::area::{view_factor_with, Subdivision};
 use lampyr::formfactor::Method;
 use lampyr::Scene;
 
@@ -64,44 +64,54 @@ pub fn run(args: Args) -> Result<()> {
     let to_index = if same { 0 } else { 1 };
     let (from_range, to_range) = (scene.mesh_triangles(0), scene.mesh_triangles(to_index));
     let start = Instant::now();
-    let bar = crate::progress::bar(format!("view factor by {}", params.method), from_range.len() as u64);
+    // With the analytic method, shaded pairs are integrated over the source: a second pass at half
+    // the subdivision (a quarter of the work) gives the change as an estimate of the error.
+    let passes = if params.method == Method::Analytic { 2 } else { 1 };
+    let bar = crate::progress::bar(format!("view factor by {}", params.method), passes * from_range.len() as u64);
     let progress = crate::progress::BarProgress(&bar);
-    let (coarse, quadrature) = view_factor_with(&scene, from_range.clone(), to_range.clone(), &params, 1, &progress)?;
-    bar.finish_and_clear();
-    // Where the analytic method integrated shaded pairs over the source, the same again at twice
-    // the subdivision: the finer value, and the change as its error estimate.
-    let (f, error) = if quadrature.shaded_pairs > 0 {
-        let bar = crate::progress::bar("error estimate (2× subdivision)", from_range.len() as u64);
-        let progress = crate::progress::BarProgress(&bar);
-        let (fine, _) = view_factor_with(&scene, from_range, to_range, &params, 2, &progress)?;
-        bar.finish_and_clear();
-        (fine, Some((fine - coarse).abs()))
-    } else {
-        (coarse, None)
+    let first =
+        view_factor_with(&scene, from_range.clone(), to_range.clone(), &params, Subdivision::AsChosen, &progress);
+    let coarse = match &first {
+        Ok((_, q)) if q.shaded_pairs > 0 => {
+            Some(view_factor_with(&scene, from_range, to_range, &params, Subdivision::Halved, &progress))
+        }
+        _ => None,
     };
+    bar.finish_and_clear();
+    let (f, quadrature) = first?;
+    let coarse = coarse.transpose()?;
     let seconds = start.elapsed().as_secs_f64();
     let from_area = from.area();
     let to_area = to.as_ref().unwrap_or(&from).area();
-    let exactness = match (params.method, error) {
-        (Method::Analytic, None) => "exact: no pair is shaded, each is a contour integral".to_string(),
-        (Method::Analytic, Some(e)) => format!(
-            "{} pairs shaded, integrated over the source at subdivision {}, twice the {} {}: error ±{e:.1e} \
-             (the change from that)",
+    let chosen = if params.source_subdivision.is_some() { "given" } else { "automatic" };
+    // The estimate: where every shaded source had subdivision 1, halving changes nothing.
+    let error = coarse
+        .filter(|(_, c)| c.subdivision != quadrature.subdivision || quadrature.subdivision.1 > 1)
+        .map(|(c, _)| (f - c).abs());
+    let exactness = match (params.method, coarse.is_some(), error) {
+        (Method::Analytic, false, _) => "exact: no pair is shaded, each is a contour integral".to_string(),
+        (Method::Analytic, true, Some(e)) => format!(
+            "{} pairs shaded, integrated over the source at subdivision {} ({chosen}): estimated error {} \
+             (the change from half that subdivision, not a bound)",
             quadrature.shaded_pairs,
-            subdivision_text((2 * quadrature.subdivision.0, 2 * quadrature.subdivision.1)),
-            if params.source_subdivision.is_some() { "given" } else { "automatic" },
             subdivision_text(quadrature.subdivision),
+            if e > 0.0 { format!("±{e:.1e}") } else { "below 1e-16 (the two agree)".into() },
         ),
-        (Method::Hemisphere, _) => {
-            // Binomial: F(1 − F) over the rays in all; stratification only lowers it.
-            let rays = quadrature.points as f64 * params.point.samples as f64;
+        (Method::Analytic, true, None) => format!(
+            "{} pairs shaded, integrated over the source at subdivision 1 ({chosen}): no error estimate; \
+             --source-subdivision 2 or more gives one",
+            quadrature.shaded_pairs
+        ),
+        (Method::Hemisphere, ..) => {
+            // Independent binomial points: Var = Σ (w/A)² F_i (1 − F_i) / N, with the mean F for F_i.
+            let weights = quadrature.weight_squares / (from_area * from_area);
+            let sigma = ((f * (1.0 - f)).max(0.0) * weights / params.point.samples as f64).sqrt();
             format!(
-                "sampled: {} points (subdivision {}) of {} rays, standard error at most about {:.1e}; \
+                "sampled: {} points (subdivision {}) of {} rays, standard error about {sigma:.1e}; \
                  --samples trades time against it",
                 quadrature.points,
                 subdivision_text(quadrature.subdivision),
                 params.point.samples,
-                (f * (1.0 - f)).max(0.0).sqrt() / rays.max(1.0).sqrt()
             )
         }
         _ => format!(

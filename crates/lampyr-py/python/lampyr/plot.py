@@ -79,7 +79,7 @@ def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap="inferno"):
         # The picture's right and up, whichever way the named coordinates run.
         ax.set_xlim(*sorted(ax.get_xlim(), reverse=view["x_reversed"]))
         ax.set_ylim(*sorted(ax.get_ylim(), reverse=view["y_reversed"]))
-        ax.set_title(f"{receiver.name}, {view['seen_from']}")
+        ax.set_title(f"{receiver.name}: {view['caption']}")
     plt.colorbar(mesh, ax=ax, label="illuminance, lx")
     return ax
 

@@ -5,7 +5,7 @@
 //! picture is world +z for a grid that faces more sideways than up or down (a wall), and world +y
 //! for one that faces up (seen from above, a plan: x to the right) or down (seen from below: x to
 //! the left). The picture's right is up × normal, so (right, up, normal) is right-handed, as the
-//! grid's (u, v, normal) is: the picture is the grid turned by a quarter turns in its plane, never
+//! grid's (u, v, normal) is: the picture is the grid turned by quarter turns in its plane, never
 //! mirrored. Of the four quarter turns the one whose up lies nearest to the true up is taken, so
 //! that the cells stay whole; a grid turned by some other angle in its plane is drawn with its
 //! nearest axis up and its axes named by the directions they point along.
@@ -126,6 +126,14 @@ impl GridView {
         }
     }
 
+    /// What the picture holds and where it is seen from, the line under its title: "direct light
+    /// only, seen from above", or "direct and interreflected light, …" for a study with
+    /// interreflection.
+    pub fn caption(&self, interreflection: bool) -> String {
+        let light = if interreflection { "direct and interreflected light" } else { "direct light only" };
+        format!("{light}, {}", self.seen_from)
+    }
+
     /// `values` (one per grid point, `i + nx j`) in picture order.
     pub fn reorder(&self, values: &[f64]) -> Vec<f64> {
         self.order.iter().map(|&k| values[k]).collect()
@@ -199,6 +207,8 @@ mod tests {
         assert_eq!(view.labels, ["x (m)".to_string(), "y (m)".to_string()]);
         assert_eq!(view.extent_m, [-1.0, 4.0, 0.0, 2.0]);
         assert_eq!(view.seen_from, "seen from above");
+        assert_eq!(view.caption(true), "direct and interreflected light, seen from above");
+        assert_eq!(view.caption(false), "direct light only, seen from above");
         assert_in_place(&floor, &view);
     }
 

@@ -35,9 +35,11 @@ pub fn lamp_files(surfaces: &[String]) -> LampFiles {
     let stem = match surfaces {
         [one] if !one.is_empty() => {
             let stem = file_stem(one);
-            // room.ply and room.png are the interreflection's; illuminance_* (irradiance_*) the receivers'.
-            let taken = ["illuminance_", "irradiance_"].iter().any(|q| stem.starts_with(q));
-            if taken || stem == "room" || stem == "intensity_polar" {
+            // room.ply and room.png are the interreflection's; illuminance_* (irradiance_*) the
+            // receivers'. Compared in lower case, for file systems that ignore case.
+            let lower = stem.to_ascii_lowercase();
+            let taken = ["illuminance_", "irradiance_"].iter().any(|q| lower.starts_with(q));
+            if taken || lower == "room" || lower == "intensity_polar" {
                 LAMP.to_string()
             } else {
                 stem
@@ -106,7 +108,7 @@ mod tests {
         assert_eq!(files(&["flat panel"]).self_interception_png, "flat_panel_self_interception.png");
         assert_eq!(files(&["lamp"]).ldt, "lamp.ldt");
         assert_eq!(files(&["a", "b"]).ply, "lamp.ply");
-        for taken in ["room", "illuminance_floor", "irradiance_floor", "intensity_polar", ""] {
+        for taken in ["room", "Room", "illuminance_floor", "Irradiance_floor", "intensity_polar", ""] {
             assert_eq!(files(&[taken]).ply, "lamp.ply");
         }
     }

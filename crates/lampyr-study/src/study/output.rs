@@ -7,8 +7,8 @@
 //! - `lamp.ies` (LM-63-2019) and `lamp.ldt` (EULUMDAT): the intensity distribution (named after
 //!   the emitting surface where one emits: [`names::lamp_files`]);
 //! - `illuminance_NAME.csv` for every receiver: its points and their illuminance;
-//! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (per-vertex
-//!   `self_interception` and `exitance_lm_m2`) for MeshLab or ParaView;
+//! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (named as `lamp.ies`;
+//!   per-vertex `self_interception` and `exitance_lm_m2`) for MeshLab or ParaView;
 //! - PNG pictures ([`lampyr::render`]).
 
 use std::fmt::Write as _;

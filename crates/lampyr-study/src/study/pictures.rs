@@ -34,7 +34,7 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                 r.mean,
                 r.uniformity
             ),
-            subtitle: map_subtitle(study.interreflection.is_some(), &view),
+            subtitle: view.caption(study.interreflection.is_some()),
             unit: e_unit.to_string(),
             u_label: view.labels[0].clone(),
             v_label: view.labels[1].clone(),
@@ -114,33 +114,4 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
         }
     }
     Ok(files)
-}
-
-/// What a grid's map holds and where it is seen from: "direct light, seen from above".
-fn map_subtitle(interreflection: bool, view: &GridView) -> String {
-    let light = if interreflection { "direct and interreflected light" } else { "direct light only" };
-    format!("{light}, {}", view.seen_from)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scene_file::GridShape;
-
-    #[test]
-    fn a_map_says_whether_it_holds_the_interreflected_light_and_where_it_is_seen_from() {
-        let floor = GridShape {
-            nx: 2,
-            ny: 2,
-            centre: DVec3::new(1.5, 1.0, 0.8),
-            u_axis: DVec3::X,
-            v_axis: DVec3::Y,
-            size_m: [3.0, 2.0],
-        };
-        let view = GridView::of(&floor);
-        assert_eq!(map_subtitle(true, &view), "direct and interreflected light, seen from above");
-        assert_eq!(map_subtitle(false, &view), "direct light only, seen from above");
-        // A room's work-plane in the room's coordinates.
-        assert_eq!(view.extent_m, [0.0, 3.0, 0.0, 2.0]);
-    }
 }

@@ -101,17 +101,37 @@ pub fn polygon_pair_analytic(
     to: PolygonSide<'_>,
     subdivision: Option<usize>,
 ) -> f64 {
-    pair_analytic(occluders, from, to, subdivision, 1, &mut Quadrature::default())
+    pair_analytic(occluders, from, to, subdivision, Subdivision::AsChosen, &mut Quadrature::default())
+}
+
+/// The subdivision of each source triangle: as given or chosen, or half that (rounded up), for an
+/// estimate of the quadrature's error from the change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Subdivision {
+    AsChosen,
+    Halved,
+}
+
+impl Subdivision {
+    fn of(self, m: usize) -> usize {
+        match self {
+            Subdivision::AsChosen => m,
+            Subdivision::Halved => m.div_ceil(2),
+        }
+    }
 }
 
 /// What the quadrature over the sources did: with the analytic method, how many pairs some
 /// triangle may shade (integrated over the source; the others are exact contour integrals); with a
-/// sampling method, how many points it sampled; and the smallest and largest subdivision of a
-/// source triangle it used ((0, 0) when none).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// sampling method, how many points it sampled and Σ w², the sum of the squares of their weights
+/// (m⁴: the variance of the area average of independent point estimates of variance σ² each is
+/// σ² Σ w² / A²); and the smallest and largest subdivision of a source triangle it used ((0, 0)
+/// when none).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Quadrature {
     pub shaded_pairs: u64,
     pub points: u64,
+    pub weight_squares: f64,
     pub subdivision: (usize, usize),
 }
 
@@ -123,6 +143,7 @@ impl Quadrature {
     fn merge(mut self, other: Quadrature) -> Quadrature {
         self.shaded_pairs += other.shaded_pairs;
         self.points += other.points;
+        self.weight_squares += other.weight_squares;
         if other.subdivision.1 > 0 {
             self.used(other.subdivision.0);
             self.used(other.subdivision.1);
@@ -131,14 +152,14 @@ impl Quadrature {
     }
 }
 
-/// [`polygon_pair_analytic`] with each shaded source's subdivision (given or chosen) times `scale`,
-/// counting in `tally`.
+/// [`polygon_pair_analytic`] with each shaded source's subdivision (given or chosen) as `refine`
+/// says, counting in `tally`.
 fn pair_analytic(
     occluders: &Occluders,
     from: PolygonSide<'_>,
     to: PolygonSide<'_>,
     subdivision: Option<usize>,
-    scale: usize,
+    refine: Subdivision,
     tally: &mut Quadrature,
 ) -> f64 {
     let (p, np, q, nq) = (from.outline, from.normal, to.outline, to.normal);
@@ -160,7 +181,7 @@ fn pair_analytic(
     let mut total = 0.0;
     for src in from.triangles {
         let Some(sp) = front_part(src, q[0], nq) else { continue };
-        let m = scale * subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc)));
+        let m = refine.of(subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc))));
         tally.used(m);
         for k in 1..sp.len() - 1 {
             for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| {
@@ -264,15 +285,15 @@ pub fn view_factor(
     to: std::ops::Range<usize>,
     params: &AreaParams,
 ) -> f64 {
-    view_factor_with(scene, from, to, params, 1, &Silent).map_or(0.0, |(f, _)| f)
+    view_factor_with(scene, from, to, params, Subdivision::AsChosen, &Silent).map_or(0.0, |(f, _)| f)
 }
 
-/// [`view_factor`] with each source's subdivision (given or chosen) times `scale`, one unit of
+/// [`view_factor`] with each source's subdivision (given or chosen) as `refine` says, one unit of
 /// `progress` a source triangle and a stop between them ([`crate::Error::Cancelled`]); with what
 /// the analytic method's quadrature did.
 ///
 /// With a sampling method a source triangle that is part of the target (the view factor of a mesh
-/// to itself) is sampled at one set of 7 points (times `scale`) unless a subdivision is given: its
+/// to itself) is sampled at one set of 7 points unless a subdivision is given: its
 /// target lies at every distance from it, down to its own edges, so that no subdivision by
 /// distance applies, and the sampling error of each point outweighs the quadrature's.
 pub fn view_factor_with(
@@ -280,7 +301,7 @@ pub fn view_factor_with(
     from: std::ops::Range<usize>,
     to: std::ops::Range<usize>,
     params: &AreaParams,
-    scale: usize,
+    refine: Subdivision,
     progress: &dyn Progress,
 ) -> crate::Result<(f64, Quadrature)> {
     let from_area: f64 = scene.areas[from.clone()].iter().sum();
@@ -312,7 +333,7 @@ pub fn view_factor_with(
                             triangles: std::slice::from_ref(q),
                             ids: &id,
                         };
-                        sum += pair_analytic(&occluders, from, to, params.source_subdivision, scale, &mut tally);
+                        sum += pair_analytic(&occluders, from, to, params.source_subdivision, refine, &mut tally);
                     }
                     progress.advance(1);
                     Ok((sum, tally))
@@ -330,19 +351,20 @@ pub fn view_factor_with(
                 .map(|s| {
                     stopped()?;
                     let tri = scene.triangles[s];
-                    let m = scale
-                        * params.source_subdivision.unwrap_or_else(|| {
-                            if to.contains(&s) {
-                                return 1;
-                            }
-                            let c = (tri[0] + tri[1] + tri[2]) / 3.0;
-                            let d = (c - c.clamp(to_bounds.min, to_bounds.max)).length();
-                            auto_subdivision(quadrature_size(&tri), d)
-                        });
+                    let m = refine.of(params.source_subdivision.unwrap_or_else(|| {
+                        if to.contains(&s) {
+                            return 1;
+                        }
+                        let c = (tri[0] + tri[1] + tri[2]) / 3.0;
+                        let d = (c - c.clamp(to_bounds.min, to_bounds.max)).length();
+                        auto_subdivision(quadrature_size(&tri), d)
+                    }));
                     let mut out = [0.0];
                     sampled_area_factors(scene, &[tri], scene.normals[s], &target_of, params, m, &mut out);
                     progress.advance(1);
-                    let mut tally = Quadrature { points: (7 * m * m) as u64, ..Default::default() };
+                    let mut weight_squares = 0.0;
+                    for_each_triangle_point(tri[0], tri[1], tri[2], m, |_, w| weight_squares += w * w);
+                    let mut tally = Quadrature { points: (7 * m * m) as u64, weight_squares, ..Default::default() };
                     tally.used(m);
                     Ok((out[0], tally))
                 })
