@@ -41,6 +41,8 @@ fn the_default_scene_writes_its_report_and_files() {
     assert!((ratio - 1.0).abs() < 5e-3, "∮ I dω over the escaped flux: {ratio}");
     let receiver = &report["receivers"][0];
     assert_eq!(receiver["name"], "work-plane");
+    // The spiral shades itself: `auto` took the focused view.
+    assert_eq!(report["method"]["illuminance_used"]["method"], "focused");
     let e = &receiver["illuminance_lx"];
     let (min, mean, max) = (e["min"].as_f64().unwrap(), e["mean"].as_f64().unwrap(), e["max"].as_f64().unwrap());
     assert!(0.0 < min && min < mean && mean < max);
@@ -310,6 +312,11 @@ photometric_distance = false
         assert!(out.join(name).is_file(), "{name}");
     }
     assert!(!out.join("lamp.ies").exists());
+    // A flat emitter alone: `auto` took the analytic method for every point.
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["method"]["illuminance"], "auto");
+    assert_eq!(report["method"]["illuminance_used"], serde_json::json!({ "method": "analytic", "points": 64 }));
 
     let pixels = map_pixels(&out.join("illuminance_wall.png"));
     assert!(pixels.len() > 100_000, "{} map pixels", pixels.len());

@@ -12,7 +12,7 @@ from conftest import SQUARE_LUX, SQUARE_POINTS, square_emitter
 
 
 @pytest.mark.parametrize("cells", [1, 4])
-@pytest.mark.parametrize("method", ["focused", "analytic"])
+@pytest.mark.parametrize("method", ["auto", "focused", "analytic"])
 def test_a_square_emitter_gives_the_closed_form_values(cells, method):
     e = lampyr.illuminance(SQUARE_POINTS, [0.0, 0.0, 1.0], square_emitter(cells), flux_lm=1000.0, method=method)
     assert e.shape == (3,) and e.dtype == np.float64

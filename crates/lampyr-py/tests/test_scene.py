@@ -127,7 +127,7 @@ def test_python_and_the_command_line_report_the_same_numbers(cli, tmp_path, monk
 def test_the_default_scene_is_the_built_in_toml():
     scene = lampyr.default_scene()
     assert scene.source is None and scene.surface_names == ["lamp"] and scene.receiver_names == ["work-plane"]
-    assert scene.analysis["c_step_deg"] == 15.0 and scene.analysis["illuminance_method"] == "focused"
+    assert scene.analysis["c_step_deg"] == 15.0 and scene.analysis["illuminance_method"] == "auto"
     points, normals, areas = scene.receiver_points("work-plane")
     assert points.shape == (625, 3) and areas.sum() == pytest.approx(4.0)
     same = lampyr.parse_scene(lampyr.DEFAULT_SCENE_TOML)

@@ -83,8 +83,9 @@ pub struct IlluminanceArgs {
     /// Further meshes that block the light (both sides).
     #[arg(long = "blocker", short = 'b')]
     pub blockers: Vec<PathBuf>,
-    /// Method: focused (default), analytic (exact, slow), hemicube, cubic-tetrahedron, hemisphere.
-    #[arg(long, short = 'm', default_value = "focused")]
+    /// Method: auto (default: analytic for a flat emitter alone, else focused), focused, analytic
+    /// (exact, slow where the lamp shades itself), hemicube, cubic-tetrahedron, hemisphere.
+    #[arg(long, short = 'm', default_value = "auto")]
     pub method: String,
     /// Print one JSON object.
     #[arg(long)]

@@ -73,7 +73,7 @@ from .lamps import globe_lamp, spiral_lamp, straight_tube, u_tube_lamp
 #: Form-factor methods of ``view_factor``, ``point_form_factors`` and ``view_factor_matrix``.
 METHODS = ("analytic", "hemicube", "cubic-tetrahedron", "hemisphere", "pixel-count")
 #: Methods of ``illuminance`` and ``photometric_distance``.
-ILLUMINANCE_METHODS = ("focused", "analytic", "hemicube", "cubic-tetrahedron", "hemisphere")
+ILLUMINANCE_METHODS = ("auto", "focused", "analytic", "hemicube", "cubic-tetrahedron", "hemisphere")
 #: Lamp kinds of ``Lamp``.
 LAMP_KINDS = ("spiral", "u-tube", "straight", "globe")
 

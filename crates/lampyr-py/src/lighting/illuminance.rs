@@ -19,15 +19,16 @@ use lampyr::Mesh;
 /// side its normal (N, 3, or one (3,) for all) faces: from `emitter` (a Mesh, whose tube or globe
 /// object emits where it has one, else every triangle, or `emit_objects`) of `flux_lm`, `exitance`
 /// or `luminance`, shadowed by itself and by `blockers`; and from `point_sources`. `method`:
-/// "focused" (one view aimed at the lamp, exact where triangles are in full view), "analytic"
-/// (exact beam clipping, slow), "hemicube", "cubic-tetrahedron" or "hemisphere". A tube that
+/// "auto" (the analytic method for a flat emitter alone, else the focused view), "focused" (one
+/// view aimed at the lamp, exact where triangles are in full view), "analytic" (exact beam
+/// clipping, slow where the lamp shades itself), "hemicube", "cubic-tetrahedron" or "hemisphere". A tube that
 /// reflects or transmits first has its interreflection solved (`rays_per_patch`).
 #[pyfunction]
 #[pyo3(signature = (
     points, normals, emitter = None, *, flux_lm = None, exitance = None, luminance = None,
     emit_objects = None, reflectance = None,
     transmittance = None, blockers = Vec::new(),
-    point_sources = Vec::new(), method = "focused", resolution = 192, samples = 16384, seed = 0,
+    point_sources = Vec::new(), method = "auto", resolution = 192, samples = 16384, seed = 0,
     rays_per_patch = 4096, progress = None
 ))]
 #[allow(clippy::too_many_arguments)]

@@ -265,7 +265,7 @@ impl Default for AnalysisOptions {
             c_step_deg: 5.0,
             gamma_step_deg: 5.0,
             photometric_distance: true,
-            illuminance_method: IlluminanceMethod::Focused,
+            illuminance_method: IlluminanceMethod::Auto,
             resolution: 256,
             rays_per_patch: 4096,
             maintenance_factor: 1.0,

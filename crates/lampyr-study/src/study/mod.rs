@@ -87,6 +87,9 @@ pub struct IntensityResult {
 pub struct Study {
     pub setup: SceneSetup,
     pub params: IlluminanceParams,
+    /// The method that served the receivers and the photometric distance: `params.method`, with
+    /// `auto` resolved for the scene ([`lampyr::lighting::IlluminanceMethod::resolve`]).
+    pub method_used: lampyr::lighting::IlluminanceMethod,
     pub lamp: Option<LampResult>,
     pub intensity: Option<IntensityResult>,
     pub distance: Option<PhotometricDistance>,
@@ -324,9 +327,11 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     if progress.cancelled() {
         return Err(Error::Cancelled);
     }
+    let method_used = params.method.resolve(&scene);
     Ok(Study {
         setup,
         params,
+        method_used,
         lamp,
         intensity,
         distance,

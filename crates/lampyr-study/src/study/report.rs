@@ -66,6 +66,10 @@ pub fn report(study: &Study, files: &[String]) -> Value {
         "method".into(),
         json!({
             "illuminance": study.params.method.name(),
+            "illuminance_used": {
+                "method": study.method_used.name(),
+                "points": study.receivers.iter().map(|r| r.illuminance.len()).sum::<usize>(),
+            },
             "resolution": study.params.resolution,
             "rays_per_patch": study.setup.analysis.rays_per_patch,
             "seed": study.setup.seed,

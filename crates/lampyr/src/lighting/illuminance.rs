@@ -25,8 +25,11 @@ use crate::{Error, Result};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum IlluminanceMethod {
-    /// One view aimed at the emitters; exact for triangles in full view ([`FocusedView`]).
+    /// The fastest exact method for the scene ([`IlluminanceMethod::resolve`]): the analytic
+    /// method where nothing can shade the emitters (a flat emitter alone), else the focused view.
     #[default]
+    Auto,
+    /// One view aimed at the emitters; exact for triangles in full view ([`FocusedView`]).
     Focused,
     /// A method of [`crate::formfactor`]: `Analytic` (exact, slow) or a sampling method.
     FormFactor(Method),
@@ -34,7 +37,8 @@ pub enum IlluminanceMethod {
 
 impl IlluminanceMethod {
     /// Every method, the default first (the paper's biased pixel count is no illuminance method).
-    pub const ALL: [IlluminanceMethod; 5] = [
+    pub const ALL: [IlluminanceMethod; 6] = [
+        IlluminanceMethod::Auto,
         IlluminanceMethod::Focused,
         IlluminanceMethod::FormFactor(Method::Analytic),
         IlluminanceMethod::FormFactor(Method::Hemicube),
@@ -50,11 +54,36 @@ impl IlluminanceMethod {
     /// The name used in scene files, on the command line and in Python.
     pub fn name(self) -> &'static str {
         match self {
+            IlluminanceMethod::Auto => "auto",
             IlluminanceMethod::Focused => "focused",
             IlluminanceMethod::FormFactor(m) => m.name(),
         }
     }
+
+    /// The method that serves `scene`: `Auto` becomes the analytic method when every triangle of
+    /// the scene emits and all lie in one plane (nothing can shade them) and they are at most
+    /// [`AUTO_ANALYTIC_TRIANGLES`], else the focused view; the others are themselves. Both are
+    /// exact there; the analytic method is the faster one for such emitters, the focused view for
+    /// emitters that shade themselves (measured by `examples/method_crossover.rs`: 817× faster on
+    /// a 2-triangle panel, 3.4× on 2,048 triangles; 8× slower on a 1,072-triangle spiral).
+    pub fn resolve(self, scene: &LightScene) -> IlluminanceMethod {
+        match self {
+            IlluminanceMethod::Auto => {
+                let emitting = scene.source.emitting.len();
+                if emitting <= AUTO_ANALYTIC_TRIANGLES && emitting == scene.scene.len() && scene.source.is_flat() {
+                    IlluminanceMethod::FormFactor(Method::Analytic)
+                } else {
+                    IlluminanceMethod::Focused
+                }
+            }
+            method => method,
+        }
+    }
 }
+
+/// Emitting triangles up to which [`IlluminanceMethod::Auto`] takes the analytic method for a flat
+/// emitter alone.
+pub const AUTO_ANALYTIC_TRIANGLES: usize = 4096;
 
 impl std::str::FromStr for IlluminanceMethod {
     type Err = Error;
@@ -94,7 +123,7 @@ pub struct IlluminanceParams {
 
 impl Default for IlluminanceParams {
     fn default() -> Self {
-        IlluminanceParams { method: IlluminanceMethod::Focused, resolution: 192, samples: 16384, seed: 0 }
+        IlluminanceParams { method: IlluminanceMethod::Auto, resolution: 192, samples: 16384, seed: 0 }
     }
 }
 
@@ -133,8 +162,8 @@ pub fn illuminance(
         Ok(())
     };
     let chunks = out.par_chunks_mut(CHUNK).zip(points.par_chunks(CHUNK));
-    match params.method {
-        IlluminanceMethod::Focused => chunks.try_for_each_init(
+    match params.method.resolve(scene) {
+        IlluminanceMethod::Auto | IlluminanceMethod::Focused => chunks.try_for_each_init(
             || FocusedView::new(params.resolution),
             |view, (chunk, pts)| run(chunk, pts, &mut |x, n| view.illuminance(scene, x, n)),
         ),
@@ -244,6 +273,39 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn auto_takes_the_analytic_method_only_where_nothing_can_shade_the_emitter() {
+        let analytic = IlluminanceMethod::FormFactor(Method::Analytic);
+        let mesh = square_emitter(4);
+        let exitance = vec![1000.0; mesh.len()];
+        let alone = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
+        assert_eq!(IlluminanceMethod::Auto.resolve(&alone), analytic);
+        assert_eq!(IlluminanceMethod::Focused.resolve(&alone), IlluminanceMethod::Focused);
+        let points = [(DVec3::new(0.2, 0.1, 0.0), DVec3::Z), (DVec3::new(1.0, -0.5, 0.3), DVec3::Z)];
+        assert_eq!(lux(&alone, IlluminanceMethod::Auto, &points), lux(&alone, analytic, &points));
+        // A blocker, a part of the emitter that does not emit, or a bent emitter: the focused view.
+        let plate = primitives::rectangle(0.4, 0.4, 1, 1).unwrap();
+        let blocked =
+            LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[&plate], vec![]).unwrap();
+        assert_eq!(IlluminanceMethod::Auto.resolve(&blocked), IlluminanceMethod::Focused);
+        let mut dark = exitance.clone();
+        dark[0] = 0.0;
+        let part = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &dark }], &[], vec![]).unwrap();
+        assert_eq!(IlluminanceMethod::Auto.resolve(&part), IlluminanceMethod::Focused);
+        let mut bent = mesh.clone();
+        bent.vertices[0].z += 0.01;
+        let bent = LightScene::new(&[SurfaceSource { mesh: &bent, exitance: &exitance }], &[], vec![]).unwrap();
+        assert_eq!(IlluminanceMethod::Auto.resolve(&bent), IlluminanceMethod::Focused);
+        // A flat emitter of more triangles than the analytic method serves faster.
+        let big = square_emitter(46);
+        let lit = vec![1000.0; big.len()];
+        assert!(big.len() > AUTO_ANALYTIC_TRIANGLES);
+        let big = LightScene::new(&[SurfaceSource { mesh: &big, exitance: &lit }], &[], vec![]).unwrap();
+        assert_eq!(IlluminanceMethod::Auto.resolve(&big), IlluminanceMethod::Focused);
+        assert_eq!("auto".parse::<IlluminanceMethod>().unwrap(), IlluminanceMethod::Auto);
+        assert_eq!(IlluminanceMethod::default(), IlluminanceMethod::Auto);
     }
 
     #[test]

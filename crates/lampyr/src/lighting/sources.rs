@@ -74,6 +74,20 @@ fn spread_bits(v: u64) -> u64 {
 }
 
 impl SourceGeometry {
+    /// Whether every source vertex lies in the plane of the first triangle, to 1e-12 of the
+    /// sources' extent: then no source triangle can shade another from any point.
+    pub fn is_flat(&self) -> bool {
+        let Some(first) = self.triangles.first() else { return true };
+        let [a, b, c] = first.map(|v| self.vertices[v as usize]);
+        let normal = (b - a).cross(c - a).normalize_or_zero();
+        if normal == DVec3::ZERO {
+            return false;
+        }
+        let bounds = crate::geometry::Aabb::from_points(self.vertices.iter().copied());
+        let tolerance = crate::geometry::length_tolerance(&bounds, 1e-12);
+        self.vertices.iter().all(|v| normal.dot(*v - a).abs() <= tolerance)
+    }
+
     /// Finds the triangle across each edge (the first other triangle sharing it).
     fn build_neighbours(&mut self) {
         let mut by_edge: rustc_hash::FxHashMap<(u32, u32), u32> = rustc_hash::FxHashMap::default();
