@@ -12,7 +12,7 @@ use pyo3::types::{PyBytes, PyDict, PyString};
 use crate::arrays::{array_2d, vectors};
 use crate::errors;
 use crate::mesh::PyMesh;
-use lampyr::photometry::computed::{today, ComputedLamp};
+use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::photometry::eulumdat::{LuminaireDimensions, LuminousArea};
 use lampyr::photometry::ies::{file_generation_type, REQUIRED_KEYWORDS};
 use lampyr::photometry::{IesFile, IesVersion, IntensityDistribution, LampSet, LdtFile, Symmetry};
@@ -651,16 +651,15 @@ fn write_photometry(
     let ldt = is_ldt(&path)
         .ok_or_else(|| errors::parameter(py, format!("{}: the output must end in .ies or .ldt", path.display())))?;
     let d = distribution.inner.clone();
-    let size_m = emitter.map_or(lampyr::geometry::DVec3::ZERO, |m| {
-        let b = m.inner.bounds();
-        b.max - b.min
-    });
+    let (size_m, round) =
+        emitter.map_or((lampyr::geometry::DVec3::ZERO, false), |m| luminous_size(m.inner.vertices.iter().copied()));
     let computed = ComputedLamp {
         name: name.to_string(),
         flux: flux_lm.unwrap_or_else(|| d.total_flux()),
         flux_unit: "lm".into(),
         input_watts: None,
         size_m,
+        round,
         issue_date: today(),
     };
     errors::detached(py, move || if ldt { computed.ldt(&d, "")?.write(&path) } else { computed.ies(&d).write(&path) })

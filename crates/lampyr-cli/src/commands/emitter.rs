@@ -9,7 +9,7 @@ use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
     illuminance, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
 };
-use lampyr::photometry::computed::{today, ComputedLamp};
+use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::Mesh;
 
 use super::read_mesh;
@@ -184,13 +184,17 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
     let progress = crate::progress::BarProgress(&bar);
     let d = intensity_distribution(&scene, args.c_step, args.gamma_step, None, args.emitter.resolution, &progress)?;
     bar.finish_and_clear();
-    let bounds = mesh.bounds();
+    // The emitting triangles' extent: a lamp's base gives no light.
+    let corners = mesh.triangle_corners();
+    let (size_m, round) =
+        luminous_size(corners.iter().zip(scene.exitance()).filter(|(_, &m)| m > 0.0).flat_map(|(c, _)| *c));
     let computed = ComputedLamp {
         name: mesh.name.clone(),
         flux: args.emitter.flux,
         flux_unit: "lm".into(),
         input_watts: None,
-        size_m: bounds.max - bounds.min,
+        size_m,
+        round,
         issue_date: today(),
     };
     if extension.as_deref() == Some("ies") {

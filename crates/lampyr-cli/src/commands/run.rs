@@ -101,7 +101,7 @@ pub fn run_and_report(
     crate::outln!("lampyr run: {title}");
     if let Some(lamp) = &study.lamp {
         crate::outln!(
-            "lamp {}: {:.1} {flux_unit} from {:.2} cm² ({} triangles)",
+            "{}: {:.1} {flux_unit} from {:.2} cm² ({} triangles)",
             lamp.surfaces.join(" + "),
             lamp.flux,
             lamp.emitting_area * 1e4,

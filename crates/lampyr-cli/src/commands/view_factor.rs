@@ -88,6 +88,12 @@ pub fn run(args: Args) -> Result<()> {
     let error = coarse
         .filter(|(_, c)| c.subdivision != quadrature.subdivision || quadrature.subdivision.1 > 1)
         .map(|(c, _)| (f - c).abs());
+    // The hemisphere's independent binomial points: Var = Σ (w/A)² F_i (1 − F_i) / N, with the
+    // mean F for each F_i.
+    let sigma = (params.method == Method::Hemisphere).then(|| {
+        let weights = quadrature.weight_squares / (from_area * from_area);
+        ((f * (1.0 - f)).max(0.0) * weights / params.point.samples as f64).sqrt()
+    });
     let exactness = match (params.method, coarse.is_some(), error) {
         (Method::Analytic, false, _) => "exact: no pair is shaded, each is a contour integral".to_string(),
         (Method::Analytic, true, Some(e)) => format!(
@@ -102,18 +108,14 @@ pub fn run(args: Args) -> Result<()> {
              --source-subdivision 2 or more gives one",
             quadrature.shaded_pairs
         ),
-        (Method::Hemisphere, ..) => {
-            // Independent binomial points: Var = Σ (w/A)² F_i (1 − F_i) / N, with the mean F for F_i.
-            let weights = quadrature.weight_squares / (from_area * from_area);
-            let sigma = ((f * (1.0 - f)).max(0.0) * weights / params.point.samples as f64).sqrt();
-            format!(
-                "sampled: {} points (subdivision {}) of {} rays, standard error about {sigma:.1e}; \
-                 --samples trades time against it",
-                quadrature.points,
-                subdivision_text(quadrature.subdivision),
-                params.point.samples,
-            )
-        }
+        (Method::Hemisphere, ..) => format!(
+            "sampled: {} points (subdivision {}) of {} rays, standard error about {:.1e}; \
+             --samples trades time against it",
+            quadrature.points,
+            subdivision_text(quadrature.subdivision),
+            params.point.samples,
+            sigma.unwrap_or(0.0),
+        ),
         _ => format!(
             "sampled: {} points (subdivision {}) of {} × {} pixels a face; the error is the method's discretisation",
             quadrature.points,
@@ -123,12 +125,13 @@ pub fn run(args: Args) -> Result<()> {
         ),
     };
     if args.json {
-        let out = serde_json::json!({
+        let mut out = serde_json::json!({
             "view_factor": f,
             "reciprocal_view_factor": if to_area > 0.0 { f * from_area / to_area } else { 0.0 },
             "method": params.method,
             "accuracy": exactness,
-            "error_estimate": error,
+            // The analytic method's change from half the subdivision, the hemisphere's standard error.
+            "error_estimate": error.or(sigma),
             "shaded_pairs": quadrature.shaded_pairs,
             "warning": warning,
             "resolution": params.point.resolution,
@@ -142,6 +145,17 @@ pub fn run(args: Args) -> Result<()> {
             "to_triangles": to.as_ref().unwrap_or(&from).len(),
             "seconds": seconds,
         });
+        // Only the settings of the method used.
+        let unused: &[&str] = match params.method {
+            Method::Analytic => &["resolution", "samples"],
+            Method::Hemisphere => &["resolution", "shaded_pairs"],
+            _ => &["samples", "shaded_pairs"],
+        };
+        if let Some(map) = out.as_object_mut() {
+            for key in unused {
+                map.remove(*key);
+            }
+        }
         crate::outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         crate::outln!(

@@ -54,9 +54,16 @@ impl PyDistanceCurve {
     fn photometric_distance_m(&self) -> Option<f64> {
         self.inner.photometric_distance_m
     }
+    /// Whether the lamp sends next to no light this way (at most 10⁻⁶ of its mean intensity): such
+    /// a direction does not count towards the photometric distance.
+    #[getter]
+    fn dark(&self) -> bool {
+        self.inner.dark
+    }
     fn __repr__(&self) -> String {
         let d = self.inner.photometric_distance_m.map_or("not reached".to_string(), |d| format!("{d:.4} m"));
-        format!("DistanceCurve(C {}°, γ {}°: {d})", self.inner.c_deg, self.inner.gamma_deg)
+        let dark = if self.inner.dark { ", dark" } else { "" };
+        format!("DistanceCurve(C {}°, γ {}°: {d}{dark})", self.inner.c_deg, self.inner.gamma_deg)
     }
 }
 

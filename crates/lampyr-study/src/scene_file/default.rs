@@ -15,7 +15,7 @@ pub const DEFAULT_SCENE_TOML: &str = r#"# The default scene: a 23 W spiral lamp 
 [[surface]]
 name = "lamp"
 generator = { kind = "spiral", preset = "23W", segments_around = 16 }
-# Tube down; 1 m plus half the tube's height (0.10629815762 m), every digit of it: the lamp's
+# Tube down; 1 m plus half the tube's height of 0.10629815762 m, every digit of it: the lamp's
 # patches, and so every result, change with a shift of 1e-12 m.
 transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 1.053149078810233] }
 emit = { flux_lm = 1500 }

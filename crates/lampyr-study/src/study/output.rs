@@ -21,7 +21,7 @@ use crate::scene_file::{GridShape, ReceiverSetup};
 use lampyr::geometry::DVec3;
 use lampyr::io::atomic::remove_stale_temporaries;
 use lampyr::io::{write_atomically, write_ply_with_values};
-use lampyr::photometry::computed::{today, ComputedLamp};
+use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::{Error, Mesh, MeshBuilder, Result};
 
 /// Writes every file the study's output options ask for into `folder` (created if missing) and
@@ -40,13 +40,17 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
 
     if let (Some(intensity), Some(lamp)) = (&study.intensity, &study.lamp) {
         let d = &intensity.distribution;
-        let bounds = lamp.mesh.bounds();
+        // The emitting triangles' extent: a lamp's base gives no light.
+        let corners = lamp.mesh.triangle_corners();
+        let lit = corners.iter().zip(&lamp.emitting).filter(|(_, &e)| e).flat_map(|(c, _)| *c);
+        let (size_m, round) = luminous_size(lit);
         let computed = ComputedLamp {
             name: lamp.surfaces.join("+"),
             flux: lamp.flux,
             flux_unit: u.flux.to_string(),
             input_watts: lamp.input_watts,
-            size_m: bounds.max - bounds.min,
+            size_m,
+            round,
             issue_date: today(),
         };
         let names = names::lamp_files(&lamp.surfaces);

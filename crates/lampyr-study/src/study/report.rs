@@ -42,10 +42,10 @@ pub fn percent(fraction: f64, decimals: usize) -> String {
     format!("{} %", if zero { text.trim_start_matches('-') } else { &text })
 }
 
-/// Finite numbers as numbers, others as null (JSON has no NaN).
+/// Finite numbers as numbers (a negative zero as 0), others as null (JSON has no NaN).
 fn num(v: f64) -> Value {
     if v.is_finite() {
-        json!(v)
+        json!(v + 0.0)
     } else {
         Value::Null
     }
@@ -189,6 +189,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                     "gamma_deg": c.gamma_deg,
                     k("intensity", u.intensity): num(c.intensity_cd),
                     "photometric_distance_m": c.photometric_distance_m.map_or(Value::Null, num),
+                    "dark": c.dark,
                     "distance_m": c.distance_m,
                     k("near_field", u.illuminance): c.near_field_lx,
                     k("far_field", u.illuminance): c.far_field_lx,

@@ -31,6 +31,10 @@ pub struct DistanceCurve {
     pub far_field_lx: Vec<f64>,
     /// Smallest sampled distance beyond which |far / near − 1| ≤ tolerance, m (`None`: not reached).
     pub photometric_distance_m: Option<f64>,
+    /// Whether the lamp sends (next to) no light this way: a far-field intensity of at most 10⁻⁶
+    /// of its mean, Φ/(4π) (towards a base that hides the tube, behind a panel). Such a direction
+    /// does not count towards the lamp's photometric distance, its range or its worst direction.
+    pub dark: bool,
 }
 
 /// The photometric distance study.
@@ -38,24 +42,27 @@ pub struct DistanceCurve {
 pub struct PhotometricDistance {
     pub tolerance: f64,
     pub curves: Vec<DistanceCurve>,
-    /// The largest of the directions' distances, m (`None` if one was not reached).
+    /// The largest of the lit directions' distances, m (`None` if one was not reached, or none is
+    /// lit).
     pub photometric_distance_m: Option<f64>,
 }
 
 impl PhotometricDistance {
-    /// The direction that sets the photometric distance: the one whose own distance is the largest
-    /// (`None` if a direction did not reach it).
+    /// The direction that sets the photometric distance: the lit one whose own distance is the
+    /// largest (`None` if a direction did not reach it).
     pub fn worst_direction(&self) -> Option<&DistanceCurve> {
         let reached = self.photometric_distance_m?;
-        self.curves.iter().find(|c| c.photometric_distance_m == Some(reached))
+        self.curves.iter().find(|c| !c.dark && c.photometric_distance_m == Some(reached))
     }
 
-    /// The smallest and the largest of the directions' distances, m (`None` if a direction did not
-    /// reach it).
+    /// The smallest and the largest of the lit directions' distances, m (`None` if a direction did
+    /// not reach it, or none is lit).
     pub fn range_m(&self) -> Option<(f64, f64)> {
-        self.curves.iter().try_fold((f64::INFINITY, 0.0f64), |(low, high), c| {
+        let lit = self.curves.iter().filter(|c| !c.dark);
+        let (low, high) = lit.clone().try_fold((f64::INFINITY, 0.0f64), |(low, high), c| {
             c.photometric_distance_m.map(|d| (low.min(d), high.max(d)))
-        })
+        })?;
+        (lit.count() > 0).then_some((low, high))
     }
 }
 
@@ -105,9 +112,14 @@ pub fn photometric_distance(
             near_field_lx: near,
             far_field_lx: far,
             photometric_distance_m: reached,
+            dark: intensity <= 1e-6 * flux / (4.0 * std::f64::consts::PI),
         });
     }
-    let photometric_distance_m = curves.iter().try_fold(0.0f64, |m, c| c.photometric_distance_m.map(|d| m.max(d)));
+    let lit = curves.iter().filter(|c| !c.dark);
+    let photometric_distance_m = match lit.clone().count() {
+        0 => None,
+        _ => lit.clone().try_fold(0.0f64, |m, c| c.photometric_distance_m.map(|d| m.max(d))),
+    };
     Ok(PhotometricDistance { tolerance, curves, photometric_distance_m })
 }
 
@@ -124,6 +136,7 @@ mod tests {
             near_field_lx: vec![],
             far_field_lx: vec![],
             photometric_distance_m,
+            dark: false,
         }
     }
 
@@ -140,6 +153,13 @@ mod tests {
         open.photometric_distance_m = None;
         assert!(open.worst_direction().is_none());
         assert_eq!(open.range_m(), None);
+        // A dark direction (behind the lamp's base) does not count, whatever its distance.
+        let mut dark = study.clone();
+        dark.curves.push(DistanceCurve { dark: true, ..curve(0.0, 180.0, Some(0.1)) });
+        assert_eq!(dark.range_m(), Some((0.5, 2.5)));
+        assert_eq!(dark.worst_direction().map(|c| c.gamma_deg), Some(90.0));
+        dark.curves.retain(|c| c.dark);
+        assert_eq!(dark.range_m(), None);
     }
     use crate::lamp::{Resolution, SpiralCfl, TUBE_OBJECT};
     use crate::lighting::intensity::intensity_distribution;
