@@ -63,11 +63,12 @@ pub(crate) fn no_gpu_support() -> Error {
 }
 
 /// [`view_factor_matrix`](crate::formfactor::matrix::view_factor_matrix), its hemicubes or cubic
-/// tetrahedra rendered on `device` where the method is one of those; returns the matrix and the device that did the work. Asked for the GPU where
-/// there is none (no adapter, a build without the `gpu` feature, a device that cannot take the
-/// scene or fails), it computes on the CPU and gives the reason as the third value; asked for it
-/// with a method that does not render, it computes on the CPU and says so there. Progress goes to
-/// `progress` ([`view_factor_matrix_with`]; on the GPU a unit a row, in batches).
+/// tetrahedra rendered on `device` where the method is one of those; returns the matrix and the
+/// device that did the work. Asked for the GPU where there is none (no adapter, a build without the
+/// `gpu` feature, a device that cannot take the scene or fails), it computes on the CPU and gives
+/// the reason as the third value; asked for it with a method that does not render, it computes on
+/// the CPU and says so there. Progress goes to `progress` ([`view_factor_matrix_with`]; on the GPU
+/// a unit a row, in batches).
 pub fn view_factor_matrix_on(
     scene: &Scene,
     patches: &[Patch],
