@@ -77,6 +77,17 @@ def test_the_plots_draw_what_they_are_given(plt, tmp_path):
     ax = lampyr.plot.illuminance_map(wall)
     assert ax.get_xlim()[0] > ax.get_xlim()[1] and ax.get_xlabel() == "y (m)"
     assert ax.get_title() == "wall: direct light only, seen from the front, looking along +x"
+    # Python's grid and a scene file's grid receiver take the same default frame.
+    for normal in [(0.95, 0.31, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, -1.0), (0.3, -0.4, 0.866)]:
+        frame = lampyr.parse_scene(
+            '[[surface]]\nname = "p"\ngenerator = { kind = "rectangle", width_m = 1, height_m = 1 }\n'
+            'transform = { translate_m = [0, 0, 3] }\nemit = { flux_lm = 1 }\n'
+            f'[[receiver]]\nname = "g"\nkind = "grid"\ncentre_m = [0, 0, 0]\nnormal = {list(normal)}\n'
+            "size_m = [1, 1]\ncells = [1, 1]\n[analysis]\nself_interception = false\nintensity = false\n"
+        ).run().receiver("g").grid_frame
+        mine = lampyr.grid(normal=normal)
+        assert mine.u_axis == pytest.approx(frame["u_axis"], abs=1e-12), normal
+        assert mine.v_axis == pytest.approx(frame["v_axis"], abs=1e-12), normal
     with pytest.raises(ValueError, match="lux must be"):
         lampyr.plot.illuminance_map([0.0, 1.0], [0.0], np.zeros((2, 2)))
     sphere = lampyr.geodesic_sphere(1.0, 2)

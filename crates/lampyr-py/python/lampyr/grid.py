@@ -67,15 +67,18 @@ def grid(
     u_axis: Sequence[float] | None = None,
 ) -> Grid:
     """A grid of ``cells`` = (nx, ny) cells over a ``size`` = (width, height) m rectangle centred on
-    ``centre`` (m), facing ``normal``. ``u_axis`` (along the width) defaults to +x, or +y for a
-    normal along x; it is made perpendicular to the normal."""
+    ``centre`` (m), facing ``normal``. ``u_axis`` (along the width) is made perpendicular to the
+    normal; it defaults to +x so projected, or +y for a normal along x, as a scene file's grid
+    receiver takes it."""
     normal = np.asarray(normal, dtype=float)
     length = np.linalg.norm(normal)
     if normal.shape != (3,) or not np.isfinite(length) or length == 0:
         raise ParameterError(f"normal must be a non-zero 3-vector, got {normal!r}")
     normal = normal / length
     if u_axis is None:
-        u_axis = (0.0, 1.0, 0.0) if abs(normal[0]) > 0.9 else (1.0, 0.0, 0.0)
+        x = np.array([1.0, 0.0, 0.0])
+        along_x = np.linalg.norm(x - normal * normal.dot(x)) <= 1e-6
+        u_axis = (0.0, 1.0, 0.0) if along_x else (1.0, 0.0, 0.0)
     u = np.asarray(u_axis, dtype=float)
     u = u - normal * u.dot(normal)
     if np.linalg.norm(u) < 1e-12:
