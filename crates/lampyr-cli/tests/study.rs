@@ -43,6 +43,22 @@ fn the_default_scene_writes_its_report_and_files() {
     assert_eq!(receiver["name"], "work-plane");
     // The spiral shades itself: `auto` took the focused view.
     assert_eq!(report["method"]["illuminance_used"]["method"], "focused");
+    // Straight up, into the base, the lamp sends no light: that direction is dark and left out of
+    // the range over directions, which the summary says.
+    let directions = report["photometric_distance"]["directions"].as_array().unwrap();
+    let lit: Vec<f64> = directions
+        .iter()
+        .filter(|c| c["dark"] == false)
+        .map(|c| c["photometric_distance_m"].as_f64().unwrap())
+        .collect();
+    let up = directions.iter().find(|c| c["gamma_deg"] == 180.0).unwrap();
+    assert!(up["dark"] == true && lit.len() == 5, "{directions:?}");
+    let low = lit.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(report["photometric_distance"]["range_m"][0].as_f64().unwrap(), low);
+    assert!(
+        stdout.contains(&format!("{low:.3} to ")) && stdout.contains("over the 5 lit directions of the 6 sampled"),
+        "{stdout}"
+    );
     let e = &receiver["illuminance_lx"];
     let (min, mean, max) = (e["min"].as_f64().unwrap(), e["mean"].as_f64().unwrap(), e["max"].as_f64().unwrap());
     assert!(0.0 < min && min < mean && mean < max);
@@ -227,6 +243,7 @@ ply = false
         "{stdout}"
     );
     assert!(stdout.contains(&format!("{low:.3} to {high:.3} m over the 6 directions sampled")), "{stdout}");
+    assert!(d["directions"].as_array().unwrap().iter().all(|c| c["dark"] == false));
 }
 
 #[test]

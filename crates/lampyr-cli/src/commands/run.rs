@@ -135,10 +135,13 @@ pub fn run_and_report(
                         worst.gamma_deg,
                         100.0 * d.tolerance
                     );
-                    crate::outln!(
-                        "                           {low:.3} to {high:.3} m over the {} directions sampled",
-                        d.curves.len()
-                    );
+                    let lit = d.curves.iter().filter(|c| !c.dark).count();
+                    let over = if lit == d.curves.len() {
+                        format!("the {lit} directions sampled")
+                    } else {
+                        format!("the {lit} lit directions of the {} sampled", d.curves.len())
+                    };
+                    crate::outln!("                           {low:.3} to {high:.3} m over {over}");
                 }
                 _ => crate::outln!("  photometric distance     not reached within the distances sampled"),
             }
