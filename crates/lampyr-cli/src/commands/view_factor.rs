@@ -46,7 +46,7 @@ pub fn run(args: Args) -> Result<()> {
     meshes.extend(blockers.iter());
     // The analytic method visits every pair of triangles: say so before a long run.
     let pairs = from.len() as f64 * to.as_ref().unwrap_or(&from).len() as f64;
-    if params.method == lampyr::formfactor::Method::Analytic && pairs > 1e7 {
+    if params.method == Method::Analytic && pairs > 1e7 {
         eprintln!(
             "lampyr: warning: the analytic method will visit {pairs:.2e} triangle pairs, which can take long; \
              --method hemisphere or hemicube costs one sample set per source point instead"

@@ -59,11 +59,7 @@ impl SceneSetup {
 
         // Hang it: turn the tube down, then raise the middle of its height to the mounting height.
         let tube = of_object(&mesh, TUBE_OBJECT);
-        let (low, high) = (0..mesh.len())
-            .filter(|&t| tube[t])
-            .flat_map(|t| mesh.triangle(t))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), p| (low.min(p.z), high.max(p.z)));
-        let lift = MOUNTING_HEIGHT_M + 0.5 * (low + high);
+        let lift = lift_m(&mesh, &tube);
         mesh.transform(
             DMat4::from_translation(DVec3::new(0.0, 0.0, lift)) * DMat4::from_mat3(rotation([180.0, 0.0, 0.0])),
         );
@@ -97,6 +93,17 @@ impl SceneSetup {
     }
 }
 
+/// How far the lamp `mesh` (base down, as made) must rise, once turned tube down about x, for the
+/// middle of its `tube` triangles' height to lie at the mounting height, m: turned, z becomes −z,
+/// so the middle goes to −(low + high)/2.
+fn lift_m(mesh: &lampyr::Mesh, tube: &[bool]) -> f64 {
+    let (low, high) = (0..mesh.len())
+        .filter(|&t| tube[t])
+        .flat_map(|t| mesh.triangle(t))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), p| (low.min(p.z), high.max(p.z)));
+    MOUNTING_HEIGHT_M + 0.5 * (low + high)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,12 +114,7 @@ mod tests {
         let mut spiral = SpiralCfl::preset("23W").unwrap();
         spiral.resolution.segments_around = SEGMENTS_AROUND;
         let mesh = Lamp::Spiral(spiral).mesh().unwrap();
-        let tube = of_object(&mesh, TUBE_OBJECT);
-        let (low, high) = (0..mesh.len())
-            .filter(|&t| tube[t])
-            .flat_map(|t| mesh.triangle(t))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), p| (low.min(p.z), high.max(p.z)));
-        let lift = MOUNTING_HEIGHT_M + 0.5 * (low + high);
+        let lift = lift_m(&mesh, &of_object(&mesh, TUBE_OBJECT));
         // Rust prints the shortest decimal that reads back as the same f64.
         let line = format!("translate_m = [0, 0, {lift}]");
         assert!(DEFAULT_SCENE_TOML.contains(&line), "the default scene file lacks {line}");

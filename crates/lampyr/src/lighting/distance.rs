@@ -115,12 +115,10 @@ pub fn photometric_distance(
             dark: intensity <= 1e-6 * flux / (4.0 * std::f64::consts::PI),
         });
     }
-    let lit = curves.iter().filter(|c| !c.dark);
-    let photometric_distance_m = match lit.clone().count() {
-        0 => None,
-        _ => lit.clone().try_fold(0.0f64, |m, c| c.photometric_distance_m.map(|d| m.max(d))),
-    };
-    Ok(PhotometricDistance { tolerance, curves, photometric_distance_m })
+    let mut study = PhotometricDistance { tolerance, curves, photometric_distance_m: None };
+    // The largest of the lit directions' distances: the top of their range.
+    study.photometric_distance_m = study.range_m().map(|(_, high)| high);
+    Ok(study)
 }
 
 #[cfg(test)]
