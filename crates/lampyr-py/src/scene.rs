@@ -126,7 +126,7 @@ impl PyScene {
     }
 
     /// A copy with the analysis options given changed (the keys of a scene file's `[analysis]`).
-    #[pyo3(signature = (*, self_interception = None, intensity = None, c_step_deg = None, gamma_step_deg = None, photometric_distance = None, illuminance_method = None, resolution = None, rays_per_patch = None, maintenance_factor = None))]
+    #[pyo3(signature = (*, self_interception = None, intensity = None, c_step_deg = None, gamma_step_deg = None, photometric_distance = None, illuminance_method = None, resolution = None, tolerance = None, rays_per_patch = None, maintenance_factor = None))]
     #[allow(clippy::too_many_arguments)]
     fn with_analysis(
         &self,
@@ -138,6 +138,7 @@ impl PyScene {
         photometric_distance: Option<bool>,
         illuminance_method: Option<&str>,
         resolution: Option<usize>,
+        tolerance: Option<f64>,
         rays_per_patch: Option<usize>,
         maintenance_factor: Option<f64>,
     ) -> PyResult<Self> {
@@ -178,6 +179,12 @@ impl PyScene {
                 return bad(format!("resolution must be between 1 and {MAX_RESOLUTION}, got {v}"));
             }
             a.resolution = v;
+        }
+        if let Some(v) = tolerance {
+            if !(v > 0.0 && v <= 0.5) {
+                return bad(format!("tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {v}"));
+            }
+            a.tolerance = v;
         }
         if let Some(v) = rays_per_patch {
             if !(1..=MAX_RAYS_PER_PATCH).contains(&v) {

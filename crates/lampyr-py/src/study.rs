@@ -229,6 +229,13 @@ impl PyReceiverReport {
     fn uniformity(&self) -> f64 {
         self.result().uniformity
     }
+    /// The largest and the mean estimated relative error of the direct light over the points,
+    /// as a pair; None where the method does not estimate it.
+    #[getter]
+    fn estimated_error(&self) -> Option<(f64, f64)> {
+        let r = self.result();
+        r.direct.as_deref().unwrap_or(r).estimated_error
+    }
     /// Flux received, Σ E A, lm.
     #[getter]
     fn flux_lm(&self) -> f64 {

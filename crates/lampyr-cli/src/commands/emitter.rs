@@ -7,7 +7,8 @@ use anyhow::{bail, Context, Result};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
-    illuminance, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
+    check_tolerance, illuminance_with_errors, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene,
+    PerTriangle,
 };
 use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::Mesh;
@@ -38,6 +39,10 @@ pub struct EmitterArgs {
     /// Pixels across the view of the lamp.
     #[arg(long, default_value_t = IlluminanceParams::default().resolution)]
     pub resolution: usize,
+    /// Relative error the focused view aims at for each value, in (0, 0.5]: the triangles an
+    /// occlusion boundary crosses are clipped exactly until the estimated error is below it.
+    #[arg(long, default_value_t = lampyr::lighting::DEFAULT_TOLERANCE)]
+    pub tolerance: f64,
 }
 
 impl EmitterArgs {
@@ -50,6 +55,9 @@ impl EmitterArgs {
             lampyr_study::scene_file::MAX_RESOLUTION,
             self.resolution
         );
+        check_tolerance(self.tolerance).map_err(|_| {
+            anyhow::anyhow!("--tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {}", self.tolerance)
+        })?;
         let mesh = read_mesh(&self.emitter, &self.unit)?;
         let spec = EmitterSpec {
             emission: Emission::Flux(self.flux),
@@ -130,19 +138,30 @@ pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
     let points = read_points(&args.points)?;
     let blockers = args.blockers.iter().map(|b| read_mesh(b, &args.emitter.unit)).collect::<Result<Vec<_>>>()?;
     let (_, scene) = args.emitter.scene(&blockers)?;
-    let params = IlluminanceParams { method, resolution: args.emitter.resolution, ..Default::default() };
+    let params = IlluminanceParams {
+        method,
+        resolution: args.emitter.resolution,
+        tolerance: args.emitter.tolerance,
+        ..Default::default()
+    };
     let bar = crate::progress::bar("illuminance", points.len() as u64);
     let progress = crate::progress::BarProgress(&bar);
-    let e = illuminance(&scene, &points, &params, &progress)?;
+    let result = illuminance_with_errors(&scene, &points, &params, &progress)?;
     bar.finish_and_clear();
+    let estimated = result.relative_errors();
+    let e = result.values;
     if args.json {
         let out = serde_json::json!({
             "emitter": args.emitter.emitter,
             "flux_lm": args.emitter.flux,
             "method": method.name(),
+            "method_used": method.resolve(&scene).name(),
             "resolution": params.resolution,
+            "tolerance": params.tolerance,
             "points": args.points,
             "illuminance_lx": e,
+            "estimated_error_lx": result.errors,
+            "estimated_relative_error": estimated.map(|(largest, mean)| serde_json::json!({"largest": largest, "mean": mean})),
         });
         crate::outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -182,7 +201,15 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
     let planes = (360.0 / args.c_step).round().max(1.0) as u64;
     let bar = crate::progress::bar("intensity distribution", planes);
     let progress = crate::progress::BarProgress(&bar);
-    let d = intensity_distribution(&scene, args.c_step, args.gamma_step, None, args.emitter.resolution, &progress)?;
+    let d = intensity_distribution(
+        &scene,
+        args.c_step,
+        args.gamma_step,
+        None,
+        args.emitter.resolution,
+        args.emitter.tolerance,
+        &progress,
+    )?;
     bar.finish_and_clear();
     // The emitting triangles' extent: a lamp's base gives no light.
     let corners = mesh.triangle_corners();

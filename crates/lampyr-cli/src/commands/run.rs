@@ -19,6 +19,10 @@ pub struct Args {
     /// `[radiosity] device` (the CPU, with a note, where there is no graphics card).
     #[arg(long)]
     pub device: Option<lampyr::device::Device>,
+    /// Relative error the lamp's light aims at for each value, in (0, 0.5], in place of the
+    /// scene's `[analysis] tolerance` (default 1e-3).
+    #[arg(long)]
+    pub tolerance: Option<f64>,
     /// Print the built-in default scene as TOML (a start for your own) and exit.
     #[arg(long)]
     pub print_default_scene: bool,
@@ -33,6 +37,12 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => SceneFile::read(path)?.build()?,
         None => SceneSetup::default_scene(),
     };
+    if let Some(tolerance) = args.tolerance {
+        lampyr::lighting::check_tolerance(tolerance).map_err(|_| {
+            anyhow::anyhow!("--tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {tolerance}")
+        })?;
+        setup.analysis.tolerance = tolerance;
+    }
     if let Some(device) = args.device {
         match setup.radiosity.as_mut() {
             Some(r) => r.device = device,

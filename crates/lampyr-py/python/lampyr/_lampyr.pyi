@@ -210,8 +210,10 @@ def illuminance(
     samples: int = 16384,
     seed: int = 0,
     rays_per_patch: int = 4096,
+    tolerance: float = 1e-3,
+    with_error: bool = False,
     progress: _Progress = None,
-) -> _Floats:
+) -> Union[_Floats, Tuple[_Floats, Optional[_Floats]]]:
     """E = Σ_t M_t F_t + Σ_s I_s cos θ / d² at each point, lx: an (N,) array."""
 
 class Interception:
@@ -283,6 +285,7 @@ def intensity_distribution(
     rotate_deg: Optional[_Vec3] = None,
     rays_per_patch: int = 4096,
     seed: int = 0,
+    tolerance: float = 1e-3,
     progress: _Progress = None,
 ) -> "IntensityDistribution":
     """I(C, γ) = Σ_t (M_t/π) A_t max(n_t·ω, 0) v_t(ω), cd."""
@@ -489,6 +492,7 @@ class Scene:
         photometric_distance: Optional[bool] = None,
         illuminance_method: Optional[str] = None,
         resolution: Optional[int] = None,
+        tolerance: Optional[float] = None,
         rays_per_patch: Optional[int] = None,
         maintenance_factor: Optional[float] = None,
     ) -> "Scene": ...
@@ -557,6 +561,8 @@ class ReceiverReport:
     def max_lx(self) -> float: ...
     @property
     def uniformity(self) -> float: ...
+    @property
+    def estimated_error(self) -> Optional[Tuple[float, float]]: ...
     @property
     def flux_lm(self) -> float: ...
     @property

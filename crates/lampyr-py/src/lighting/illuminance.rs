@@ -2,16 +2,18 @@
 
 use numpy::PyArray1;
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use pyo3::IntoPyObjectExt;
 
 use super::{
-    check_resolution, emitter as emitter_of, first_stage, method as method_of, PyPointSource, INTERREFLECTION,
-    MAX_SAMPLES,
+    check_resolution, check_tolerance, emitter as emitter_of, first_stage, method as method_of, PyPointSource,
+    INTERREFLECTION, MAX_SAMPLES,
 };
 use crate::arrays::points_and_normals;
 use crate::errors;
 use crate::mesh::PyMesh;
 use crate::progress;
-use lampyr::lighting::{illuminance as engine_illuminance, IlluminanceParams, LightScene, PointSource};
+use lampyr::lighting::{illuminance_with_errors, IlluminanceParams, LightScene, PointSource};
 use lampyr::progress::Progress;
 use lampyr::Mesh;
 
@@ -22,14 +24,16 @@ use lampyr::Mesh;
 /// "auto" (the analytic method for a flat emitter alone, else the focused view), "focused" (one
 /// view aimed at the lamp, exact where triangles are in full view), "analytic" (exact beam
 /// clipping, slow where the lamp shades itself), "hemicube", "cubic-tetrahedron" or "hemisphere". A tube that
-/// reflects or transmits first has its interreflection solved (`rays_per_patch`).
+/// reflects or transmits first has its interreflection solved (`rays_per_patch`). `tolerance`: the
+/// relative error the focused view aims at for each point, in (0, 0.5]. With `with_error=True`
+/// the result is a pair (lx, estimated error in lx; the error is None for the sampling methods).
 #[pyfunction]
 #[pyo3(signature = (
     points, normals, emitter = None, *, flux_lm = None, exitance = None, luminance = None,
     emit_objects = None, reflectance = None,
     transmittance = None, blockers = Vec::new(),
     point_sources = Vec::new(), method = "auto", resolution = 192, samples = 16384, seed = 0,
-    rays_per_patch = 4096, progress = None
+    rays_per_patch = 4096, tolerance = 1e-3, with_error = false, progress = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn illuminance<'py>(
@@ -50,11 +54,14 @@ pub(crate) fn illuminance<'py>(
     samples: usize,
     seed: u64,
     rays_per_patch: usize,
+    tolerance: f64,
+    with_error: bool,
     progress: Option<Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let queries = points_and_normals(py, points, normals)?;
     let method = method_of(py, method)?;
     check_resolution(py, resolution)?;
+    check_tolerance(py, tolerance)?;
     if !(1..=MAX_SAMPLES).contains(&samples) {
         return Err(errors::parameter(py, format!("samples must be between 1 and {MAX_SAMPLES}, got {samples}")));
     }
@@ -84,11 +91,11 @@ pub(crate) fn illuminance<'py>(
     };
     let blockers: Vec<Mesh> = blockers.iter().map(|b| b.inner.clone()).collect();
     let sources: Vec<PointSource> = point_sources.iter().map(|s| s.inner.clone()).collect();
-    let params = IlluminanceParams { method, resolution, samples, seed };
+    let params = IlluminanceParams { method, resolution, samples, seed, tolerance };
     let total = queries.len() as u64;
     let first = lamp.as_ref().map_or("illuminance", |l| first_stage(l, "illuminance"));
     let first_total = if first == INTERREFLECTION { 0 } else { total };
-    let values = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
+    let result = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
         let scene = match &lamp {
             Some(lamp) => lamp.light_scene(&blockers.iter().collect::<Vec<_>>(), sources, monitor)?,
             None => {
@@ -97,7 +104,15 @@ pub(crate) fn illuminance<'py>(
             }
         };
         monitor.stage("illuminance", total);
-        engine_illuminance(&scene, &queries, &params, monitor)
+        illuminance_with_errors(&scene, &queries, &params, monitor)
     })?;
-    Ok(PyArray1::from_vec(py, values))
+    let values = PyArray1::from_vec(py, result.values).into_any();
+    if !with_error {
+        return Ok(values);
+    }
+    let errors = match result.errors {
+        Some(errors) => PyArray1::from_vec(py, errors).into_any(),
+        None => py.None().into_bound_py_any(py)?,
+    };
+    Ok(PyTuple::new(py, [values, errors])?.into_any())
 }

@@ -19,7 +19,7 @@ use lampyr::progress::Progress;
     reflectance = None,
     transmittance = None,
     c_step = 5.0, gamma_step = 5.0, resolution = 192, rotate_deg = None, rays_per_patch = 4096,
-    seed = 0, progress = None
+    seed = 0, tolerance = 1e-3, progress = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn intensity_distribution<'py>(
@@ -37,8 +37,10 @@ pub(crate) fn intensity_distribution<'py>(
     rotate_deg: Option<[f64; 3]>,
     rays_per_patch: usize,
     seed: u64,
+    tolerance: f64,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<PyDistribution> {
+    super::check_tolerance(py, tolerance)?;
     let lamp = emitter_of(
         py,
         &emitter,
@@ -60,7 +62,7 @@ pub(crate) fn intensity_distribution<'py>(
     let d = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
         let scene = lamp.light_scene(&[], vec![], monitor)?;
         monitor.stage("intensity distribution", planes);
-        engine_intensity(&scene, c_step, gamma_step, orientation, resolution, monitor)
+        engine_intensity(&scene, c_step, gamma_step, orientation, resolution, tolerance, monitor)
     })?;
     Ok(PyDistribution::wrap(d))
 }

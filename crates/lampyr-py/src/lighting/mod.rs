@@ -109,6 +109,11 @@ pub(crate) fn check_resolution(py: Python<'_>, resolution: usize) -> PyResult<()
     Ok(())
 }
 
+/// A relative tolerance in (0, 0.5], or a `ParameterError` naming `tolerance`.
+pub(crate) fn check_tolerance(py: Python<'_>, tolerance: f64) -> PyResult<()> {
+    lampyr::lighting::check_tolerance(tolerance).map(|_| ()).map_err(|e| errors::parameter(py, e.to_string()))
+}
+
 mod distance;
 mod illuminance;
 mod intensity;

@@ -250,6 +250,9 @@ pub struct AnalysisOptions {
     /// Pixels across the lamp's image (focused) or along a hemicube face (default 256), 1 to
     /// [`MAX_RESOLUTION`].
     pub resolution: usize,
+    /// The relative error the focused view aims at for each value (default 1e-3), in (0, 0.5]
+    /// ([`lampyr::lighting::FocusedView::with_tolerance`]).
+    pub tolerance: f64,
     /// Rays a patch for self-interception (default 4096), 1 to [`MAX_RAYS_PER_PATCH`].
     pub rays_per_patch: usize,
     /// Maintenance factor MF in (0, 1] (default 1): the report's maintained illuminance is MF times
@@ -267,6 +270,7 @@ impl Default for AnalysisOptions {
             photometric_distance: true,
             illuminance_method: IlluminanceMethod::Auto,
             resolution: 256,
+            tolerance: lampyr::lighting::DEFAULT_TOLERANCE,
             rays_per_patch: 4096,
             maintenance_factor: 1.0,
         }

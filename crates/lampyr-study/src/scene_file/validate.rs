@@ -594,6 +594,12 @@ fn check_analysis(a: &AnalysisOptions, cx: &Context) -> Result<()> {
             cx.error("analysis.resolution", format!("must be between 1 and {MAX_RESOLUTION}, got {}", a.resolution))
         );
     }
+    if !(a.tolerance > 0.0 && a.tolerance <= 0.5) {
+        return Err(cx.error(
+            "analysis.tolerance",
+            format!("must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {}", a.tolerance),
+        ));
+    }
     if !(a.maintenance_factor > 0.0 && a.maintenance_factor <= 1.0) {
         return Err(
             cx.error("analysis.maintenance_factor", format!("must lie in (0, 1], got {}", a.maintenance_factor))
@@ -811,6 +817,11 @@ mod tests {
         assert!(message.starts_with("must divide 360°"), "{message}");
         assert_eq!(error(&format!("{EMITTER}\n[analysis]\ngamma_step_deg = 0\n")).1, "analysis.gamma_step_deg");
         assert_eq!(error(&format!("{EMITTER}\n[analysis]\nresolution = 0\n")).1, "analysis.resolution");
+        for bad in ["0", "0.6", "-1e-3", "nan"] {
+            let (_, key, message) = error(&format!("{EMITTER}\n[analysis]\ntolerance = {bad}\n"));
+            assert_eq!(key, "analysis.tolerance", "{message}");
+            assert!(message.contains("(0, 0.5]"), "{message}");
+        }
         assert_eq!(error(&format!("{EMITTER}\n[analysis]\nrays_per_patch = 0\n")).1, "analysis.rays_per_patch");
         assert!(SceneFile::parse(
             &format!("{EMITTER}\n[analysis]\nc_step_deg = 2.5\ngamma_step_deg = 0.5\n"),

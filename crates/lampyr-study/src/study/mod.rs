@@ -19,7 +19,7 @@ use crate::scene_file::{ReceiverKind, SceneSetup};
 use lampyr::lighting::distance::{photometric_distance, PhotometricDistance};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::{interception, Interception, InterceptionParams};
-use lampyr::lighting::{illuminance, IlluminanceParams, LightScene, PointSource, SurfaceSource};
+use lampyr::lighting::{illuminance_with_errors, IlluminanceParams, LightScene, PointSource, SurfaceSource};
 use lampyr::photometry::IntensityDistribution;
 use lampyr::progress::Progress;
 use lampyr::{Error, Mesh, Result};
@@ -73,6 +73,10 @@ pub struct ReceiverResult {
     /// With interreflection: the figures of the direct light alone (the values above are direct
     /// plus the light of every surface).
     pub direct: Option<Box<ReceiverResult>>,
+    /// The largest and the mean estimated relative error of the direct light over the points
+    /// ([`lampyr::lighting::Illuminance::relative_errors`]); `None` where the method does not
+    /// estimate it, and on the totals with interreflection (see `direct`).
+    pub estimated_error: Option<(f64, f64)>,
 }
 
 /// Near field against far field, and the intensity distribution's own flux.
@@ -160,7 +164,13 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     let mut timings = Vec::new();
     let analysis = &setup.analysis;
     let method = analysis.illuminance_method;
-    let params = IlluminanceParams { method, resolution: analysis.resolution, seed: setup.seed, ..Default::default() };
+    let params = IlluminanceParams {
+        method,
+        resolution: analysis.resolution,
+        seed: setup.seed,
+        tolerance: analysis.tolerance,
+        ..Default::default()
+    };
 
     // Emitters, blockers and point sources.
     let started = Instant::now();
@@ -281,6 +291,7 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
             analysis.gamma_step_deg,
             None,
             analysis.resolution,
+            analysis.tolerance,
             progress,
         )?;
         let flux = d.total_flux();
@@ -311,14 +322,17 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         let started = Instant::now();
         progress.stage(&format!("illuminance on {}", r.name), r.points.len() as u64);
         let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
-        let e = illuminance(&scene, &points, &params, progress)?;
-        let mut result = receiver_result(r.name.clone(), r.kind, e, r.areas.clone(), total_flux)?;
+        let e = illuminance_with_errors(&scene, &points, &params, progress)?;
+        let estimated_error = e.relative_errors();
+        let mut result = receiver_result(r.name.clone(), r.kind, e.values, r.areas.clone(), total_flux)?;
+        result.estimated_error = estimated_error;
         if let Some(inter) = &inter {
             progress.stage(&format!("interreflected light on {}", r.name), r.points.len() as u64);
             let indirect = interreflection::gather(inter, r, progress)?;
             let total: Vec<f64> = result.illuminance.iter().zip(&indirect).map(|(d, i)| d + i).collect();
             let direct = result;
             result = receiver_result(r.name.clone(), r.kind, total, r.areas.clone(), total_flux)?;
+            result.estimated_error = None;
             result.direct = Some(Box::new(direct));
         }
         receivers.push(result);
@@ -369,6 +383,7 @@ fn receiver_result(
         illuminance,
         areas,
         direct: None,
+        estimated_error: None,
     })
 }
 

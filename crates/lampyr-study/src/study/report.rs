@@ -71,6 +71,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 "points": study.receivers.iter().map(|r| r.illuminance.len()).sum::<usize>(),
             },
             "resolution": study.params.resolution,
+            "tolerance": study.params.tolerance,
             "rays_per_patch": study.setup.analysis.rays_per_patch,
             "seed": study.setup.seed,
             "light": if study.interreflection.is_some() {
@@ -234,6 +235,12 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                     },
                 },
             });
+            // The direct light's estimated error (relative, over the points with light).
+            let direct_light = r.direct.as_deref().unwrap_or(r);
+            v["estimated_error"] = match direct_light.estimated_error {
+                Some((largest, mean)) => json!({ "of": "direct light", "largest": num(largest), "mean": num(mean) }),
+                None => Value::Null,
+            };
             if let Some(d) = &r.direct {
                 v["direct"] = json!({
                     k("flux", u.flux): num(d.flux),

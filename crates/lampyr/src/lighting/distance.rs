@@ -84,7 +84,8 @@ pub fn photometric_distance(
         (0..samples).map(|k| first * (last / first).powf(k as f64 / (samples - 1) as f64)).collect();
     let rotation = orientation.unwrap_or(DMat3::IDENTITY);
     let flux = scene.emitted_flux();
-    let mut view = FocusedView::new(params.resolution);
+    crate::lighting::check_tolerance(params.tolerance)?;
+    let mut view = FocusedView::with_tolerance(params.resolution, params.tolerance);
     let mut curves = Vec::new();
     for &(c, gamma) in directions {
         let omega: DVec3 = rotation * direction(c, gamma);
@@ -204,7 +205,7 @@ mod tests {
         let len = scene.source_len();
         let params = InterceptionParams { rays_per_patch: 16384, ..Default::default() };
         let black = interception(&scene, &vec![0.0; len], &vec![0.0; len], &params, &Silent).unwrap();
-        let far = intensity_distribution(&scene, 10.0, 5.0, None, 192, &Silent).unwrap().total_flux();
+        let far = intensity_distribution(&scene, 10.0, 5.0, None, 192, 1e-3, &Silent).unwrap().total_flux();
         assert!((received / black.escaped_flux - 1.0).abs() < 1e-3, "{received} lm against {} lm", black.escaped_flux);
         assert!((far / black.escaped_flux - 1.0).abs() < 2e-3, "∮ I dω {far} lm against {} lm", black.escaped_flux);
     }

@@ -32,6 +32,8 @@ use crate::geometry::{orthonormal_basis, DVec3};
 const FAR_RATIO: f64 = 50.0;
 /// Covered weight of a triangle whose cluster was found hidden.
 const HIDDEN: f64 = -1.0;
+/// Standard errors in the error estimate of [`FocusedView::factors`].
+pub const ERROR_SIGMAS: f64 = 3.0;
 
 /// Per-thread buffers of the focused view.
 pub struct FocusedView {
@@ -55,6 +57,25 @@ pub struct FocusedView {
     clipped: Vec<DVec3>,
     candidates: Vec<u32>,
     order: Vec<(f64, u32)>,
+    /// Pixels each source triangle wins, and of those the ones beside an occlusion boundary.
+    won: Vec<u32>,
+    boundary: Vec<u32>,
+    entries: Vec<Entry>,
+    /// Per source triangle, its index in `entries` (`u32::MAX`: none).
+    entry_of: Vec<u32>,
+    /// Clusters with the variance of their triangles' contributions.
+    ranked: Vec<(f64, u32)>,
+    tolerance: f64,
+}
+
+/// One emitting triangle's factor in full view, its share from the pixels and the standard error
+/// of its contribution M F share, lx.
+#[derive(Clone, Copy)]
+struct Entry {
+    t: u32,
+    f: f64,
+    share: f64,
+    error: f64,
 }
 
 impl FocusedView {
@@ -82,7 +103,25 @@ impl FocusedView {
             clipped: Vec::new(),
             candidates: Vec::new(),
             order: Vec::new(),
+            won: Vec::new(),
+            boundary: Vec::new(),
+            entries: Vec::new(),
+            entry_of: Vec::new(),
+            ranked: Vec::new(),
+            tolerance: 0.0,
         }
+    }
+
+    /// Buffers for images of `resolution` × `resolution` pixels that clip exactly only the
+    /// triangles needed to bring the estimated relative error of each point's illuminance below
+    /// `tolerance` ([`FocusedView::factors`]); 0 clips every triangle an occlusion boundary crosses.
+    pub fn with_tolerance(resolution: usize, tolerance: f64) -> FocusedView {
+        FocusedView { tolerance: tolerance.max(0.0), ..FocusedView::new(resolution) }
+    }
+
+    /// The relative tolerance of [`FocusedView::with_tolerance`].
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     pub fn resolution(&self) -> usize {
@@ -91,24 +130,40 @@ impl FocusedView {
 
     /// Illuminance at `x` (unit normal `n`) from the surface emitters of `scene`, lx: Σ_t M_t F_t.
     pub fn illuminance(&mut self, scene: &LightScene, x: DVec3, n: DVec3) -> f64 {
+        self.illuminance_and_error(scene, x, n).0
+    }
+
+    /// Illuminance at `x` (unit normal `n`), lx, and the estimated error of it, lx
+    /// ([`FocusedView::factors`]).
+    pub fn illuminance_and_error(&mut self, scene: &LightScene, x: DVec3, n: DVec3) -> (f64, f64) {
         let exitance = &scene.source.exitance;
         let mut e = 0.0;
-        self.factors(scene, x, n, |t, f| e += exitance[t] * f);
-        e
+        let error = self.factors(scene, x, n, |t, f| e += exitance[t] * f);
+        (e, error)
     }
 
     /// Calls `sink(source triangle, F)` for every emitting source triangle with a visible part,
-    /// F the point form factor from (x, n) to that part (dimensionless).
-    pub fn factors(&mut self, scene: &LightScene, x: DVec3, n: DVec3, mut sink: impl FnMut(usize, f64)) {
+    /// F the point form factor from (x, n) to that part (dimensionless), and returns the estimated
+    /// error of Σ_t M_t F_t, lx.
+    ///
+    /// Each triangle's visible share is first taken from the pixels: the pixels it wins over the
+    /// pixels it covers. Its error comes from the pixels beside an occlusion boundary that crosses
+    /// it (b of them, each off by up to half its area either way): a standard error of
+    /// √(b / 12) pixels. The triangles with the largest errors of M_t F_t are then clipped exactly,
+    /// one after the other, until [`ERROR_SIGMAS`] standard errors of what is left, summed in
+    /// quadrature, are at most the tolerance times the illuminance. The estimate returned is that
+    /// remainder. With tolerance 0 every triangle a boundary crosses is clipped, as is every one
+    /// with something nearer over its box.
+    pub fn factors(&mut self, scene: &LightScene, x: DVec3, n: DVec3, mut sink: impl FnMut(usize, f64)) -> f64 {
         let g = &scene.source;
         let n = n.normalize_or_zero();
         if g.emitting.is_empty() || n == DVec3::ZERO || !x.is_finite() {
-            return;
+            return 0.0;
         }
         let to_centre = g.centre - x;
         let d = to_centre.length();
         if n.dot(to_centre) < -g.radius {
-            return; // every emitter lies below the tangent plane
+            return 0.0; // every emitter lies below the tangent plane
         }
         let source_len = g.triangles.len();
         self.covered.clear();
@@ -119,12 +174,16 @@ impl FocusedView {
         self.weighted.resize(source_len, false);
         self.counted.clear();
         self.counted.resize(source_len, false);
+        self.won.clear();
+        self.won.resize(source_len, 0);
+        self.boundary.clear();
+        self.boundary.resize(source_len, 0);
 
         let cube = d * (60f64).to_radians().sin() <= g.radius;
         if cube {
             self.render_cube(scene, x, n);
         } else if !self.render_focused(scene, x, n, to_centre / d, d) {
-            return;
+            return 0.0;
         } else {
             if self.stamps.len() != scene.scene.len() {
                 self.stamps = vec![0; scene.scene.len()];
@@ -150,7 +209,7 @@ impl FocusedView {
             }));
         }
 
-        // Visible pixels per triangle.
+        // Visible pixels per triangle, and those beside an occlusion boundary.
         let FocusedView {
             focused,
             cube: cube_faces,
@@ -167,48 +226,80 @@ impl FocusedView {
             found,
             clipped,
             front,
+            won,
+            boundary,
+            entries,
+            entry_of,
+            ranked,
+            tolerance,
             ..
         } = self;
         let faces: &[ViewFace] = if cube { cube_faces } else { std::slice::from_ref(focused) };
+        let adjacent = |a: usize, b: usize| {
+            let (ta, tb) = (g.triangles[a], g.triangles[b]);
+            ta.iter().any(|v| tb.contains(v))
+        };
         for face in faces {
-            for (p, &item) in face.raster.items.iter().enumerate() {
+            let raster = &face.raster;
+            let (columns, rows) = (raster.columns, raster.rows);
+            for (p, &item) in raster.items.iter().enumerate() {
                 let t = item as usize;
                 if t < source_len && counted[t] {
-                    visible[t] += if weighted[t] { face.raster.pixel_weight(p) } else { 1.0 };
+                    visible[t] += if weighted[t] { raster.pixel_weight(p) } else { 1.0 };
+                    won[t] += 1;
+                }
+                if item == EMPTY {
+                    continue;
+                }
+                // The right and upper neighbours: where two surfaces that do not touch meet, the
+                // farther one has an occlusion boundary between the two pixel centres.
+                let (i, j) = (p % columns, p / columns);
+                for q in
+                    [(i + 1 < columns).then_some(p + 1), (j + 1 < rows).then_some(p + columns)].into_iter().flatten()
+                {
+                    let other = raster.items[q];
+                    if other == item || other == EMPTY {
+                        continue;
+                    }
+                    let o = other as usize;
+                    if t < source_len && o < source_len && adjacent(t, o) {
+                        continue;
+                    }
+                    let farther = if raster.depth[p] < raster.depth[q] { t } else { o };
+                    if farther < source_len && counted[farther] {
+                        boundary[farther] += 1;
+                    }
                 }
             }
         }
 
-        // Each emitting triangle seen from the front: its exact factor times its visible share.
+        // Each emitting triangle seen from the front: its exact factor in full view and its share
+        // from the pixels, with the standard error of that share.
+        entries.clear();
+        entry_of.clear();
+        entry_of.resize(source_len, u32::MAX);
+        let mut total = 0.0;
+        let exact_all = *tolerance == 0.0 && !cube;
         for &t in &g.emitting {
             let t = t as usize;
             let [a, b, c] = g.triangles[t].map(|v| g.vertices[v as usize]);
             if g.normals[t].dot(x - a) <= 0.0 {
                 continue;
             }
-            let share = if covered[t] == HIDDEN {
-                0.0
-            } else if !cube {
-                let refine = Refine {
-                    scene,
-                    x,
-                    face: &faces[0],
-                    camera,
-                    clipper: &mut *clipper,
-                    rejected: &mut *rejected,
-                    boxes,
-                    stamps: &mut *stamps,
-                    stamp: &mut *stamp,
-                    found: &mut *found,
-                    front: &mut *front,
-                };
-                refine
-                    .exact_share(t, n, covered[t] > 0.0)
-                    .unwrap_or_else(|| pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]))
+            let (share, sigma) = if covered[t] == HIDDEN {
+                (0.0, 0.0)
+            } else if covered[t] > 0.0 {
+                let share = pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]);
+                // Mean weight of a won pixel, to turn pixel counts into the share's units.
+                let pixel = if won[t] > 0 { visible[t] / won[t] as f64 } else { covered[t] };
+                (share, (boundary[t] as f64 / 12.0).sqrt() * pixel / covered[t])
             } else {
-                pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t])
+                // Too small to cover a pixel centre: seen or hidden by its centroid's pixel.
+                (pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]), 0.5)
             };
-            if share == 0.0 {
+            // A triangle the pixels hide may show a sliver beside a boundary: it stays a candidate
+            // for clipping unless its whole cluster is hidden.
+            if covered[t] == HIDDEN {
                 continue;
             }
             let heights = [n.dot(a - x), n.dot(b - x), n.dot(c - x)];
@@ -228,10 +319,67 @@ impl FocusedView {
                 }
                 lambert_polygon(x, n, clipped)
             };
-            if f > 0.0 {
-                sink(t, f * share);
+            if !positive(f) {
+                continue;
+            }
+            total += g.exitance[t] * f * share;
+            entry_of[t] = entries.len() as u32;
+            entries.push(Entry { t: t as u32, f, share, error: g.exitance[t] * f * sigma.min(1.0) });
+        }
+
+        // Exact shares, where the view allows them, cluster by cluster, the clusters with the largest
+        // errors first. A whole cluster at a time: along a boundary the pixels give a whole pixel to
+        // the triangle whose centre shows and nothing to its neighbour whose sliver shows, errors
+        // that cancel in the sum and would not if only one of the two were clipped.
+        let mut variance: f64 = entries.iter().map(|e| e.error * e.error).sum();
+        if !cube {
+            ranked.clear();
+            ranked.extend(g.clusters.iter().enumerate().filter_map(|(k, cluster)| {
+                let v: f64 = g.order[cluster.members.clone()]
+                    .iter()
+                    .filter_map(|&t| entries.get(entry_of[t as usize] as usize))
+                    .map(|e| e.error * e.error)
+                    .sum();
+                (exact_all || v > 0.0).then_some((v, k as u32))
+            }));
+            if !exact_all {
+                ranked.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+            }
+            let budget = (*tolerance * total / ERROR_SIGMAS).powi(2);
+            for &(_, k) in ranked.iter() {
+                if !exact_all && variance <= budget {
+                    break;
+                }
+                for &t in &g.order[g.clusters[k as usize].members.clone()] {
+                    let Some(entry) = entries.get_mut(entry_of[t as usize] as usize) else { continue };
+                    let t = t as usize;
+                    let refine = Refine {
+                        scene,
+                        x,
+                        face: &faces[0],
+                        camera,
+                        clipper: &mut *clipper,
+                        rejected: &mut *rejected,
+                        boxes,
+                        stamps: &mut *stamps,
+                        stamp: &mut *stamp,
+                        found: &mut *found,
+                        front: &mut *front,
+                    };
+                    if let Some(share) = refine.exact_share(t, n, covered[t] > 0.0) {
+                        variance -= entry.error * entry.error;
+                        entry.share = share;
+                        entry.error = 0.0;
+                    }
+                }
             }
         }
+        for entry in entries.iter() {
+            if entry.share > 0.0 {
+                sink(entry.t as usize, entry.f * entry.share);
+            }
+        }
+        ERROR_SIGMAS * variance.max(0.0).sqrt()
     }
 
     /// One view over the emitters' cone. Returns false when nothing of it lies above the tangent plane.

@@ -119,11 +119,58 @@ pub struct IlluminanceParams {
     /// Rays per point of the hemisphere method.
     pub samples: usize,
     pub seed: u64,
+    /// The relative error the focused view aims at for each point ([`FocusedView::factors`]), in
+    /// (0, 0.5].
+    pub tolerance: f64,
 }
+
+/// The default relative tolerance of the focused view.
+pub const DEFAULT_TOLERANCE: f64 = 1e-3;
 
 impl Default for IlluminanceParams {
     fn default() -> Self {
-        IlluminanceParams { method: IlluminanceMethod::Auto, resolution: 192, samples: 16384, seed: 0 }
+        IlluminanceParams {
+            method: IlluminanceMethod::Auto,
+            resolution: 192,
+            samples: 16384,
+            seed: 0,
+            tolerance: DEFAULT_TOLERANCE,
+        }
+    }
+}
+
+/// Checks a relative tolerance: a number in (0, 0.5].
+pub fn check_tolerance(tolerance: f64) -> Result<f64> {
+    if tolerance > 0.0 && tolerance <= 0.5 {
+        Ok(tolerance)
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "the tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {tolerance}"
+        )))
+    }
+}
+
+/// Illuminance at each point (as [`illuminance`]) and its estimated error.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Illuminance {
+    /// lx, one per point.
+    pub values: Vec<f64>,
+    /// The estimated absolute error of each value, lx: 3 standard errors of the focused view's
+    /// pixel shares ([`FocusedView::factors`]), 0 for exact methods; `None` for the sampling
+    /// methods, whose error this does not estimate.
+    pub errors: Option<Vec<f64>>,
+}
+
+impl Illuminance {
+    /// The largest and the mean estimated relative error over the points with light (`None`
+    /// without estimates).
+    pub fn relative_errors(&self) -> Option<(f64, f64)> {
+        let errors = self.errors.as_ref()?;
+        let relative: Vec<f64> =
+            self.values.iter().zip(errors).filter(|(v, _)| **v > 0.0).map(|(v, e)| e / v).collect();
+        let largest = relative.iter().copied().fold(0.0, f64::max);
+        let mean = if relative.is_empty() { 0.0 } else { relative.iter().sum::<f64>() / relative.len() as f64 };
+        Some((largest, mean))
     }
 }
 
@@ -138,6 +185,18 @@ pub fn illuminance(
     params: &IlluminanceParams,
     progress: &dyn Progress,
 ) -> Result<Vec<f64>> {
+    Ok(illuminance_with_errors(scene, points, params, progress)?.values)
+}
+
+/// Illuminance, lx, at each `(position, unit normal)` of `points` (as [`illuminance`]) with the
+/// estimated error of each value.
+pub fn illuminance_with_errors(
+    scene: &LightScene,
+    points: &[(DVec3, DVec3)],
+    params: &IlluminanceParams,
+    progress: &dyn Progress,
+) -> Result<Illuminance> {
+    check_tolerance(params.tolerance)?;
     if params.resolution == 0 || params.resolution > 8192 {
         return Err(Error::InvalidParameter(format!(
             "illuminance resolution must be between 1 and 8192, got {}",
@@ -147,25 +206,29 @@ pub fn illuminance(
     if let Some((k, p)) = points.iter().enumerate().find(|(_, p)| !p.0.is_finite() || !p.1.is_finite()) {
         return Err(Error::InvalidParameter(format!("receiver point {k} is not finite: {:?} {:?}", p.0, p.1)));
     }
-    let mut out = vec![0.0; points.len()];
+    // Per point: the illuminance and its estimated error.
+    let mut out = vec![(0.0, 0.0); points.len()];
     let exitance = &scene.source.exitance;
     let emitting = !scene.source.emitting.is_empty();
-    let run = |chunk: &mut [f64], pts: &[(DVec3, DVec3)], surface: &mut dyn FnMut(DVec3, DVec3) -> f64| {
-        if progress.cancelled() {
-            return Err(Error::Cancelled);
-        }
-        for (e, &(x, n)) in chunk.iter_mut().zip(pts) {
-            let n = n.normalize_or_zero();
-            *e = if emitting { surface(x, n) } else { 0.0 } + point_sources(scene, x, n);
-        }
-        progress.advance(pts.len() as u64);
-        Ok(())
-    };
+    let run =
+        |chunk: &mut [(f64, f64)], pts: &[(DVec3, DVec3)], surface: &mut dyn FnMut(DVec3, DVec3) -> (f64, f64)| {
+            if progress.cancelled() {
+                return Err(Error::Cancelled);
+            }
+            for (e, &(x, n)) in chunk.iter_mut().zip(pts) {
+                let n = n.normalize_or_zero();
+                let (value, error) = if emitting { surface(x, n) } else { (0.0, 0.0) };
+                *e = (value + point_sources(scene, x, n), error);
+            }
+            progress.advance(pts.len() as u64);
+            Ok(())
+        };
     let chunks = out.par_chunks_mut(CHUNK).zip(points.par_chunks(CHUNK));
-    match params.method.resolve(scene) {
+    let method = params.method.resolve(scene);
+    match method {
         IlluminanceMethod::Auto | IlluminanceMethod::Focused => chunks.try_for_each_init(
-            || FocusedView::new(params.resolution),
-            |view, (chunk, pts)| run(chunk, pts, &mut |x, n| view.illuminance(scene, x, n)),
+            || FocusedView::with_tolerance(params.resolution, params.tolerance),
+            |view, (chunk, pts)| run(chunk, pts, &mut |x, n| view.illuminance_and_error(scene, x, n)),
         ),
         IlluminanceMethod::FormFactor(Method::Analytic) => {
             let viewpoints = crate::geometry::Aabb::from_points(points.iter().map(|p| p.0));
@@ -179,7 +242,7 @@ pub fn illuminance(
                         let f = visible_factor(&occluders, region, x, n, tri, scene.scene.normals[t], t as u32);
                         e += exitance[t] * f;
                     }
-                    e
+                    (e, 0.0)
                 })
             })
         }
@@ -196,13 +259,15 @@ pub fn illuminance(
                                 e += exitance[t as usize] * f;
                             }
                         });
-                        e
+                        (e, 0.0)
                     })
                 },
             )
         }
     }?;
-    Ok(out)
+    let sampled = matches!(method, IlluminanceMethod::FormFactor(m) if m != Method::Analytic);
+    let (values, errors): (Vec<f64>, Vec<f64>) = out.into_iter().unzip();
+    Ok(Illuminance { values, errors: (!sampled).then_some(errors) })
 }
 
 /// Σ over point sources of E = I cos θ / d² where the segment to the source is clear, lx.

@@ -44,14 +44,18 @@ pub fn intensity_towards(view: &mut FocusedView, scene: &LightScene, omega: DVec
 /// The intensity distribution I(C, γ), cd, of the source meshes of `scene` with no symmetry, C from
 /// 0° to 360° − `c_step` and γ from 0° to 180°, steps in degrees. `orientation` takes the
 /// photometric frame (γ = 0 along −z, C = 0 along +x) into the world (`None`: they coincide).
+/// Each value is the focused view's, `resolution` pixels across, at the relative `tolerance`
+/// ([`FocusedView::with_tolerance`]).
 pub fn intensity_distribution(
     scene: &LightScene,
     c_step: f64,
     gamma_step: f64,
     orientation: Option<DMat3>,
     resolution: usize,
+    tolerance: f64,
     progress: &dyn Progress,
 ) -> Result<IntensityDistribution> {
+    crate::lighting::check_tolerance(tolerance)?;
     let count = |range: f64, step: f64, what: &str| -> Result<usize> {
         let k = range / step;
         if !positive(step) || !k.is_finite() || (k - k.round()).abs() > 1e-9 || k.round() > 3600.0 {
@@ -66,7 +70,7 @@ pub fn intensity_distribution(
     let rotation = orientation.unwrap_or(DMat3::IDENTITY);
     let mut values = vec![0.0; nc * ng];
     values.par_chunks_mut(ng).enumerate().try_for_each_init(
-        || FocusedView::new(resolution),
+        || FocusedView::with_tolerance(resolution, tolerance),
         |view, (i, plane)| {
             if progress.cancelled() {
                 return Err(Error::Cancelled);
@@ -96,7 +100,7 @@ mod tests {
         m.flip();
         let exitance = vec![1000.0; m.len()];
         let scene = LightScene::new(&[SurfaceSource { mesh: &m, exitance: &exitance }], &[], vec![]).unwrap();
-        let d = intensity_distribution(&scene, 30.0, 10.0, None, 64, &Silent).unwrap();
+        let d = intensity_distribution(&scene, 30.0, 10.0, None, 64, 1e-3, &Silent).unwrap();
         for &g in d.gamma_angles() {
             let want = if g < 90.0 { 1000.0 / std::f64::consts::PI * g.to_radians().cos() } else { 0.0 };
             let got = d.intensity_at(30.0, g);
@@ -113,7 +117,7 @@ mod tests {
         let area = mesh.area();
         let exitance = vec![1000.0 / area; mesh.len()];
         let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
-        let d = intensity_distribution(&scene, 15.0, 15.0, None, 128, &Silent).unwrap();
+        let d = intensity_distribution(&scene, 15.0, 15.0, None, 128, 1e-3, &Silent).unwrap();
         let want = 1000.0 / (4.0 * std::f64::consts::PI);
         for v in d.values() {
             assert!((v / want - 1.0).abs() < 5e-3, "{v} against {want}");

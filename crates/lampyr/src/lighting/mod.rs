@@ -28,7 +28,10 @@ mod visible;
 
 pub use emitter::{Emission, Emitter, EmitterSpec, PerTriangle};
 pub use focused::FocusedView;
-pub use illuminance::{illuminance, IlluminanceMethod, IlluminanceParams};
+pub use illuminance::{
+    check_tolerance, illuminance, illuminance_with_errors, Illuminance, IlluminanceMethod, IlluminanceParams,
+    DEFAULT_TOLERANCE,
+};
 pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
 
 /// Whether `v` is a number above 0 (false for NaN).
