@@ -105,7 +105,7 @@ impl PyPhotometricDistance {
     emitter, *, flux_lm = None, exitance = None, luminance = None, emit_objects = None,
     reflectance = None,
     transmittance = None,
-    directions = None, samples = 24, tolerance = 0.01, method = "auto", resolution = 192,
+    directions = None, samples = 24, tolerance = 0.01, method = "auto", resolution = 384,
     rotate_deg = None, rays_per_patch = 4096, seed = 0,
     progress = None
 ))]

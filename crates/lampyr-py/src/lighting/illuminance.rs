@@ -32,7 +32,7 @@ use lampyr::Mesh;
     points, normals, emitter = None, *, flux_lm = None, exitance = None, luminance = None,
     emit_objects = None, reflectance = None,
     transmittance = None, blockers = Vec::new(),
-    point_sources = Vec::new(), method = "auto", resolution = 192, samples = 16384, seed = 0,
+    point_sources = Vec::new(), method = "auto", resolution = 384, samples = 16384, seed = 0,
     rays_per_patch = 4096, tolerance = 1e-3, with_error = false, progress = None
 ))]
 #[allow(clippy::too_many_arguments)]

@@ -18,7 +18,7 @@ use lampyr::progress::Progress;
     emitter, *, flux_lm = None, exitance = None, luminance = None, emit_objects = None,
     reflectance = None,
     transmittance = None,
-    c_step = 5.0, gamma_step = 5.0, resolution = 192, rotate_deg = None, rays_per_patch = 4096,
+    c_step = 5.0, gamma_step = 5.0, resolution = 384, rotate_deg = None, rays_per_patch = 4096,
     seed = 0, tolerance = 1e-3, progress = None
 ))]
 #[allow(clippy::too_many_arguments)]

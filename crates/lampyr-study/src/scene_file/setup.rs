@@ -247,7 +247,7 @@ pub struct AnalysisOptions {
     pub photometric_distance: bool,
     /// How illuminance on the receivers is computed (default focused).
     pub illuminance_method: IlluminanceMethod,
-    /// Pixels across the lamp's image (focused) or along a hemicube face (default 256), 1 to
+    /// Pixels across the lamp's image (focused) or along a hemicube face (default 384), 1 to
     /// [`MAX_RESOLUTION`].
     pub resolution: usize,
     /// The relative error the focused view aims at for each value (default 1e-3), in (0, 0.5]
@@ -269,7 +269,7 @@ impl Default for AnalysisOptions {
             gamma_step_deg: 5.0,
             photometric_distance: true,
             illuminance_method: IlluminanceMethod::Auto,
-            resolution: 256,
+            resolution: lampyr::lighting::DEFAULT_RESOLUTION,
             tolerance: lampyr::lighting::DEFAULT_TOLERANCE,
             rays_per_patch: 4096,
             maintenance_factor: 1.0,

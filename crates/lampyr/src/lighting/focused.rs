@@ -148,8 +148,10 @@ impl FocusedView {
     ///
     /// Each triangle's visible share is first taken from the pixels: the pixels it wins over the
     /// pixels it covers. Its error comes from the pixels beside an occlusion boundary that crosses
-    /// it (b of them, each off by up to half its area either way): a standard error of
-    /// √(b / 12) pixels. The triangles with the largest errors of M_t F_t are then clipped exactly,
+    /// it (b of them, each off by up to half its area either way, of one sign along a straight
+    /// boundary that runs with the pixel rows): a standard error of b / √12 pixels. A triangle that
+    /// wins no pixel beside one a boundary crosses may show a sliver between pixel centres and
+    /// counts as crossed along its width. The triangles with the largest errors of M_t F_t are then clipped exactly,
     /// one after the other, until [`ERROR_SIGMAS`] standard errors of what is left, summed in
     /// quadrature, are at most the tolerance times the illuminance. The estimate returned is that
     /// remainder. With tolerance 0 every triangle a boundary crosses is clipped, as is every one
@@ -292,7 +294,7 @@ impl FocusedView {
                 let share = pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]);
                 // Mean weight of a won pixel, to turn pixel counts into the share's units.
                 let pixel = if won[t] > 0 { visible[t] / won[t] as f64 } else { covered[t] };
-                (share, (boundary[t] as f64 / 12.0).sqrt() * pixel / covered[t])
+                (share, boundary_error(boundary[t] as f64) * pixel / covered[t])
             } else {
                 // Too small to cover a pixel centre: seen or hidden by its centroid's pixel.
                 (pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]), 0.5)
@@ -325,6 +327,29 @@ impl FocusedView {
             total += g.exitance[t] * f * share;
             entry_of[t] = entries.len() as u32;
             entries.push(Entry { t: t as u32, f, share, error: g.exitance[t] * f * sigma.min(1.0) });
+        }
+
+        // A triangle that wins no pixel beside one that a boundary crosses may show a sliver
+        // between the pixel centres: it counts as crossed along its width.
+        for entry in entries.iter_mut().filter(|_| !cube) {
+            let t = entry.t as usize;
+            if won[t] == 0 && covered[t] > 0.0 && entry.error == 0.0 {
+                let beside = g.neighbours[t].iter().any(|&o| o != u32::MAX && boundary[o as usize] > 0);
+                // Its covered pixels, counted (weighed ones over the weight at its centroid).
+                let count = if weighted[t] {
+                    let raster = &faces[0].raster;
+                    let p = project(to_camera(&faces[0].frame, x, g.centroids[t]));
+                    raster
+                        .pixel_at(p.s, p.t)
+                        .map_or(1.0, |p| covered[t] / raster.pixel_weight(p).max(f64::MIN_POSITIVE))
+                } else {
+                    covered[t]
+                };
+                if beside && count >= 1.0 {
+                    let crossing = (2.0 * count).sqrt().ceil();
+                    entry.error = g.exitance[t] * entry.f * (boundary_error(crossing) / count).min(1.0);
+                }
+            }
         }
 
         // Exact shares, where the view allows them, cluster by cluster, the clusters with the largest
@@ -366,7 +391,8 @@ impl FocusedView {
                         found: &mut *found,
                         front: &mut *front,
                     };
-                    if let Some(share) = refine.exact_share(t, n, covered[t] > 0.0) {
+                    let sliver = won[t] == 0 && entry.error > 0.0;
+                    if let Some(share) = refine.exact_share(t, n, covered[t] > 0.0, sliver) {
                         variance -= entry.error * entry.error;
                         entry.share = share;
                         entry.error = 0.0;
@@ -587,6 +613,14 @@ fn draw_clipped(q: &[DVec3; 3], near: f64, raster: &mut Raster, item: u32, clipp
     covered
 }
 
+/// The standard error, in pixels, of the visible area counted by pixel centres on one triangle
+/// that a boundary crosses beside `pixels` of them. Each such pixel is off by up to half its area
+/// either way, and along a straight boundary the errors add up (all of one sign where it runs along
+/// the pixel rows): uniform over ±pixels / 2.
+fn boundary_error(pixels: f64) -> f64 {
+    pixels / 12f64.sqrt()
+}
+
 /// The visible share from pixels alone: the weight of the pixels a triangle wins over the weight
 /// of those it covers, or the centroid test for a triangle that covers none.
 fn pixel_share(covered: f64, visible: f64, faces: &[ViewFace], x: DVec3, centroid: DVec3, size: f64) -> f64 {
@@ -666,6 +700,63 @@ mod tests {
             assert!(exact > 0.0);
             assert!((focused / exact - 1.0).abs() < 1e-4, "at {x}: focused {focused} against exact {exact}");
         }
+    }
+
+    /// The estimated error against the true one (exact beam clipping) on a self-shadowing spiral
+    /// at coarse pixels, where the pixels alone are off by up to 2 %: at every tolerance down to
+    /// 1e-3 the estimate is at least half the true error and the true error is within twice the
+    /// tolerance; tightening the tolerance converges to the exact answer.
+    #[test]
+    fn the_estimated_error_covers_the_true_one_and_tightening_converges() {
+        let mut lamp = SpiralCfl::preset("23W").unwrap();
+        lamp.resolution = Resolution::around(8);
+        let mesh = lamp.mesh().unwrap();
+        let tube = mesh.objects.iter().position(|o| o.name == crate::lamp::TUBE_OBJECT).unwrap() as u32;
+        let e: Vec<f64> = mesh.triangle_object.iter().map(|&o| if o == tube { 1.0 } else { 0.0 }).collect();
+        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &e }], &[], vec![]).unwrap();
+        let occluders = Occluders::new(&scene.scene);
+        let mut region = VisibleRegion::default();
+        let points = [
+            (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -1.0)),
+            (DVec3::new(0.6, 0.2, 0.08), DVec3::new(-1.0, 0.0, 0.0)),
+            (DVec3::new(0.5, 0.0, -1.0), DVec3::Z),
+            (DVec3::new(0.12, 0.05, 0.3), DVec3::new(-0.3, 0.0, -1.0).normalize()),
+            (DVec3::new(-0.7, 0.7, -0.2), DVec3::new(0.7, -0.7, 0.3).normalize()),
+        ];
+        let exact: Vec<f64> = points
+            .iter()
+            .map(|&(x, n)| {
+                g_emitting(&scene)
+                    .map(|t| {
+                        let tri = &scene.scene.triangles[t];
+                        visible_factor(&occluders, &mut region, x, n, tri, scene.scene.normals[t], t as u32)
+                    })
+                    .sum()
+            })
+            .collect();
+        let resolution = 64;
+        let mut largest = Vec::new();
+        for tolerance in [0.5, 3e-2, 1e-2, 3e-3, 1e-3, 1e-9] {
+            let mut view = FocusedView::with_tolerance(resolution, tolerance);
+            let mut worst: f64 = 0.0;
+            for (&(x, n), &exact) in points.iter().zip(&exact) {
+                let (f, estimate) = view.illuminance_and_error(&scene, x, n);
+                let error = (f - exact).abs();
+                worst = worst.max(error / exact);
+                if tolerance < 1e-3 {
+                    continue; // below the residual of the clipping itself (an occluder thinner than a pixel)
+                }
+                assert!(estimate >= error / 2.0, "tolerance {tolerance} at {x}: estimated {estimate}, true {error}");
+                // The estimate is a few standard errors, not a bound: within it, doubled.
+                assert!(error <= 2.0 * tolerance * exact, "tolerance {tolerance} at {x}: {f} against {exact}");
+            }
+            largest.push(worst);
+        }
+        assert!(largest[0] > 1e-2, "the pixels alone are off: {largest:?}");
+        assert!(largest[4] < largest[0] / 20.0, "tightening brings the error down: {largest:?}");
+        // To the clipping's own residual at these coarse pixels (0.03 % here; an occluder narrower
+        // than a pixel at the edge of a triangle's box can be missed).
+        assert!(largest[5] < 5e-4, "and converges: {largest:?}");
     }
 
     fn g_emitting(scene: &LightScene) -> impl Iterator<Item = usize> + '_ {

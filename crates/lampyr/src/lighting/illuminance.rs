@@ -127,11 +127,16 @@ pub struct IlluminanceParams {
 /// The default relative tolerance of the focused view.
 pub const DEFAULT_TOLERANCE: f64 = 1e-3;
 
+/// The default pixels across the focused view. With the tolerance, finer pixels leave fewer
+/// triangles to clip: on the default scene 384² took 0.56 of the time of 256² and 512² 0.65
+/// (`lampyr run`, 2 cores, one session), each within the default tolerance.
+pub const DEFAULT_RESOLUTION: usize = 384;
+
 impl Default for IlluminanceParams {
     fn default() -> Self {
         IlluminanceParams {
             method: IlluminanceMethod::Auto,
-            resolution: 192,
+            resolution: DEFAULT_RESOLUTION,
             samples: 16384,
             seed: 0,
             tolerance: DEFAULT_TOLERANCE,
@@ -384,15 +389,22 @@ mod tests {
         let points: Vec<(DVec3, DVec3)> =
             (0..9).map(|k| (DVec3::new(-0.4 + 0.15 * k as f64, 0.05 * k as f64, 0.0), DVec3::Z)).collect();
         let exact = lux(&scene, IlluminanceMethod::FormFactor(Method::Analytic), &points);
+        let tight = IlluminanceParams { method: IlluminanceMethod::Focused, tolerance: 1e-9, ..Default::default() };
+        let clipped = illuminance_with_errors(&scene, &points, &tight, &Silent).unwrap();
         let focused = lux(&scene, IlluminanceMethod::Focused, &points);
         let unblocked = {
             let s = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &exitance }], &[], vec![]).unwrap();
             lux(&s, IlluminanceMethod::Focused, &points)
         };
         assert!(exact.iter().zip(&unblocked).any(|(e, u)| e < &(0.9 * u)), "some point is shaded");
-        for ((f, e), u) in focused.iter().zip(&exact).zip(&unblocked) {
-            // Triangles cut by the shadow are clipped exactly in the image plane.
-            assert!((f - e).abs() < 1e-9 * u, "focused {f} against exact {e} (unblocked {u})");
+        let errors = clipped.errors.as_ref().expect("the focused view estimates its error");
+        for (k, ((c, e), u)) in clipped.values.iter().zip(&exact).zip(&unblocked).enumerate() {
+            // At a tight tolerance the triangles cut by the shadow are clipped exactly.
+            assert!((c - e).abs() < 1e-9 * u, "clipped {c} against exact {e} (unblocked {u})");
+            assert!(errors[k] <= 1e-9 * c, "estimated {} at {c}", errors[k]);
+            // At the default tolerance, within it.
+            let f = focused[k];
+            assert!((f - e).abs() < DEFAULT_TOLERANCE * e, "focused {f} against exact {e}");
         }
     }
 

@@ -30,7 +30,7 @@ pub use emitter::{Emission, Emitter, EmitterSpec, PerTriangle};
 pub use focused::FocusedView;
 pub use illuminance::{
     check_tolerance, illuminance, illuminance_with_errors, Illuminance, IlluminanceMethod, IlluminanceParams,
-    DEFAULT_TOLERANCE,
+    DEFAULT_RESOLUTION, DEFAULT_TOLERANCE,
 };
 pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
 

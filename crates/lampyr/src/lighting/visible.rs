@@ -60,8 +60,9 @@ impl Refine<'_> {
     /// of its image, 0 when it covers pixel centres and something nearer holds every pixel there,
     /// else its image minus the images of the parts in front of its plane of every triangle drawn
     /// over its box. `None` when an occluder reaches behind the eye or there are too many (the
-    /// pixels decide then).
-    pub(super) fn exact_share(self, t: usize, n: DVec3, covers_pixels: bool) -> Option<f64> {
+    /// pixels decide then). With `slivers`, a triangle whose every pixel something nearer holds is
+    /// clipped all the same (a sliver of it may show between the pixel centres).
+    pub(super) fn exact_share(self, t: usize, n: DVec3, covers_pixels: bool, slivers: bool) -> Option<f64> {
         let g = &self.scene.source;
         let raster = &self.face.raster;
         let target = self.image(t as u32)?;
@@ -132,7 +133,7 @@ impl Refine<'_> {
         if self.found.is_empty() {
             return Some(1.0);
         }
-        if all_nearer && covers_pixels {
+        if all_nearer && covers_pixels && !slivers {
             return Some(0.0);
         }
         let plane_normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize_or_zero();
