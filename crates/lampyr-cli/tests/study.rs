@@ -41,8 +41,13 @@ fn the_default_scene_writes_its_report_and_files() {
     assert!((ratio - 1.0).abs() < 5e-3, "∮ I dω over the escaped flux: {ratio}");
     let receiver = &report["receivers"][0];
     assert_eq!(receiver["name"], "work-plane");
-    // The spiral shades itself: `auto` took the focused view.
+    // The spiral shades itself: `auto` took the focused view, which estimates its error within
+    // the default tolerance.
     assert_eq!(report["method"]["illuminance_used"]["method"], "focused");
+    assert_eq!(report["method"]["tolerance"], 1e-3);
+    let estimated = &receiver["estimated_error"];
+    let (largest, mean) = (estimated["largest"].as_f64().unwrap(), estimated["mean"].as_f64().unwrap());
+    assert!(0.0 < mean && mean <= largest && largest <= 1e-3 * (1.0 + 1e-9), "{estimated}");
     // Straight up, into the base, the lamp sends no light: that direction is dark and left out of
     // the range over directions, which the summary says.
     let directions = report["photometric_distance"]["directions"].as_array().unwrap();
@@ -155,7 +160,28 @@ fn illuminance_at_points_from_a_file() {
     ));
     let json: serde_json::Value = serde_json::from_str(&shaded).unwrap();
     let e: Vec<f64> = json["illuminance_lx"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-    assert!(e[0] < 0.9 * values[0] && (e[2] - values[2]).abs() < 1e-9 * values[2], "{e:?}");
+    assert!(e[0] < 0.9 * values[0] && (e[2] - values[2]).abs() < 1e-6 * values[2], "{e:?}");
+    // The blocker calls for the focused view, which estimates its error within the tolerance.
+    assert_eq!(json["method_used"], "focused");
+    assert_eq!(json["tolerance"], 1e-3);
+    let estimated: Vec<f64> =
+        json["estimated_error_lx"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(estimated.len(), 3);
+    for (err, v) in estimated.iter().zip(&e) {
+        assert!((0.0..=1e-3 * v).contains(err), "estimated {err} lx at {v} lx");
+    }
+    let largest = json["estimated_relative_error"]["largest"].as_f64().unwrap();
+    assert!(largest <= 1e-3 && largest >= json["estimated_relative_error"]["mean"].as_f64().unwrap(), "{json}");
+    // A tolerance outside (0, 0.5] is refused, here and for `run`.
+    for bad in ["0", "0.7", "-1"] {
+        let flag = format!("--tolerance={bad}");
+        let out = lampyr(&["illuminance", "square.obj", "--flux", "1000", "--points", "points.txt", &flag], dir.path());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("--tolerance") && err.contains("(0, 0.5]"), "{err}");
+    }
+    let out = lampyr(&["run", "--tolerance", "0.9", "--out", "never"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("--tolerance") && !dir.path().join("never").exists(), "{err}");
     // Bad lines are named.
     std::fs::write(dir.path().join("bad.txt"), "0 0 0 0 0 1\n1 2 x 0 0 1\n").unwrap();
     let out = lampyr(&["illuminance", "square.obj", "--flux", "1000", "--points", "bad.txt"], dir.path());

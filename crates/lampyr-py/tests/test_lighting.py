@@ -41,8 +41,32 @@ def test_a_blocker_shades_one_point_only():
     shaded = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, flux_lm=1000.0, blockers=[shade])
     exact = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, flux_lm=1000.0, blockers=[shade], method="analytic")
     assert shaded[0] < 0.9 * free[0]
-    assert shaded[2] == pytest.approx(free[2], rel=1e-9)
-    assert shaded == pytest.approx(exact, rel=1e-9)
+    assert shaded[2] == pytest.approx(free[2], rel=1e-6)
+    assert shaded == pytest.approx(exact, rel=1e-3)
+    tight = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, flux_lm=1000.0, blockers=[shade], tolerance=1e-9)
+    assert tight == pytest.approx(exact, rel=1e-9)
+
+
+def test_the_focused_view_estimates_its_error_within_the_tolerance():
+    square = square_emitter(4)
+    shade = lampyr.rectangle(0.3, 0.2).transformed(translate_m=(0.1, 0.05, 0.5))
+    kwargs = dict(flux_lm=1000.0, blockers=[shade])
+    exact = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, method="analytic", **kwargs)
+    for tolerance in [1e-2, 1e-3]:
+        e, err = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, tolerance=tolerance, with_error=True, **kwargs)
+        assert err.shape == e.shape and np.all(err >= 0)
+        assert np.all(err <= tolerance * e * (1 + 1e-9))
+        assert np.all(err >= np.abs(e - exact) / 2)
+    # The exact method reports no error; a sampling method none at all.
+    e, err = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, method="analytic", with_error=True, **kwargs)
+    assert np.all(err == 0)
+    _, none = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, method="hemicube", with_error=True, **kwargs)
+    assert none is None
+    for bad in [0.0, 0.6, -1e-3, float("nan")]:
+        with pytest.raises(lampyr.ParameterError, match="tolerance"):
+            lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, tolerance=bad, **kwargs)
+    with pytest.raises(lampyr.ParameterError, match="tolerance"):
+        lampyr.default_scene().with_analysis(tolerance=0.0)
 
 
 def test_point_sources_follow_the_inverse_square_and_cosine_laws():

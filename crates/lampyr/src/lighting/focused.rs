@@ -370,9 +370,9 @@ impl FocusedView {
             if !exact_all {
                 ranked.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
             }
-            let budget = (*tolerance * total / ERROR_SIGMAS).powi(2);
             for &(_, k) in ranked.iter() {
-                if !exact_all && variance <= budget {
+                // Against the illuminance as clipped so far.
+                if !exact_all && variance <= (*tolerance * total / ERROR_SIGMAS).powi(2) {
                     break;
                 }
                 for &t in &g.order[g.clusters[k as usize].members.clone()] {
@@ -394,6 +394,7 @@ impl FocusedView {
                     let sliver = won[t] == 0 && entry.error > 0.0;
                     if let Some(share) = refine.exact_share(t, n, covered[t] > 0.0, sliver) {
                         variance -= entry.error * entry.error;
+                        total += g.exitance[t] * entry.f * (share - entry.share);
                         entry.share = share;
                         entry.error = 0.0;
                     }
