@@ -284,14 +284,17 @@ def spiral_reference(lampyr: Path, emitter: Path, points: np.ndarray, out: Path,
 def configs_for(case: Case, ncpu: int) -> list[Config]:
     """The rows of a case: lampyr's methods and rtrace's sampling settings."""
     rows = [
-        Config("lampyr", "focused view, 192² (default)", "focused 192²",
-               ["--method", "focused", "--resolution", "192"]),
+        Config("lampyr", "focused view, 384², tolerance 1e-3 (default)", "focused 384²",
+               ["--method", "focused", "--resolution", "384", "--tolerance", "1e-3"]),
         Config("lampyr", "analytic (exact beam clipping)", "analytic", ["--method", "analytic"]),
     ]
     exact = ["-dt", "0", "-dc", "1"]
     if case.name == "spiral":
-        rows = [rows[0], Config("lampyr", "focused view, 96²", "focused 96²",
-                                ["--method", "focused", "--resolution", "96"])]
+        rows = [rows[0],
+                Config("lampyr", "focused view, 384², tolerance 1e-2", "focused 384² at 1e-2",
+                       ["--method", "focused", "--resolution", "384", "--tolerance", "1e-2"]),
+                Config("lampyr", "focused view, 192², tolerance 1e-9 (every boundary triangle clipped)",
+                       "focused 192² at 1e-9", ["--method", "focused", "--resolution", "192", "--tolerance", "1e-9"])]
         settings = [
             ("defaults: -ds 0.2 -dj 0 -dt 0.03 -dc 0.75", ["-ds", "0.2", "-dj", "0", "-dt", "0.03", "-dc", "0.75"]),
             ("-dj 0 -dt 0 -dc 1", ["-ds", "0.2", "-dj", "0"] + exact),

@@ -140,15 +140,15 @@ WHY = {
     "flat": "lampyr's fastest method here is `analytic` (exact). Against rtrace's coarsest settings both "
             "spend much of a run parsing and printing text (lampyr makes one write call per point), and at "
             "small point counts a run lasts tens of milliseconds, so the ratio moves with the machine's load. "
-            "The default focused view renders 192² pixels at every point, 100 to 300 times slower than "
-            "`analytic` on an emitter of two triangles.",
+            "The focused view renders 384² pixels at every point, hundreds of times slower than "
+            "`analytic` on an emitter of two triangles (`auto`, the default, takes `analytic` there).",
     "blocker": "As for the flat emitter; `analytic` also clips the emitter by the blocker at every point.",
     "rays": "lampyr traces one ray at a time through four-wide f32 nodes with exact f64 triangle tests; "
             "Embree's kernels are hand-vectorised, so per core it traces more rays. lampyr is ahead only "
             "where it uses both cores and embreex (one thread under the GIL) cannot.",
-    "spiral": "lampyr's focused view clips exactly every triangle that an occlusion boundary crosses "
-              "(about a quarter of those facing the point: see \"Illuminance from a self-shadowing spiral "
-              "lamp\" below). Radiance counts each triangle as wholly seen or wholly hidden from one sample "
+    "spiral": "lampyr's focused view clips exactly the triangles that an occlusion boundary crosses, "
+              "as many as its tolerance asks (at 1e-3 most of them, about a quarter of those facing the "
+              "point: see \"Illuminance from a self-shadowing spiral lamp\" below). Radiance counts each triangle as wholly seen or wholly hidden from one sample "
               "(or a few, with a small `-ds`), which is cheaper and less accurate.",
 }
 

@@ -100,7 +100,7 @@ fn illuminance_is_the_same_on_one_thread_and_on_four() {
         .map(|k| (DVec3::new(-0.7 + 0.1 * (k % 15) as f64, -0.45 + 0.1 * (k / 15) as f64, -1.0), DVec3::Z))
         .collect();
     let run = |method, samples| {
-        let params = IlluminanceParams { method, resolution: 64, samples, seed: 3 };
+        let params = IlluminanceParams { method, resolution: 64, samples, seed: 3, ..Default::default() };
         let lux = same_on_any_threads(IlluminanceMethod::name(method), || {
             bits(&illuminance(&scene, &points, &params, &Silent).unwrap())
         });

@@ -352,6 +352,41 @@ impl FocusedView {
             }
         }
 
+        // The exact visible share of triangle t in the focused view ([`Refine::exact_share`]).
+        macro_rules! exact_share {
+            ($t:expr, $covers:expr, $slivers:expr) => {
+                Refine {
+                    scene,
+                    x,
+                    face: &faces[0],
+                    camera,
+                    clipper: &mut *clipper,
+                    rejected: &mut *rejected,
+                    boxes,
+                    stamps: &mut *stamps,
+                    stamp: &mut *stamp,
+                    found: &mut *found,
+                    front: &mut *front,
+                }
+                .exact_share($t, n, $covers, $slivers)
+            };
+        }
+        // A triangle that lost pixels away from any boundary is hidden behind nearer surfaces, or
+        // lies under a surface of its own (a triangle given twice, a fold), which its box tells.
+        if !cube && !exact_all {
+            for entry in entries.iter_mut() {
+                let t = entry.t as usize;
+                if entry.error == 0.0 && entry.share < 1.0 && covered[t] > 0.0 {
+                    // Only nothing nearer at all counts: a sliver's share is left to its cluster, with
+                    // the neighbour that won its pixel.
+                    if exact_share!(t, true, false) == Some(1.0) {
+                        total += g.exitance[t] * entry.f * (1.0 - entry.share);
+                        entry.share = 1.0;
+                    }
+                }
+            }
+        }
+
         // Exact shares, where the view allows them, cluster by cluster, the clusters with the largest
         // errors first. A whole cluster at a time: along a boundary the pixels give a whole pixel to
         // the triangle whose centre shows and nothing to its neighbour whose sliver shows, errors
@@ -378,21 +413,8 @@ impl FocusedView {
                 for &t in &g.order[g.clusters[k as usize].members.clone()] {
                     let Some(entry) = entries.get_mut(entry_of[t as usize] as usize) else { continue };
                     let t = t as usize;
-                    let refine = Refine {
-                        scene,
-                        x,
-                        face: &faces[0],
-                        camera,
-                        clipper: &mut *clipper,
-                        rejected: &mut *rejected,
-                        boxes,
-                        stamps: &mut *stamps,
-                        stamp: &mut *stamp,
-                        found: &mut *found,
-                        front: &mut *front,
-                    };
                     let sliver = won[t] == 0 && entry.error > 0.0;
-                    if let Some(share) = refine.exact_share(t, n, covered[t] > 0.0, sliver) {
+                    if let Some(share) = exact_share!(t, covered[t] > 0.0, sliver) {
                         variance -= entry.error * entry.error;
                         total += g.exitance[t] * entry.f * (share - entry.share);
                         entry.share = share;
@@ -662,40 +684,45 @@ mod tests {
     use crate::lamp::{Resolution, SpiralCfl};
     use crate::lighting::{IlluminanceParams, SurfaceSource};
 
-    /// A spiral lamp shadowing itself: the focused view against exact beam clipping, per point and
-    /// in total, from above (down the coil, where the turns hide each other most), from the side
-    /// and from below past the base.
-    #[test]
-    fn a_self_shadowing_spiral_matches_exact_beam_clipping() {
+    /// The 23 W spiral at 8 quadrilaterals around, its tube emitting 1 lm/m².
+    fn spiral() -> LightScene {
         let mut lamp = SpiralCfl::preset("23W").unwrap();
         lamp.resolution = Resolution::around(8);
         let mesh = lamp.mesh().unwrap();
         let tube = mesh.objects.iter().position(|o| o.name == crate::lamp::TUBE_OBJECT).unwrap() as u32;
         let e: Vec<f64> = mesh.triangle_object.iter().map(|&o| if o == tube { 1.0 } else { 0.0 }).collect();
-        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &e }], &[], vec![]).unwrap();
+        LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &e }], &[], vec![]).unwrap()
+    }
+
+    /// From above (down the coil, where the turns hide each other most), from the side, from below
+    /// past the base, and obliquely close in.
+    const POINTS: [(DVec3, DVec3); 4] = [
+        (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -1.0)),
+        (DVec3::new(0.6, 0.2, 0.08), DVec3::new(-1.0, 0.0, 0.0)),
+        (DVec3::new(0.5, 0.0, -1.0), DVec3::Z),
+        (DVec3::new(0.12, 0.05, 0.3), DVec3::new(-0.287_347_885_566_345_4, 0.0, -0.957_826_285_221_151_3)),
+    ];
+
+    /// Σ F over the emitting triangles by exact beam clipping.
+    fn exact(scene: &LightScene, x: DVec3, n: DVec3) -> f64 {
         let occluders = Occluders::new(&scene.scene);
         let mut region = VisibleRegion::default();
-        let points = [
-            (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -1.0)),
-            (DVec3::new(0.6, 0.2, 0.08), DVec3::new(-1.0, 0.0, 0.0)),
-            (DVec3::new(0.5, 0.0, -1.0), DVec3::Z),
-            (DVec3::new(0.12, 0.05, 0.3), DVec3::new(-0.3, 0.0, -1.0).normalize()),
-        ];
+        g_emitting(scene)
+            .map(|t| {
+                let tri = &scene.scene.triangles[t];
+                visible_factor(&occluders, &mut region, x, n, tri, scene.scene.normals[t], t as u32)
+            })
+            .sum()
+    }
+
+    /// A spiral lamp shadowing itself: the focused view with every boundary triangle clipped
+    /// against exact beam clipping.
+    #[test]
+    fn a_self_shadowing_spiral_matches_exact_beam_clipping() {
+        let scene = spiral();
         let mut view = FocusedView::new(IlluminanceParams::default().resolution);
-        for (x, n) in points {
-            let exact: f64 = g_emitting(&scene)
-                .map(|t| {
-                    visible_factor(
-                        &occluders,
-                        &mut region,
-                        x,
-                        n,
-                        &scene.scene.triangles[t],
-                        scene.scene.normals[t],
-                        t as u32,
-                    )
-                })
-                .sum();
+        for (x, n) in POINTS {
+            let exact = exact(&scene, x, n);
             let mut focused = 0.0;
             view.factors(&scene, x, n, |_, f| focused += f);
             assert!(exact > 0.0);
@@ -703,38 +730,16 @@ mod tests {
         }
     }
 
-    /// The estimated error against the true one (exact beam clipping) on a self-shadowing spiral
+    /// The estimated error against the true one (exact beam clipping) on the self-shadowing spiral
     /// at coarse pixels, where the pixels alone are off by up to 2 %: at every tolerance down to
     /// 1e-3 the estimate is at least half the true error and the true error is within twice the
     /// tolerance; tightening the tolerance converges to the exact answer.
     #[test]
     fn the_estimated_error_covers_the_true_one_and_tightening_converges() {
-        let mut lamp = SpiralCfl::preset("23W").unwrap();
-        lamp.resolution = Resolution::around(8);
-        let mesh = lamp.mesh().unwrap();
-        let tube = mesh.objects.iter().position(|o| o.name == crate::lamp::TUBE_OBJECT).unwrap() as u32;
-        let e: Vec<f64> = mesh.triangle_object.iter().map(|&o| if o == tube { 1.0 } else { 0.0 }).collect();
-        let scene = LightScene::new(&[SurfaceSource { mesh: &mesh, exitance: &e }], &[], vec![]).unwrap();
-        let occluders = Occluders::new(&scene.scene);
-        let mut region = VisibleRegion::default();
-        let points = [
-            (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -1.0)),
-            (DVec3::new(0.6, 0.2, 0.08), DVec3::new(-1.0, 0.0, 0.0)),
-            (DVec3::new(0.5, 0.0, -1.0), DVec3::Z),
-            (DVec3::new(0.12, 0.05, 0.3), DVec3::new(-0.3, 0.0, -1.0).normalize()),
-            (DVec3::new(-0.7, 0.7, -0.2), DVec3::new(0.7, -0.7, 0.3).normalize()),
-        ];
-        let exact: Vec<f64> = points
-            .iter()
-            .map(|&(x, n)| {
-                g_emitting(&scene)
-                    .map(|t| {
-                        let tri = &scene.scene.triangles[t];
-                        visible_factor(&occluders, &mut region, x, n, tri, scene.scene.normals[t], t as u32)
-                    })
-                    .sum()
-            })
-            .collect();
+        let scene = spiral();
+        let mut points = POINTS.to_vec();
+        points.push((DVec3::new(-0.7, 0.7, -0.2), DVec3::new(0.7, -0.7, 0.3).normalize()));
+        let exact: Vec<f64> = points.iter().map(|&(x, n)| exact(&scene, x, n)).collect();
         let resolution = 64;
         let mut largest = Vec::new();
         for tolerance in [0.5, 3e-2, 1e-2, 3e-3, 1e-3, 1e-9] {
