@@ -96,7 +96,7 @@ impl PyScene {
     }
 
     /// The analysis options: self_interception, intensity, c_step_deg, gamma_step_deg,
-    /// photometric_distance, illuminance_method, resolution, rays_per_patch.
+    /// photometric_distance, illuminance_method, resolution, tolerance, rays_per_patch.
     #[getter]
     fn analysis<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let a = &self.setup.analysis;
@@ -108,6 +108,7 @@ impl PyScene {
         d.set_item("photometric_distance", a.photometric_distance)?;
         d.set_item("illuminance_method", a.illuminance_method.name())?;
         d.set_item("resolution", a.resolution)?;
+        d.set_item("tolerance", a.tolerance)?;
         d.set_item("rays_per_patch", a.rays_per_patch)?;
         Ok(d)
     }

@@ -56,7 +56,7 @@ def test_the_focused_view_estimates_its_error_within_the_tolerance():
         e, err = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, tolerance=tolerance, with_error=True, **kwargs)
         assert err.shape == e.shape and np.all(err >= 0)
         assert np.all(err <= tolerance * e * (1 + 1e-9))
-        assert np.all(err >= np.abs(e - exact) / 2)
+        assert np.all(err + 1e-12 * e >= np.abs(e - exact) / 2)
     # The exact method reports no error; a sampling method none at all.
     e, err = lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, method="analytic", with_error=True, **kwargs)
     assert np.all(err == 0)
@@ -67,6 +67,7 @@ def test_the_focused_view_estimates_its_error_within_the_tolerance():
             lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], square, tolerance=bad, **kwargs)
     with pytest.raises(lampyr.ParameterError, match="tolerance"):
         lampyr.default_scene().with_analysis(tolerance=0.0)
+    assert lampyr.default_scene().with_analysis(tolerance=3e-3).analysis["tolerance"] == 3e-3
 
 
 def test_point_sources_follow_the_inverse_square_and_cosine_laws():

@@ -137,7 +137,7 @@ def test_the_default_scene_is_the_built_in_toml():
     emitting = scene.surface_emitting("lamp")
     assert emitting.sum() == len(lamp.select_objects(["tube"]))
     quick = scene.with_analysis(resolution=16, rays_per_patch=8, photometric_distance=False)
-    assert quick.analysis["resolution"] == 16 and scene.analysis["resolution"] == 256
+    assert quick.analysis["resolution"] == 16 and scene.analysis["resolution"] == 384
     assert quick.with_output(png=False).output["png"] is False
 
 

@@ -24,7 +24,7 @@ use super::raster::{Raster, EMPTY};
 use super::refine::Clipper;
 use super::sources::LightScene;
 use super::view::{project, to_camera, ViewFace};
-use super::visible::Refine;
+use super::visible::{Clip, Refine};
 use crate::formfactor::analytic::{clip_polygon, lambert_polygon};
 use crate::geometry::{orthonormal_basis, DVec3};
 
@@ -354,7 +354,7 @@ impl FocusedView {
 
         // The exact visible share of triangle t in the focused view ([`Refine::exact_share`]).
         macro_rules! exact_share {
-            ($t:expr, $covers:expr, $slivers:expr) => {
+            ($t:expr, $covers:expr, $clip:expr) => {
                 Refine {
                     scene,
                     x,
@@ -368,7 +368,7 @@ impl FocusedView {
                     found: &mut *found,
                     front: &mut *front,
                 }
-                .exact_share($t, n, $covers, $slivers)
+                .exact_share($t, n, $covers, $clip)
             };
         }
         // A triangle that lost pixels away from any boundary is hidden behind nearer surfaces, or
@@ -379,7 +379,7 @@ impl FocusedView {
                 if entry.error == 0.0 && entry.share < 1.0 && covered[t] > 0.0 {
                     // Only nothing nearer at all counts: a sliver's share is left to its cluster, with
                     // the neighbour that won its pixel.
-                    if exact_share!(t, true, false) == Some(1.0) {
+                    if exact_share!(t, true, Clip::NothingNearer) == Some(1.0) {
                         total += g.exitance[t] * entry.f * (1.0 - entry.share);
                         entry.share = 1.0;
                     }
@@ -413,8 +413,8 @@ impl FocusedView {
                 for &t in &g.order[g.clusters[k as usize].members.clone()] {
                     let Some(entry) = entries.get_mut(entry_of[t as usize] as usize) else { continue };
                     let t = t as usize;
-                    let sliver = won[t] == 0 && entry.error > 0.0;
-                    if let Some(share) = exact_share!(t, covered[t] > 0.0, sliver) {
+                    let clip = if won[t] == 0 && entry.error > 0.0 { Clip::Slivers } else { Clip::Triangle };
+                    if let Some(share) = exact_share!(t, covered[t] > 0.0, clip) {
                         variance -= entry.error * entry.error;
                         total += g.exitance[t] * entry.f * (share - entry.share);
                         entry.share = share;

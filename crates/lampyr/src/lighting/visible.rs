@@ -14,6 +14,18 @@ use crate::geometry::DVec3;
 /// Most occluders one triangle's exact share is clipped against (beyond, the pixels decide).
 const MAX_OCCLUDERS: usize = 512;
 
+/// How far [`Refine::exact_share`] goes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Clip {
+    /// Clips the triangle, or takes it as hidden where something nearer holds every pixel of its
+    /// box.
+    Triangle,
+    /// Clips the triangle even so: a sliver of it may show between the pixel centres.
+    Slivers,
+    /// Only tells whether nothing nearer shows in its box (1), else gives up (`None`).
+    NothingNearer,
+}
+
 /// What the exact share of a triangle in the focused view needs.
 pub(super) struct Refine<'a> {
     pub(super) scene: &'a LightScene,
@@ -60,9 +72,8 @@ impl Refine<'_> {
     /// of its image, 0 when it covers pixel centres and something nearer holds every pixel there,
     /// else its image minus the images of the parts in front of its plane of every triangle drawn
     /// over its box. `None` when an occluder reaches behind the eye or there are too many (the
-    /// pixels decide then). With `slivers`, a triangle whose every pixel something nearer holds is
-    /// clipped all the same (a sliver of it may show between the pixel centres).
-    pub(super) fn exact_share(self, t: usize, n: DVec3, covers_pixels: bool, slivers: bool) -> Option<f64> {
+    /// pixels decide then); `clip` says how far to go.
+    pub(super) fn exact_share(self, t: usize, n: DVec3, covers_pixels: bool, clip: Clip) -> Option<f64> {
         let g = &self.scene.source;
         let raster = &self.face.raster;
         let target = self.image(t as u32)?;
@@ -133,7 +144,10 @@ impl Refine<'_> {
         if self.found.is_empty() {
             return Some(1.0);
         }
-        if all_nearer && covers_pixels && !slivers {
+        if clip == Clip::NothingNearer {
+            return None;
+        }
+        if all_nearer && covers_pixels && clip == Clip::Triangle {
             return Some(0.0);
         }
         let plane_normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize_or_zero();
