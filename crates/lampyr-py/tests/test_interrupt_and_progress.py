@@ -42,6 +42,15 @@ def points_round(n, radius=0.3, seed=0):
     return p, -p
 
 
+@pytest.fixture
+def sigint():
+    """Ctrl-C raises KeyboardInterrupt, even where the tests run with SIGINT ignored (a background
+    job of a shell, nohup)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 @pytest.fixture(scope="module")
 def spiral():
     return lampyr.spiral_lamp("23W", segments_around=8)
@@ -52,7 +61,7 @@ def globe():
     return lampyr.globe_lamp(segments_around=10, base=False)
 
 
-def test_ctrl_c_stops_a_long_call_with_keyboard_interrupt(spiral):
+def test_ctrl_c_stops_a_long_call_with_keyboard_interrupt(spiral, sigint):
     # About 7 ms a point on two cores: 20,000 points would take minutes.
     pts, nrm = points_round(20_000)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
@@ -68,7 +77,7 @@ def test_ctrl_c_stops_a_long_call_with_keyboard_interrupt(spiral):
     assert lampyr.illuminance(pts[:3], nrm[:3], spiral, flux_lm=1500.0, resolution=64).min() > 0
 
 
-def test_ctrl_c_stops_a_study(spiral):
+def test_ctrl_c_stops_a_study(spiral, sigint):
     scene = lampyr.default_scene().with_analysis(photometric_distance=False)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     started = time.monotonic()

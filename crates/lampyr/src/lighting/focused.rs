@@ -151,11 +151,12 @@ impl FocusedView {
     /// it (b of them, each off by up to half its area either way, of one sign along a straight
     /// boundary that runs with the pixel rows): a standard error of b / √12 pixels. A triangle that
     /// wins no pixel beside one a boundary crosses may show a sliver between pixel centres and
-    /// counts as crossed along its width. The triangles with the largest errors of M_t F_t are then clipped exactly,
-    /// one after the other, until [`ERROR_SIGMAS`] standard errors of what is left, summed in
-    /// quadrature, are at most the tolerance times the illuminance. The estimate returned is that
-    /// remainder. With tolerance 0 every triangle a boundary crosses is clipped, as is every one
-    /// with something nearer over its box.
+    /// counts as crossed along its width. Then whole clusters of triangles, those with the largest
+    /// errors of M_t F_t first, are clipped exactly until [`ERROR_SIGMAS`] standard errors of what
+    /// is left, summed in quadrature, are at most the tolerance times the illuminance. The estimate
+    /// returned is that remainder. Points so close that the view is a hemicube's five faces are
+    /// not clipped: their estimate may exceed the tolerance. With tolerance 0 every triangle with
+    /// something nearer over its box is clipped.
     pub fn factors(&mut self, scene: &LightScene, x: DVec3, n: DVec3, mut sink: impl FnMut(usize, f64)) -> f64 {
         let g = &scene.source;
         let n = n.normalize_or_zero();
