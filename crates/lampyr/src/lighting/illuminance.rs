@@ -128,8 +128,9 @@ pub struct IlluminanceParams {
 pub const DEFAULT_TOLERANCE: f64 = 1e-3;
 
 /// The default pixels across the focused view. With the tolerance, finer pixels leave fewer
-/// triangles to clip: on the default scene 384² took 0.56 of the time of 256² and 512² 0.65
-/// (`lampyr run`, 2 cores, one session), each within the default tolerance.
+/// triangles to clip: of 192, 256, 384, 512 and 768, 384 ran the default scene fastest
+/// (`lampyr run`, 2 cores, one session; 0.56 of the time of 256²), measured with a first error
+/// model whose estimates were about a third of today's.
 pub const DEFAULT_RESOLUTION: usize = 384;
 
 impl Default for IlluminanceParams {
