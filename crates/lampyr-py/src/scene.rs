@@ -182,9 +182,7 @@ impl PyScene {
             a.resolution = v;
         }
         if let Some(v) = tolerance {
-            if !(v > 0.0 && v <= 0.5) {
-                return bad(format!("tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {v}"));
-            }
+            crate::lighting::check_tolerance(py, v)?;
             a.tolerance = v;
         }
         if let Some(v) = rays_per_patch {

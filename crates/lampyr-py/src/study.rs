@@ -233,8 +233,7 @@ impl PyReceiverReport {
     /// as a pair; None where the method does not estimate it.
     #[getter]
     fn estimated_error(&self) -> Option<(f64, f64)> {
-        let r = self.result();
-        r.direct.as_deref().unwrap_or(r).estimated_error
+        self.result().direct_light_error()
     }
     /// Flux received, Σ E A, lm.
     #[getter]

@@ -7,8 +7,7 @@ use anyhow::{bail, Context, Result};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
-    check_tolerance, illuminance_with_errors, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene,
-    PerTriangle,
+    illuminance_with_errors, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
 };
 use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::Mesh;
@@ -55,9 +54,7 @@ impl EmitterArgs {
             lampyr_study::scene_file::MAX_RESOLUTION,
             self.resolution
         );
-        check_tolerance(self.tolerance).map_err(|_| {
-            anyhow::anyhow!("--tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {}", self.tolerance)
-        })?;
+        super::check_tolerance_flag(self.tolerance)?;
         let mesh = read_mesh(&self.emitter, &self.unit)?;
         let spec = EmitterSpec {
             emission: Emission::Flux(self.flux),

@@ -81,6 +81,13 @@ pub fn read_mesh(path: &Path, unit: &str) -> Result<Mesh> {
 /// Makes sure files can be written into `folder` before any work is done: creates it when missing
 /// (to be removed again if the command is interrupted before it writes there), then writes a probe
 /// file in it and removes the probe.
+/// `--tolerance`, checked against the engine's rule ([`lampyr::lighting::check_tolerance`]).
+pub fn check_tolerance_flag(tolerance: f64) -> Result<f64> {
+    lampyr::lighting::check_tolerance(tolerance).map_err(|_| {
+        anyhow::anyhow!("--tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {tolerance}")
+    })
+}
+
 pub fn check_output_folder(folder: &Path) -> Result<()> {
     let missing: Vec<&Path> =
         folder.ancestors().filter(|a| !a.as_os_str().is_empty()).take_while(|a| !a.exists()).collect();

@@ -38,10 +38,7 @@ pub fn run(args: Args) -> Result<()> {
         None => SceneSetup::default_scene(),
     };
     if let Some(tolerance) = args.tolerance {
-        lampyr::lighting::check_tolerance(tolerance).map_err(|_| {
-            anyhow::anyhow!("--tolerance must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {tolerance}")
-        })?;
-        setup.analysis.tolerance = tolerance;
+        setup.analysis.tolerance = super::check_tolerance_flag(tolerance)?;
     }
     if let Some(device) = args.device {
         match setup.radiosity.as_mut() {

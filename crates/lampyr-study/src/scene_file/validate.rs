@@ -594,7 +594,7 @@ fn check_analysis(a: &AnalysisOptions, cx: &Context) -> Result<()> {
             cx.error("analysis.resolution", format!("must be between 1 and {MAX_RESOLUTION}, got {}", a.resolution))
         );
     }
-    if !(a.tolerance > 0.0 && a.tolerance <= 0.5) {
+    if lampyr::lighting::check_tolerance(a.tolerance).is_err() {
         return Err(cx.error(
             "analysis.tolerance",
             format!("must be a relative error in (0, 0.5] (1e-3 is 0.1 %), got {}", a.tolerance),

@@ -79,6 +79,14 @@ pub struct ReceiverResult {
     pub estimated_error: Option<(f64, f64)>,
 }
 
+impl ReceiverResult {
+    /// The estimated error of the direct light, whether or not these figures include
+    /// interreflection (see [`ReceiverResult::estimated_error`]).
+    pub fn direct_light_error(&self) -> Option<(f64, f64)> {
+        self.direct.as_deref().unwrap_or(self).estimated_error
+    }
+}
+
 /// Near field against far field, and the intensity distribution's own flux.
 #[derive(Clone, Debug)]
 pub struct IntensityResult {
@@ -332,7 +340,6 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
             let total: Vec<f64> = result.illuminance.iter().zip(&indirect).map(|(d, i)| d + i).collect();
             let direct = result;
             result = receiver_result(r.name.clone(), r.kind, total, r.areas.clone(), total_flux)?;
-            result.estimated_error = None;
             result.direct = Some(Box::new(direct));
         }
         receivers.push(result);

@@ -236,8 +236,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 },
             });
             // The direct light's estimated error (relative, over the points with light).
-            let direct_light = r.direct.as_deref().unwrap_or(r);
-            v["estimated_error"] = match direct_light.estimated_error {
+            v["estimated_error"] = match r.direct_light_error() {
                 Some((largest, mean)) => json!({ "of": "direct light", "largest": num(largest), "mean": num(mean) }),
                 None => Value::Null,
             };

@@ -119,11 +119,6 @@ impl FocusedView {
         FocusedView { tolerance: tolerance.max(0.0), ..FocusedView::new(resolution) }
     }
 
-    /// The relative tolerance of [`FocusedView::with_tolerance`].
-    pub fn tolerance(&self) -> f64 {
-        self.tolerance
-    }
-
     pub fn resolution(&self) -> usize {
         self.resolution
     }

@@ -130,7 +130,8 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-3;
 /// The default pixels across the focused view. With the tolerance, finer pixels leave fewer
 /// triangles to clip: of 192, 256, 384, 512 and 768, 384 ran the default scene fastest
 /// (`lampyr run`, 2 cores, one session; 0.56 of the time of 256²), measured with a first error
-/// model whose estimates were about a third of today's.
+/// model whose estimates were smaller (0.27 % against today's 0.69 % for the pixels alone on the
+/// benchmark spiral, `examples/lamp_illuminance.rs` at 384²).
 pub const DEFAULT_RESOLUTION: usize = 384;
 
 impl Default for IlluminanceParams {
