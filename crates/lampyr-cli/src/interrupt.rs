@@ -14,9 +14,12 @@ use std::sync::Mutex;
 struct Leftovers {
     created: Vec<PathBuf>,
     writing_into: Option<PathBuf>,
+    /// The folder of a sweep's variants, each written whole or not at all.
+    variants_into: Option<PathBuf>,
 }
 
-static LEFTOVERS: Mutex<Leftovers> = Mutex::new(Leftovers { created: Vec::new(), writing_into: None });
+static LEFTOVERS: Mutex<Leftovers> =
+    Mutex::new(Leftovers { created: Vec::new(), writing_into: None, variants_into: None });
 
 /// Exit status of a command stopped by SIGINT (128 + 2), as shells report it.
 pub const INTERRUPTED_STATUS: i32 = 130;
@@ -32,9 +35,20 @@ pub fn writing_into(folder: &Path) {
     LEFTOVERS.lock().unwrap_or_else(|p| p.into_inner()).writing_into = Some(folder.to_path_buf());
 }
 
+/// Notes that the command now runs a sweep's variants into `folder`.
+pub fn writing_variants_into(folder: &Path) {
+    LEFTOVERS.lock().unwrap_or_else(|p| p.into_inner()).variants_into = Some(folder.to_path_buf());
+}
+
 /// The message of an interruption, after removing the still empty folders created for the output.
 fn clean_up_and_describe() -> String {
     let leftovers = LEFTOVERS.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(folder) = &leftovers.variants_into {
+        return format!(
+            "interrupted: the variants finished so far are in {}; the same command again runs only the others",
+            folder.display()
+        );
+    }
     match &leftovers.writing_into {
         None => {
             // `remove_dir` removes empty folders only.

@@ -52,6 +52,10 @@ enum Command {
     /// Runs the closed-form catalogue with every method and prints value, reference and error.
     #[command(allow_negative_numbers = true)]
     Validate(commands::validate::Args),
+    /// A design study: variants of a scene (lamp geometry, say) run on every core, or on a Dask
+    /// cluster, into one folder each, and sweep.csv with plots of escape efficiency.
+    #[command(allow_negative_numbers = true)]
+    Sweep(commands::sweep::Args),
     /// Mesh files.
     #[command(subcommand)]
     Mesh(MeshCommand),
@@ -77,6 +81,7 @@ fn main() -> ExitCode {
         Command::ViewFactor(args) => commands::view_factor::run(args),
         Command::ViewFactorMatrix(args) => commands::matrix::run(args),
         Command::Validate(args) => commands::validate::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
         Command::Mesh(MeshCommand::Info(args)) => commands::mesh_info::run(args),
         Command::Lamp(args) => commands::lamp::run(args),
     };

@@ -6,6 +6,7 @@ pub mod matrix;
 pub mod mesh_info;
 pub mod room;
 pub mod run;
+pub mod sweep;
 pub mod validate;
 pub mod view_factor;
 

@@ -104,7 +104,7 @@ impl Locator {
 }
 
 /// `prefix.key`, quoting a key that is not a bare TOML key.
-fn join(prefix: &str, key: &str) -> String {
+pub(crate) fn join(prefix: &str, key: &str) -> String {
     let bare = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
     let key = if bare { key.to_string() } else { format!("{key:?}") };
     if prefix.is_empty() {

@@ -26,7 +26,7 @@
 
 mod default;
 mod generator;
-mod locate;
+pub(crate) mod locate;
 mod raw;
 mod receiver;
 mod room;
@@ -50,6 +50,15 @@ pub use validate::{MAX_GENERATED_CELLS, MAX_SCENE_CELLS, MAX_SCENE_POINTS};
 use lampyr::{Error, Result};
 use locate::Context;
 use raw::RawScene;
+
+/// Whether `error` says that a scene names a key it does not know, or one that does not apply
+/// where it stands (a lamp option of another kind of lamp, a receiver key of another kind of
+/// receiver), as opposed to a value out of range. A design study refuses the former before it
+/// runs anything, and records the latter as the failure of the one variant.
+pub fn is_misplaced_key(error: &Error) -> bool {
+    matches!(error, Error::Scene { message, .. }
+        if message.starts_with("unknown field") || message.starts_with("does not apply"))
+}
 
 /// A parsed and checked scene file, ready to [`build`](SceneFile::build).
 #[derive(Debug)]

@@ -9,6 +9,7 @@
 //! - [`contour`]: iso-lines by marching squares, and their levels.
 //! - [`map`]: [`illuminance_map`], a field over a plane with axes in metres, a colour bar and iso-lines.
 //! - [`polar`]: [`polar_intensity_plot`], the C-plane polar diagram in cd/klm.
+//! - [`chart`]: [`line_chart`] and [`heat_map`], a result against the parameters it depends on.
 //! - [`mesh_view`](mod@mesh_view): [`mesh_view()`], a z-buffered software rendering of a mesh
 //!   coloured by a value per triangle.
 //!
@@ -16,6 +17,7 @@
 //! [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the picture; writing a file
 //! that fails is an [`Error::Io`](crate::Error::Io) naming the path.
 
+pub mod chart;
 pub mod colormap;
 mod colour_bar;
 pub mod contour;
@@ -26,6 +28,7 @@ pub mod mesh_view;
 pub mod polar;
 pub mod ticks;
 
+pub use chart::{heat_map, line_chart, ChartOpts, Series};
 pub use colormap::colour;
 pub use image::{Image, LineStyle, Rgb};
 pub use map::{illuminance_map, Interpolation, MapOpts};

@@ -1,0 +1,86 @@
+//! Design studies: many variants of a scene, each run as `lampyr run` would run it, and one table of
+//! their results (`docs/design-study.md`).
+//!
+//! - [`study_file`]: the study file, a base scene and the keys to vary, expanded into a [`Plan`].
+//! - [`variant`]: one variant run into its own folder, named by a hash of its inputs and written
+//!   atomically, so that a sweep started again runs only what is missing.
+//! - [`table`]: `sweep.csv` and the plots, made from the variants' folders alone, so that the same
+//!   table comes out however the variants were run.
+//! - [`local`]: every variant on this machine, on every core.
+//!
+//! A variant is carried as text (its scene and its values), never as engine objects, so that the
+//! Python package can hand each one to a worker of a distributed cluster.
+
+mod key_path;
+pub mod local;
+pub mod study_file;
+pub mod table;
+pub mod variant;
+
+use std::path::{Path, PathBuf};
+
+use sha2::{Digest, Sha256};
+
+pub use local::{run_local, Outcome};
+pub use study_file::{Combine, MAX_VARIANTS};
+pub use table::{write_table, SWEEP_CSV};
+pub use variant::{run_job, Row, VARIANTS_DIR};
+
+/// One variant: the scene it runs and the values that made it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Job {
+    /// Its place in the study (the table's row).
+    pub index: usize,
+    /// Names its folder: a hash of its scene and of lampyr's version.
+    pub id: String,
+    /// The value of each key of the [`Plan`], as the table shows it.
+    pub values: Vec<String>,
+    /// The variant's whole scene file.
+    pub scene_text: String,
+    /// The path its scene is read as: it names the scene in messages, and relative paths inside
+    /// the scene are taken from its folder (the base scene's).
+    pub scene_path: PathBuf,
+}
+
+impl Job {
+    pub fn new(index: usize, values: Vec<String>, scene_text: String, scene_path: PathBuf) -> Job {
+        let id = variant_id(&scene_text);
+        Job { index, id, values, scene_text, scene_path }
+    }
+}
+
+/// The name of a variant's folder: the first 16 hexadecimal digits of SHA-256 over lampyr's version
+/// and the variant's scene text. The same scene under another version of lampyr runs again.
+pub fn variant_id(scene_text: &str) -> String {
+    let mut hash = Sha256::new();
+    hash.update(format!("lampyr {}\n", env!("CARGO_PKG_VERSION")));
+    hash.update(scene_text);
+    hash.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect()
+}
+
+/// The variants of a study, with the keys that tell them apart.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Plan {
+    /// The varied keys (for a batch of scene files, `scene`), the table's first columns.
+    pub keys: Vec<String>,
+    pub jobs: Vec<Job>,
+}
+
+impl Plan {
+    /// The plan of the study file at `path` ([`study_file::read`]).
+    pub fn read(path: impl AsRef<Path>) -> lampyr::Result<Plan> {
+        study_file::read(path.as_ref())
+    }
+
+    /// A batch of scene files, each one a variant named by its path. Every file is read and checked
+    /// before any runs; a scene that fails to build or run is recorded as that variant's failure.
+    pub fn batch(paths: &[PathBuf]) -> lampyr::Result<Plan> {
+        let mut jobs = Vec::with_capacity(paths.len());
+        for (index, path) in paths.iter().enumerate() {
+            let text = std::fs::read_to_string(path).map_err(|e| lampyr::Error::io(path, e))?;
+            crate::scene_file::SceneFile::parse(&text, path)?;
+            jobs.push(Job::new(index, vec![path.display().to_string()], text, path.clone()));
+        }
+        Ok(Plan { keys: vec!["scene".into()], jobs })
+    }
+}

@@ -1,0 +1,259 @@
+//! The study file: a base scene and the keys to vary (`docs/design-study.md`).
+//!
+//! ```toml
+//! base = "scene.toml"    # relative to the study file; left out, the built-in default scene
+//! combine = "product"    # every combination of the values (the default), or "zip"
+//!
+//! [vary]
+//! "surface[0].generator.pitch_mm" = [12, 14, 16, 18]
+//! "surface[0].generator.tube_diameter_mm" = { start = 10, stop = 14, step = 2 }
+//! ```
+//!
+//! Everything is checked before any variant runs: the file's keys, each list and range, that every
+//! key can be set in the base scene, and that every variant's scene knows each key and that it
+//! applies (a `legs` on a spiral lamp is refused here, naming the study file's line). A value out of
+//! range for the lamp model is the variant's own failure: it is recorded, and the others run.
+
+use std::path::{Path, PathBuf};
+
+use toml_edit::{DocumentMut, Item, Value};
+
+use super::key_path::{self, Step};
+use super::{Job, Plan};
+use crate::scene_file::locate::Context;
+use crate::scene_file::{is_misplaced_key, SceneFile, DEFAULT_SCENE_TOML};
+use lampyr::{Error, Result};
+
+/// Most variants one study may have.
+pub const MAX_VARIANTS: usize = 100_000;
+
+/// How the keys' values are combined into variants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Combine {
+    /// Every combination, the first key varying slowest.
+    Product,
+    /// The i-th value of every key (the lists must be equally long).
+    Zip,
+}
+
+/// One key and its values.
+struct Swept {
+    key: String,
+    /// The key's path in the study file (`vary."surface[0].generator.pitch_mm"`), for lines.
+    study_key: String,
+    steps: Vec<Step>,
+    values: Vec<Value>,
+}
+
+/// A number of a range: its value and whether it was written as an integer.
+fn number(item: Option<&Item>, key: &str, cx: &Context) -> Result<(f64, bool)> {
+    match item.and_then(Item::as_value) {
+        Some(Value::Integer(i)) => Ok((*i.value() as f64, true)),
+        Some(Value::Float(f)) if f.value().is_finite() => Ok((*f.value(), false)),
+        Some(_) => Err(cx.error(key, "must be a finite number")),
+        None => Err(cx.error(key, "is missing: a range needs start, stop and step")),
+    }
+}
+
+/// The values of a range {start, stop, step}, stop included where the steps reach it (to 1e-9 of
+/// a step). Integers where all three are integers; floats rounded to 12 significant digits, so that
+/// 0.1 + 2 × 0.1 reads 0.3.
+fn range_values(table: &dyn toml_edit::TableLike, study_key: &str, cx: &Context) -> Result<Vec<Value>> {
+    let table = match table.get("range").and_then(Item::as_table_like) {
+        Some(inner) if table.len() == 1 => inner,
+        _ => table,
+    };
+    if let Some((other, _)) = table.iter().find(|(k, _)| !["start", "stop", "step"].contains(k)) {
+        return Err(cx.error(
+            &format!("{study_key}.{other}"),
+            format!("unknown key `{other}`: a range has start, stop and step"),
+        ));
+    }
+    let (start, i0) = number(table.get("start"), &format!("{study_key}.start"), cx)?;
+    let (stop, i1) = number(table.get("stop"), &format!("{study_key}.stop"), cx)?;
+    let (step, i2) = number(table.get("step"), &format!("{study_key}.step"), cx)?;
+    if step == 0.0 {
+        return Err(cx.error(&format!("{study_key}.step"), "must not be 0"));
+    }
+    let count = ((stop - start) / step + 1e-9).floor();
+    if !(count >= 0.0) {
+        return Err(cx.error(study_key, format!("the range from {start} to {stop} in steps of {step} is empty")));
+    }
+    if count >= MAX_VARIANTS as f64 {
+        return Err(cx.error(study_key, format!("the range has more than {MAX_VARIANTS} values")));
+    }
+    let integers = i0 && i1 && i2;
+    Ok((0..=count as usize)
+        .map(|i| {
+            let v = start + i as f64 * step;
+            if integers {
+                Value::from(v.round() as i64)
+            } else {
+                Value::from(format!("{v:.11e}").parse::<f64>().unwrap_or(v))
+            }
+        })
+        .collect())
+}
+
+/// A value with no comments or spacing of its own, as it is written into a variant's scene.
+fn bare(value: &Value) -> Value {
+    let mut value = value.clone();
+    value.decor_mut().clear();
+    if let Value::Array(array) = &mut value {
+        array.fmt();
+    }
+    if let Value::InlineTable(table) = &mut value {
+        table.fmt();
+    }
+    value
+}
+
+/// The value as the sweep table writes it: strings bare, everything else as TOML.
+pub(crate) fn shown(value: &Value) -> String {
+    match value.as_str() {
+        Some(s) => s.to_string(),
+        None => bare(value).to_string().trim().to_string(),
+    }
+}
+
+/// Reads the study file at `path` and expands it into its variants; see the module's docs.
+pub fn read(path: &Path) -> Result<Plan> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let text = String::from_utf8(bytes).map_err(|e| Error::Scene {
+        path: path.to_path_buf(),
+        line: None,
+        key: String::new(),
+        message: format!("is not UTF-8 text (byte {} is not)", e.utf8_error().valid_up_to()),
+    })?;
+    parse(&text, path)
+}
+
+/// Parses study `text` (read from `path`, which names it in messages and whose folder a relative
+/// `base` is taken from) and expands it into its variants.
+pub fn parse(text: &str, path: &Path) -> Result<Plan> {
+    let cx = Context::new(text, path);
+    let doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| {
+        let line = e.span().map(|s| cx.locator.line_of_offset(s.start));
+        Error::Scene { path: path.to_path_buf(), line, key: String::new(), message: e.message().trim().to_string() }
+    })?;
+    if let Some((key, _)) = doc.iter().find(|(k, _)| !["base", "combine", "vary"].contains(k)) {
+        return Err(cx.error(key, format!("unknown key `{key}`, expected `base`, `combine` or `vary`")));
+    }
+
+    // The base scene.
+    let (base_text, scene_path) = match doc.get("base") {
+        None => (DEFAULT_SCENE_TOML.to_string(), PathBuf::from("default scene")),
+        Some(item) => {
+            let written = item.as_str().ok_or_else(|| cx.error("base", "must be the path of a scene file"))?;
+            let base = cx.resolve(written);
+            let text = std::fs::read_to_string(&base).map_err(|e| Error::io(&base, e))?;
+            (text, base)
+        }
+    };
+    SceneFile::parse(&base_text, &scene_path)?;
+    let base: DocumentMut = base_text.parse().map_err(|e| cx.error("base", format!("does not parse: {e}")))?;
+
+    let combine = match doc.get("combine").map(|c| c.as_str()) {
+        None | Some(Some("product")) => Combine::Product,
+        Some(Some("zip")) => Combine::Zip,
+        Some(_) => return Err(cx.error("combine", "must be \"product\" or \"zip\"")),
+    };
+
+    // The keys and their values.
+    let vary = doc.get("vary").and_then(Item::as_table_like).ok_or_else(|| {
+        cx.file_error("has no [vary] table: name the keys to vary, e.g. \"surface[0].generator.pitch_mm\" = [12, 14]")
+    })?;
+    let mut swept = Vec::new();
+    for (key, item) in vary.iter() {
+        let study_key = crate::scene_file::locate::join("vary", key);
+        let steps =
+            key_path::parse(key).map_err(|m| cx.error(&study_key, format!("is not a key path of a scene: {m}")))?;
+        let values: Vec<Value> = if let Some(array) = item.as_array() {
+            array.iter().map(bare).collect()
+        } else if let Some(table) = item.as_table_like() {
+            range_values(table, &study_key, &cx)?
+        } else {
+            return Err(cx.error(&study_key, "must be a list of values or a range { start, stop, step }"));
+        };
+        if values.is_empty() {
+            return Err(cx.error(&study_key, "has no values"));
+        }
+        // The key can be set in the base scene.
+        let mut probe = base.clone();
+        key_path::set(&mut probe, &steps, values[0].clone()).map_err(|m| cx.error(&study_key, m))?;
+        swept.push(Swept { key: key.to_string(), study_key, steps, values });
+    }
+    if swept.is_empty() {
+        return Err(cx.error("vary", "names no key to vary"));
+    }
+
+    // The variants: each one's index into every key's values.
+    let choices: Vec<Vec<usize>> = match combine {
+        Combine::Zip => {
+            let n = swept[0].values.len();
+            if let Some(s) = swept.iter().find(|s| s.values.len() != n) {
+                return Err(cx.error(
+                    &s.study_key,
+                    format!(
+                        "has {} values, but {} has {n}: zipped keys need as many values each",
+                        s.values.len(),
+                        swept[0].key
+                    ),
+                ));
+            }
+            (0..n).map(|i| vec![i; swept.len()]).collect()
+        }
+        Combine::Product => {
+            let total =
+                swept.iter().try_fold(1usize, |n, s| n.checked_mul(s.values.len()).filter(|&n| n <= MAX_VARIANTS));
+            if total.is_none() {
+                return Err(cx.file_error(format!("the keys' values combine into more than {MAX_VARIANTS} variants")));
+            }
+            let mut all = vec![Vec::new()];
+            for s in &swept {
+                all = all
+                    .into_iter()
+                    .flat_map(|c: Vec<usize>| (0..s.values.len()).map(move |i| [c.clone(), vec![i]].concat()))
+                    .collect();
+            }
+            all
+        }
+    };
+
+    let mut jobs = Vec::with_capacity(choices.len());
+    for (index, choice) in choices.iter().enumerate() {
+        let mut doc = base.clone();
+        for (s, &i) in swept.iter().zip(choice) {
+            key_path::set(&mut doc, &s.steps, s.values[i].clone()).map_err(|m| cx.error(&s.study_key, m))?;
+        }
+        let scene_text = doc.to_string();
+        let values: Vec<String> = swept.iter().zip(choice).map(|(s, &i)| shown(&s.values[i])).collect();
+        if let Err(e) = SceneFile::parse(&scene_text, &scene_path) {
+            if is_misplaced_key(&e) {
+                return Err(misplaced(&e, &swept, &values, &cx));
+            }
+        }
+        jobs.push(Job::new(index, values, scene_text, scene_path.clone()));
+    }
+    Ok(Plan { keys: swept.into_iter().map(|s| s.key).collect(), jobs })
+}
+
+/// The error for a variant whose scene does not know a key or to which a key does not apply, at
+/// the swept key it is about.
+fn misplaced(error: &Error, swept: &[Swept], values: &[String], cx: &Context) -> Error {
+    let (key, message) = match error {
+        Error::Scene { key, message, .. } => (key.as_str(), message.as_str()),
+        _ => ("", ""),
+    };
+    let about = swept
+        .iter()
+        .find(|s| key == s.key || key.starts_with(&format!("{}.", s.key)) || s.key.starts_with(&format!("{key}.")));
+    match about {
+        Some(s) if s.key == key => cx.error(&s.study_key, message),
+        Some(s) => cx.error(&s.study_key, format!("{key}: {message}")),
+        None => {
+            let given: Vec<String> = swept.iter().zip(values).map(|(s, v)| format!("{} = {v}", s.key)).collect();
+            cx.file_error(format!("the variant with {} is not a valid scene: {error}", given.join(", ")))
+        }
+    }
+}
