@@ -94,7 +94,9 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
             match node {
                 Node::Table(table) => {
                     if !table.contains_key(key) {
-                        table.insert(key, if rest.is_empty() { Item::None } else { Item::Table(Table::new()) });
+                        // A placeholder the next step replaces.
+                        let new = if rest.is_empty() { Item::Value(Value::from(0)) } else { Item::Table(Table::new()) };
+                        table.insert(key, new);
                     }
                     set_in(Node::Item(table.get_mut(key).expect("inserted")), rest, value, &here)
                 }
@@ -112,6 +114,8 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
                         let empty =
                             if rest.is_empty() { Value::from(0) } else { Value::InlineTable(Default::default()) };
                         table.insert(key, empty);
+                        // Spaced as `{ a = 1, b = 2 }`, the new key included.
+                        table.fmt();
                     }
                     set_in(Node::Value(table.get_mut(key).expect("inserted")), rest, value, &here)
                 }

@@ -257,3 +257,113 @@ fn misplaced(error: &Error, swept: &[Swept], values: &[String], cx: &Context) ->
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lamp scene quick to check (its values only matter to the runs in `local`'s tests).
+    const BASE: &str = "[[surface]]\nname = \"lamp\"\ngenerator = { kind = \"spiral\", preset = \"23W\" }\n\
+                        emit = { flux_lm = 1500 }\n\n[[receiver]]\nname = \"floor\"\nkind = \"grid\"\n\
+                        centre_m = [0, 0, -1]\nsize_m = [2, 2]\n";
+
+    fn plan(study: &str) -> Result<Plan> {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("scene.toml"), BASE).unwrap();
+        let path = dir.path().join("study.toml");
+        std::fs::write(&path, study).unwrap();
+        read(&path)
+    }
+
+    /// The line and the message of a study's error.
+    fn error(study: &str) -> (Option<usize>, String, String) {
+        match plan(study).unwrap_err() {
+            Error::Scene { path, line, key, message } => {
+                assert!(path.ends_with("study.toml"), "{}", path.display());
+                (line, key, message)
+            }
+            other => panic!("not a study error: {other}"),
+        }
+    }
+
+    #[test]
+    fn products_ranges_and_zips_expand_in_the_files_order() {
+        let p = plan(
+            "base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [24, 28]\n\
+             \"surface[0].generator.tube_diameter_mm\" = { start = 9, stop = 11, step = 1 }\n",
+        )
+        .unwrap();
+        assert_eq!(p.keys, ["surface[0].generator.pitch_mm", "surface[0].generator.tube_diameter_mm"]);
+        let values: Vec<Vec<&str>> = p.jobs.iter().map(|j| j.values.iter().map(String::as_str).collect()).collect();
+        assert_eq!(values, [["24", "9"], ["24", "10"], ["24", "11"], ["28", "9"], ["28", "10"], ["28", "11"]]);
+        // Each variant's scene has its values, and a name of its own.
+        assert!(p.jobs[4].scene_text.contains("pitch_mm = 28"), "{}", p.jobs[4].scene_text);
+        assert!(p.jobs[4].scene_text.contains("tube_diameter_mm = 10"));
+        let mut ids: Vec<&str> = p.jobs.iter().map(|j| j.id.as_str()).collect();
+        ids.dedup();
+        assert_eq!(ids.len(), 6);
+        assert!(p.jobs.iter().all(|j| j.id.len() == 16 && j.scene_path.ends_with("scene.toml")));
+
+        // Float ranges read as written; `range = {...}` says the same; zip pairs values.
+        let p = plan(
+            "combine = \"zip\"\n[vary]\n\"analysis.tolerance\" = { range = { start = 0.1, stop = 0.3, step = 0.1 } }\n\
+             \"analysis.c_step_deg\" = [5, 10, 15]\n",
+        )
+        .unwrap();
+        let values: Vec<Vec<&str>> = p.jobs.iter().map(|j| j.values.iter().map(String::as_str).collect()).collect();
+        assert_eq!(values, [["0.1", "5"], ["0.2", "10"], ["0.3", "15"]]);
+        // Without a base, the default scene.
+        assert_eq!(p.jobs[0].scene_path, PathBuf::from("default scene"));
+        assert!(p.jobs[0].scene_text.contains("preset = \"23W\""));
+        // The same study gives the same names.
+        let again = plan(
+            "combine = \"zip\"\n[vary]\n\"analysis.tolerance\" = { start = 0.1, stop = 0.3, step = 0.1 }\n\
+             \"analysis.c_step_deg\" = [5, 10, 15]\n",
+        )
+        .unwrap();
+        assert_eq!(again.jobs, p.jobs);
+    }
+
+    #[test]
+    fn bad_studies_are_refused_at_their_line_before_anything_runs() {
+        let base = "base = \"scene.toml\"\n[vary]\n";
+        let cases = [
+            // An unknown key of a generator, and one of another kind of lamp.
+            ("\"surface[0].generator.pich_mm\" = [24]\n", 3, "unknown field `pich_mm`"),
+            ("\"surface[0].generator.limbs\" = [2, 3]\n", 3, "does not apply to a spiral generator (only to u-tube)"),
+            // An unknown key of a table the scene checks with serde.
+            ("\"receiver[0].sise_m\" = [[1, 1]]\n", 3, "unknown field `sise_m`"),
+            ("\"x\" = 1\n\"analysis.c_step_deg\" = { start = 10, stop = 5, step = 5 }\n", 3, "must be a list"),
+            ("\"analysis.c_step_deg\" = { start = 10, stop = 5, step = 5 }\n", 3, "is empty"),
+            ("\"analysis.c_step_deg\" = { start = 10, stop = 20, step = 0 }\n", 3, "must not be 0"),
+            ("\"analysis.c_step_deg\" = { start = 10, stop = 20 }\n", 3, "is missing"),
+            ("\"analysis.c_step_deg\" = { start = 10, stop = 20, step = 5, by = 1 }\n", 3, "unknown key `by`"),
+            ("\"analysis.c_step_deg\" = []\n", 3, "has no values"),
+            ("\"surface[2].name\" = [\"a\"]\n", 3, "index 2 is past the end: the base scene has 1 surface"),
+            ("\"surface[0].generator..pitch_mm\" = [1]\n", 3, "is not a key path"),
+        ];
+        for (vary, line, wanted) in cases {
+            let (got_line, _, message) = error(&format!("{base}{vary}"));
+            assert!(message.contains(wanted), "{vary}: {message}");
+            assert_eq!(got_line, Some(line), "{vary}: {message}");
+        }
+        let (line, key, message) =
+            error("combine = \"zip\"\n[vary]\n\"analysis.c_step_deg\" = [5, 10]\n\"analysis.gamma_step_deg\" = [5]\n");
+        assert_eq!((line, key.as_str()), (Some(4), "vary.\"analysis.gamma_step_deg\""));
+        assert!(message.contains("has 1 values, but analysis.c_step_deg has 2"), "{message}");
+        let (line, _, message) = error("bsae = \"scene.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n");
+        assert_eq!(line, Some(1));
+        assert!(message.contains("unknown key `bsae`"), "{message}");
+        let (_, _, message) = error("base = \"scene.toml\"\n");
+        assert!(message.contains("has no [vary] table"), "{message}");
+        let (line, _, message) = error("combine = \"all\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n");
+        assert_eq!(line, Some(1));
+        assert!(message.contains("\"product\" or \"zip\""), "{message}");
+        // A base that is not there names its path.
+        let err = plan("base = \"nowhere.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n").unwrap_err();
+        assert!(err.to_string().contains("nowhere.toml"), "{err}");
+        // A value out of the lamp's range is not the study's error: the variant records it.
+        let p = plan("base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [-3, 24]\n").unwrap();
+        assert_eq!(p.jobs.len(), 2);
+    }
+}

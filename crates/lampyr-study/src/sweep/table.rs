@@ -27,8 +27,10 @@ fn field(text: &str) -> String {
     }
 }
 
+/// A number in the shortest form that reads back to the same bits, with an exponent where it is
+/// very small or large (`9.52e-15`); empty where there is none.
 fn number(value: Option<f64>) -> String {
-    value.map(|v| v.to_string()).unwrap_or_default()
+    value.map(|v| format!("{v:?}")).unwrap_or_default()
 }
 
 /// The rows of `plan`'s variants that are done, in the plan's order (`None` for the others).
