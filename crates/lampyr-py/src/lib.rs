@@ -14,6 +14,7 @@ mod photometry;
 mod progress;
 mod scene;
 mod study;
+mod sweep;
 
 /// For the test suite: panics on the worker thread of a long call (`in_worker`) or in a short
 /// call, to show that a panic becomes `lampyr.InternalError` and never reaches Python as one.
@@ -38,6 +39,7 @@ fn _lampyr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     photometry::register(m)?;
     scene::register(m)?;
     study::register(m)?;
+    sweep::register(m)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

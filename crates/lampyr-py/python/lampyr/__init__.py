@@ -12,6 +12,8 @@
 - Photometric files: ``IesFile`` (LM-63), ``LdtFile`` (EULUMDAT), ``read_photometry``,
   ``write_photometry``, ``IntensityDistribution``.
 - Scenes and the main job: ``load_scene``, ``parse_scene``, ``default_scene``, ``run`` → ``Report``.
+- Design studies: ``sweep`` (a study file's variants) and ``batch`` (many scene files), on every
+  core or on a Dask cluster (``client=``, ``pip install 'lampyr[dask]'``) → ``SweepResult``.
 - Plots with matplotlib: ``lampyr.plot`` (``pip install 'lampyr[plot]'``).
 
 Units: m, m², lm, lx, cd, cd/m², lm/m²; angles in degrees. Long calls release the GIL, run in
@@ -68,6 +70,7 @@ from ._lampyr import (
     write_photometry,
 )
 from .grid import Grid, grid
+from ._sweep import SweepResult, batch, sweep
 from .lamps import globe_lamp, spiral_lamp, straight_tube, u_tube_lamp
 
 #: Form-factor methods of ``view_factor``, ``point_form_factors`` and ``view_factor_matrix``.
@@ -102,10 +105,12 @@ __all__ = [
     "ReceiverReport",
     "Report",
     "Scene",
+    "SweepResult",
     "SceneError",
     "SolverError",
     "DeviceError",
     "__version__",
+    "batch",
     "box_mesh",
     "cylinder",
     "default_scene",
@@ -126,6 +131,7 @@ __all__ = [
     "self_interception",
     "spiral_lamp",
     "straight_tube",
+    "sweep",
     "u_tube_lamp",
     "validate",
     "view_factor",
