@@ -71,9 +71,11 @@ fn batch_plan(py: Python<'_>, paths: Vec<PathBuf>) -> PyResult<PyPlan> {
 
 /// Runs one variant, its scene given as text (read as `scene_path`), into its folder under `out`
 /// unless it is there; returns (its row as JSON, whether it ran now). A failing scene is recorded
-/// in the row; only an unwritable folder or Ctrl-C raise.
+/// in the row; only an unwritable folder or Ctrl-C raise. `threads`, where given, is how many
+/// threads its parallel stages take (a Dask task takes its share of the host's cores); else every
+/// core.
 #[pyfunction]
-#[pyo3(signature = (scene_text, scene_path, keys, values, out))]
+#[pyo3(signature = (scene_text, scene_path, keys, values, out, threads = None))]
 fn run_variant(
     py: Python<'_>,
     scene_text: String,
@@ -81,13 +83,24 @@ fn run_variant(
     keys: Vec<String>,
     values: Vec<String>,
     out: PathBuf,
+    threads: Option<usize>,
 ) -> PyResult<(String, bool)> {
     if keys.len() != values.len() {
         return Err(errors::parameter(py, format!("{} keys but {} values", keys.len(), values.len())));
     }
+    if threads == Some(0) {
+        return Err(errors::parameter(py, "threads must be at least 1"));
+    }
     let job = Job::new(0, values, scene_text, scene_path);
     let progress: Option<&Bound<'_, PyAny>> = None;
-    let (row, ran) = progress::run(py, progress, "variant", 0, |monitor| run_job(&job, &keys, &out, monitor))?;
+    let (row, ran) = progress::run(py, progress, "variant", 0, |monitor| match threads {
+        None => run_job(&job, &keys, &out, monitor),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| lampyr::Error::InvalidParameter(format!("cannot start {n} threads: {e}")))?
+            .install(|| run_job(&job, &keys, &out, monitor)),
+    })?;
     Ok((row_json(&row), ran))
 }
 

@@ -14,7 +14,8 @@ import time
 
 
 class _StderrBar:
-    """``stage [=====>     ] done/total  elapsed`` on one line of stderr, redrawn in place."""
+    """``stage [=====>     ] done/total  elapsed (about N s left)`` on one line of stderr, redrawn
+    in place."""
 
     width = 30
 
@@ -23,6 +24,7 @@ class _StderrBar:
         self.stage = None
         self.started = time.monotonic()
         self.drawn = False
+        self.length = 0
 
     def update(self, stage, done, total):
         if stage != self.stage:
@@ -30,14 +32,20 @@ class _StderrBar:
                 self.stream.write("\n")
             self.stage = stage
             self.started = time.monotonic()
+            self.length = 0
         elapsed = time.monotonic() - self.started
         if total > 0:
             filled = min(self.width, int(self.width * done / total))
             bar = "=" * filled + (">" if filled < self.width else "") + " " * (self.width - filled - 1)
             text = f"\r{stage:<28} [{bar[: self.width]}] {done}/{total} {elapsed:6.1f} s"
+            if 0 < done < total:
+                text += f" (about {elapsed * (total - done) / done:.0f} s left)"
         else:
             text = f"\r{stage:<28} {done} {elapsed:6.1f} s"
-        self.stream.write(text)
+        # Spaces over what a longer line before it left.
+        padded = text.ljust(self.length)
+        self.length = len(text)
+        self.stream.write(padded)
         self.stream.flush()
         self.drawn = True
 

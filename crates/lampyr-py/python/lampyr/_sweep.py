@@ -55,10 +55,33 @@ class SweepResult:
         return os.path.join(self.out, SWEEP_CSV)
 
 
-def _run_variant_task(scene_text, scene_path, keys, values, out):
-    """A Dask task: one variant into its folder under ``out``; returns (row as JSON, whether it
-    ran now)."""
-    return _lampyr.run_variant(scene_text, scene_path, list(keys), list(values), out)
+def _run_variant_task(scene_text, scene_path, keys, values, out, threads_by_host=None):
+    """A Dask task: one variant into its folder under ``out``, on its worker's share of the host's
+    cores (``threads_by_host``: host to threads a task; every core where its host is not there);
+    returns (row as JSON, whether it ran now)."""
+    threads = None
+    if threads_by_host:
+        from distributed import get_worker
+        from distributed.comm import get_address_host
+
+        threads = threads_by_host.get(get_address_host(get_worker().address))
+    return _lampyr.run_variant(scene_text, scene_path, list(keys), list(values), out, threads=threads)
+
+
+def _threads_by_host(client) -> dict:
+    """Threads a task may take on each host of the cluster: the host's cores over the worker
+    threads there (at least 1), so that the tasks running side by side fill the cores without
+    crowding them."""
+    import collections
+
+    workers = client.scheduler_info().get("workers", {})
+    cores = client.run(os.cpu_count)
+    slots = collections.Counter()
+    for w in workers.values():
+        slots[w["host"]] += w.get("nthreads", 1)
+    return {
+        w["host"]: max(1, (cores.get(address) or 1) // max(1, slots[w["host"]])) for address, w in workers.items()
+    }
 
 
 def _write_parquet(out: str) -> Optional[str]:
@@ -105,6 +128,7 @@ def _run_on_client(plan, out, client, progress) -> SweepResult:
     _lampyr.remove_stale_sweep_variants(out)
     keys = list(plan.keys)
     todo = [j for j in plan.jobs if not _done(out, j)]
+    threads = _threads_by_host(client)
     futures = [
         client.submit(
             _run_variant_task,
@@ -113,6 +137,7 @@ def _run_on_client(plan, out, client, progress) -> SweepResult:
             keys,
             j["values"],
             out,
+            threads,
             key=f"lampyr-variant-{j['id']}",
             retries=2,
         )

@@ -366,4 +366,17 @@ mod tests {
         let p = plan("base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [-3, 24]\n").unwrap();
         assert_eq!(p.jobs.len(), 2);
     }
+
+    #[test]
+    fn the_studies_of_the_documentation_and_the_benchmark_expand() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        for (file, variants) in [
+            ("docs/design-study/spiral.toml", 16),
+            ("docs/design-study/u-tube.toml", 12),
+            ("benches/sweep/study.toml", 48),
+        ] {
+            let plan = read(&root.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+            assert_eq!(plan.jobs.len(), variants, "{file}");
+        }
+    }
 }
