@@ -76,7 +76,7 @@ fn range_values(table: &dyn toml_edit::TableLike, study_key: &str, cx: &Context)
         return Err(cx.error(&format!("{study_key}.step"), "must not be 0"));
     }
     let count = ((stop - start) / step + 1e-9).floor();
-    if !(count >= 0.0) {
+    if count.is_nan() || count < 0.0 {
         return Err(cx.error(study_key, format!("the range from {start} to {stop} in steps of {step} is empty")));
     }
     if count >= MAX_VARIANTS as f64 {
