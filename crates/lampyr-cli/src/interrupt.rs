@@ -35,6 +35,14 @@ pub fn writing_into(folder: &Path) {
     LEFTOVERS.lock().unwrap_or_else(|p| p.into_inner()).writing_into = Some(folder.to_path_buf());
 }
 
+/// Set once the work is handed over to a child process.
+static HANDED_OVER: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Notes that the work is handed over to a child process: Ctrl-C is then the child's to handle.
+pub fn handed_over() {
+    HANDED_OVER.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// Notes that the command now runs a sweep's variants into `folder`.
 pub fn writing_variants_into(folder: &Path) {
     LEFTOVERS.lock().unwrap_or_else(|p| p.into_inner()).variants_into = Some(folder.to_path_buf());
@@ -70,6 +78,11 @@ fn clean_up_and_describe() -> String {
 /// can be installed, Ctrl-C keeps its default action (the command stops silently).
 pub fn install() {
     let _ = ctrlc::set_handler(|| {
+        if HANDED_OVER.load(std::sync::atomic::Ordering::Relaxed) {
+            // The child the work was handed to has the same Ctrl-C, says what it leaves and exits;
+            // this command then exits with its status.
+            return;
+        }
         eprintln!("\nlampyr: {}", clean_up_and_describe());
         std::process::exit(INTERRUPTED_STATUS);
     });

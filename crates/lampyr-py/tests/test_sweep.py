@@ -100,6 +100,12 @@ def test_a_sweep_gives_the_same_table_locally_and_on_a_cluster(tmp_path, cluster
     assert all(escape[k] > escape[k + 1] for k in (0, 2, 4))
     for name in ("sweep_escape_efficiency_map.png", "sweep.parquet"):
         assert name in local.files and (tmp_path / "local" / name).is_file()
+    import pyarrow.parquet
+
+    parquet = pyarrow.parquet.read_table(tmp_path / "local" / "sweep.parquet")
+    assert parquet.column("variant").to_pylist() == [r["id"] for r in local.rows]
+    assert parquet.column("surface[0].generator.pitch_mm").to_pylist()[:2] == ["26", "26"]
+    assert parquet.column("escape_efficiency").to_pylist() == escape
 
     # Each variant as `lampyr run` gives it alone, to the bit.
     for row in local.rows[:2]:
@@ -124,7 +130,7 @@ def test_a_sweep_gives_the_same_table_locally_and_on_a_cluster(tmp_path, cluster
     )
     assert (tmp_path / "module" / "sweep.csv").read_bytes() == table
     env = dict(os.environ, LAMPYR_PYTHON=sys.executable)
-    binary = os.environ["LAMPYR_CLI"]
+    binary = os.environ["LAMPYR_CLI"]  # the `cli` fixture has checked it
     out = subprocess.run(
         [binary, "sweep", str(study), "--scheduler", c.scheduler_address, "--out", str(tmp_path / "handed")],
         capture_output=True,
@@ -137,7 +143,7 @@ def test_a_sweep_gives_the_same_table_locally_and_on_a_cluster(tmp_path, cluster
 
 def test_a_scheduler_without_dask_says_what_to_install(tmp_path, cli):
     study = write_study(tmp_path)
-    binary = os.environ.get("LAMPYR_CLI")
+    binary = os.environ.get("LAMPYR_CLI") or pytest.skip("set LAMPYR_CLI to the lampyr binary")
     # A Python without lampyr's package: the system's, run with -I so it ignores this venv.
     bare = tmp_path / "bare-python"
     bare.write_text(f"#!/bin/sh\nexec {sys.executable} -I -c 'import sys; sys.exit(1)'\n")
@@ -166,7 +172,7 @@ def test_a_worker_killed_mid_sweep_has_its_variants_run_elsewhere(tmp_path):
     with LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=":0"
     ) as c, Client(c) as client:
-        pids = sorted(client.run(os.getpid).values())
+        pids = client.run(os.getpid)
         result = {}
 
         def run():
@@ -175,12 +181,20 @@ def test_a_worker_killed_mid_sweep_has_its_variants_run_elsewhere(tmp_path):
         thread = threading.Thread(target=run)
         thread.start()
         variants = out / "variants"
+        # Once a variant is done, the worker that is running one is killed mid-task.
+        victim = None
         deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and not any(p.name[0] != "." for p in variants.glob("*")):
-            time.sleep(0.05)
-        os.kill(pids[0], signal.SIGKILL)
+        while time.monotonic() < deadline and victim is None:
+            if any(p.name[0] != "." for p in variants.glob("*")):
+                busy = [w for w, keys in client.processing().items() if keys]
+                victim = busy[0] if busy else None
+            time.sleep(0.02)
+        assert victim is not None, "no worker was running a variant"
+        lost = set(client.processing()[victim])
+        os.kill(pids[victim], signal.SIGKILL)
         thread.join(timeout=300)
         assert not thread.is_alive()
+    assert lost, "the killed worker held no task"
     sweep = result["sweep"]
     assert len(sweep.rows) == 8 and sweep.failed == 0
     assert sorted(p.name for p in variants.iterdir()) == sorted(r["id"] for r in sweep.rows)
@@ -190,9 +204,7 @@ def test_a_worker_killed_mid_sweep_has_its_variants_run_elsewhere(tmp_path):
 def test_an_interrupted_sweep_runs_only_the_missing_variants(tmp_path):
     study = write_study(tmp_path / "study", rays=1024)
     out = tmp_path / "out"
-    binary = os.environ.get("LAMPYR_CLI")
-    if not binary:
-        pytest.skip("set LAMPYR_CLI to the lampyr binary")
+    binary = os.environ.get("LAMPYR_CLI") or pytest.skip("set LAMPYR_CLI to the lampyr binary")
     process = subprocess.Popen([binary, "sweep", str(study), "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     variants = out / "variants"
     deadline = time.monotonic() + 120

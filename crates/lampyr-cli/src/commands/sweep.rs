@@ -40,6 +40,7 @@ fn hand_over(args: &Args, scheduler: &str) -> Result<()> {
             python.to_string_lossy()
         );
     }
+    crate::interrupt::handed_over();
     let status = std::process::Command::new(&python)
         .args(["-m", "lampyr", "sweep"])
         .arg(&args.study)
@@ -48,7 +49,12 @@ fn hand_over(args: &Args, scheduler: &str) -> Result<()> {
         .args(["--scheduler", scheduler])
         .status()?;
     if !status.success() {
-        std::process::exit(status.code().unwrap_or(1));
+        // A child killed by a signal exits as shells report it, 128 + the signal.
+        #[cfg(unix)]
+        let signal = std::os::unix::process::ExitStatusExt::signal(&status);
+        #[cfg(not(unix))]
+        let signal: Option<i32> = None;
+        std::process::exit(status.code().unwrap_or_else(|| 128 + signal.unwrap_or(0)));
     }
     Ok(())
 }

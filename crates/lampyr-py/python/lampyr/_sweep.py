@@ -15,6 +15,7 @@ elsewhere (Dask's own retries), and a variant finished twice keeps the first fol
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from dataclasses import dataclass, field
@@ -68,6 +69,14 @@ def _run_variant_task(scene_text, scene_path, keys, values, out, threads_by_host
     return _lampyr.run_variant(scene_text, scene_path, list(keys), list(values), out, threads=threads)
 
 
+def _usable_cores() -> int:
+    """The cores this process may run on (a container's or a batch job's share, where it has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
 def _threads_by_host(client) -> dict:
     """Threads a task may take on each host of the cluster: the host's cores over the worker
     threads there (at least 1), so that the tasks running side by side fill the cores without
@@ -75,7 +84,7 @@ def _threads_by_host(client) -> dict:
     import collections
 
     workers = client.scheduler_info().get("workers", {})
-    cores = client.run(os.cpu_count)
+    cores = client.run(_usable_cores)
     slots = collections.Counter()
     for w in workers.values():
         slots[w["host"]] += w.get("nthreads", 1)
@@ -84,15 +93,19 @@ def _threads_by_host(client) -> dict:
     }
 
 
-def _write_parquet(out: str) -> Optional[str]:
+def _write_parquet(out: str, keys) -> Optional[str]:
     try:
+        import pyarrow as pa
         import pyarrow.csv as pa_csv
         import pyarrow.parquet as pa_parquet
     except ImportError:
         return None
-    # Every column read as text first, then numbers where they all parse: the values of a key are
-    # as the study wrote them.
-    table = pa_csv.read_csv(os.path.join(out, SWEEP_CSV))
+    # The variant's name, the keys' values (as the study wrote them), the status and the error are
+    # text; the results are numbers.
+    text = {name: pa.string() for name in ["variant", *keys, "status", "error"]}
+    table = pa_csv.read_csv(
+        os.path.join(out, SWEEP_CSV), convert_options=pa_csv.ConvertOptions(column_types=text)
+    )
     target = os.path.join(out, SWEEP_PARQUET)
     partial = os.path.join(out, f".{SWEEP_PARQUET}.{os.getpid()}.partial")
     pa_parquet.write_table(table, partial)
@@ -102,7 +115,7 @@ def _write_parquet(out: str) -> Optional[str]:
 
 def _finish(plan, out, ran) -> SweepResult:
     files = list(_lampyr.write_sweep_table(plan, out))
-    parquet = _write_parquet(out)
+    parquet = _write_parquet(out, plan.keys)
     if parquet:
         files.append(parquet)
     rows = []
@@ -128,6 +141,9 @@ def _run_on_client(plan, out, client, progress) -> SweepResult:
     _lampyr.remove_stale_sweep_variants(out)
     keys = list(plan.keys)
     todo = [j for j in plan.jobs if not _done(out, j)]
+    # A task's key names its variant and its output folder: the same variant swept into another
+    # folder is another task.
+    folder = hashlib.sha256(out.encode()).hexdigest()[:12]
     threads = _threads_by_host(client)
     futures = [
         client.submit(
@@ -138,7 +154,7 @@ def _run_on_client(plan, out, client, progress) -> SweepResult:
             j["values"],
             out,
             threads,
-            key=f"lampyr-variant-{j['id']}",
+            key=f"lampyr-variant-{j['id']}-{folder}",
             retries=2,
         )
         for j in todo
@@ -166,7 +182,7 @@ def _run(plan, out, client, progress) -> SweepResult:
     out = os.path.abspath(os.fspath(out))
     if client is None:
         outcome = _lampyr.sweep_local(plan, out, progress=progress)
-        parquet = _write_parquet(out)
+        parquet = _write_parquet(out, plan.keys)
         files = list(outcome["files"]) + ([parquet] if parquet else [])
         rows = [json.loads(r) for r in outcome["rows"]]
         return SweepResult(

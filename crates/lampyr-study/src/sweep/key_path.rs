@@ -70,6 +70,12 @@ fn describe(path: &str) -> &str {
 fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<(), String> {
     let Some((step, rest)) = steps.split_first() else {
         return match node {
+            Node::Item(item) if item.is_table_like() || item.is_array_of_tables() => {
+                Err(format!("{path} is a table in the base scene, not a value: vary the keys inside it"))
+            }
+            Node::Value(Value::InlineTable(_)) => {
+                Err(format!("{path} is a table in the base scene, not a value: vary the keys inside it"))
+            }
             Node::Item(item) => {
                 let decor = item.as_value().map(|v| v.decor().clone());
                 let mut value = value;
@@ -85,7 +91,7 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
                 *v = value;
                 Ok(())
             }
-            Node::Table(_) => Err(format!("{path} is a table, not a value")),
+            Node::Table(_) => Err(format!("{path} is a table in the base scene, not a value: vary the keys inside it")),
         };
     };
     match step {
@@ -93,12 +99,18 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
             let here = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
             match node {
                 Node::Table(table) => {
+                    if !table.contains_key(key) && matches!(rest.first(), Some(Step::Index(_))) {
+                        return Err(format!("the base scene has no {here}"));
+                    }
                     if !table.contains_key(key) {
                         // A placeholder the next step replaces.
                         let new = if rest.is_empty() { Item::Value(Value::from(0)) } else { Item::Table(Table::new()) };
                         table.insert(key, new);
                     }
                     set_in(Node::Item(table.get_mut(key).expect("inserted")), rest, value, &here)
+                }
+                Node::Item(Item::ArrayOfTables(_)) => {
+                    Err(format!("{path} is a list of tables: name one of them, as {path}[0].{key}"))
                 }
                 Node::Item(item) => {
                     if let Some(table) = item.as_table_mut() {
@@ -138,7 +150,6 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
                     }
                     _ => Err(format!("{path} is not a list")),
                 },
-                Node::Item(Item::None) => Err(format!("the base scene has no {path}")),
                 _ => Err(format!("{path} is not a list")),
             }
         }
@@ -200,6 +211,12 @@ mod tests {
         let err = edited(text, "surface[0].generator[0]", Value::from(1)).unwrap_err();
         assert_eq!(err, "surface[0].generator is not a list");
         let err = edited(text, "surface[0]", Value::from(1)).unwrap_err();
-        assert_eq!(err, "surface[0] is a table, not a value");
+        assert_eq!(err, "surface[0] is a table in the base scene, not a value: vary the keys inside it");
+        let err = edited(text, "surface[0].generator", Value::from(1)).unwrap_err();
+        assert!(err.starts_with("surface[0].generator is a table in the base scene"), "{err}");
+        let err = edited(text, "receiver[0].name", Value::from("x")).unwrap_err();
+        assert_eq!(err, "the base scene has no receiver");
+        let err = edited(text, "surface.name", Value::from("x")).unwrap_err();
+        assert_eq!(err, "surface is a list of tables: name one of them, as surface[0].name");
     }
 }

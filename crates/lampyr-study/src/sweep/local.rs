@@ -181,5 +181,28 @@ mod tests {
         let left: Vec<_> = std::fs::read_dir(out.join(crate::sweep::VARIANTS_DIR)).unwrap().collect();
         assert!(left.is_empty(), "{left:?}");
         assert!(!variant_folder(&out, &plan.jobs[0].id).join(SUMMARY_JSON).exists());
+
+        // Cancelled once the first variant is done: the ones running stop inside their studies and
+        // leave nothing; the first stays.
+        struct AfterFirst(Counter);
+        impl Progress for AfterFirst {
+            fn advance(&self, done: u64) {
+                self.0.advance(done);
+            }
+            fn cancelled(&self) -> bool {
+                self.0.done.load(std::sync::atomic::Ordering::Relaxed) >= 1
+            }
+        }
+        let after_first = AfterFirst(Counter::default());
+        assert!(matches!(run_local(&plan, &out, &after_first), Err(Error::Cancelled)));
+        let names: Vec<String> = std::fs::read_dir(out.join(crate::sweep::VARIANTS_DIR))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.starts_with('.')), "a half-written variant: {names:?}");
+        assert!((1..3).contains(&names.len()), "{names:?}");
+        // Started again, it does the rest.
+        let outcome = run_local(&plan, &out, &Silent).unwrap();
+        assert_eq!((outcome.ran + outcome.reused, outcome.reused), (3, names.len()));
     }
 }

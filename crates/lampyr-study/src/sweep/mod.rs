@@ -37,23 +37,41 @@ pub struct Job {
     pub values: Vec<String>,
     /// The variant's whole scene file.
     pub scene_text: String,
-    /// The path its scene is read as: it names the scene in messages, and relative paths inside
-    /// the scene are taken from its folder (the base scene's).
+    /// The path its scene is read as, from the root: it names the scene in messages, and relative
+    /// paths inside the scene are taken from its folder (the base scene's).
     pub scene_path: PathBuf,
 }
 
 impl Job {
+    /// A variant of `scene_text` read as `scene_path` (made absolute, so that every worker of a
+    /// cluster finds what the scene names where the caller does).
     pub fn new(index: usize, values: Vec<String>, scene_text: String, scene_path: PathBuf) -> Job {
-        let id = variant_id(&scene_text);
+        let scene_path = absolute(scene_path);
+        let id = variant_id(&scene_text, &scene_path);
         Job { index, id, values, scene_text, scene_path }
     }
 }
 
-/// The name of a variant's folder: the first 16 hexadecimal digits of SHA-256 over lampyr's version
-/// and the variant's scene text. The same scene under another version of lampyr runs again.
-pub fn variant_id(scene_text: &str) -> String {
+/// `path` from the root, where it is a file's path (not the default scene's name).
+fn absolute(path: PathBuf) -> PathBuf {
+    if path.as_os_str() == DEFAULT_SCENE_PATH {
+        return path;
+    }
+    std::path::absolute(&path).unwrap_or(path)
+}
+
+/// The name the built-in default scene is read as (it names it in messages).
+pub const DEFAULT_SCENE_PATH: &str = "default scene";
+
+/// The name of a variant's folder: the first 16 hexadecimal digits of SHA-256 over lampyr's
+/// version, the path the scene is read as (relative paths inside it are taken from its folder) and
+/// the variant's scene text. The same scene under another version of lampyr, or from another
+/// folder, runs again; the files the scene names are not hashed.
+pub fn variant_id(scene_text: &str, scene_path: &Path) -> String {
     let mut hash = Sha256::new();
     hash.update(format!("lampyr {}\n", env!("CARGO_PKG_VERSION")));
+    hash.update(scene_path.to_string_lossy().as_bytes());
+    hash.update(b"\n");
     hash.update(scene_text);
     hash.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect()
 }
@@ -80,6 +98,17 @@ impl Plan {
             let text = std::fs::read_to_string(path).map_err(|e| lampyr::Error::io(path, e))?;
             crate::scene_file::SceneFile::parse(&text, path)?;
             jobs.push(Job::new(index, vec![path.display().to_string()], text, path.clone()));
+        }
+        // Two entries of one file would be one variant written twice.
+        for (i, job) in jobs.iter().enumerate() {
+            if let Some(earlier) = jobs[..i].iter().find(|j| j.id == job.id) {
+                return Err(lampyr::Error::InvalidParameter(format!(
+                    "{} is given twice in the batch (as {} and {})",
+                    job.scene_path.display(),
+                    earlier.values[0],
+                    job.values[0]
+                )));
+            }
         }
         Ok(Plan { keys: vec!["scene".into()], jobs })
     }

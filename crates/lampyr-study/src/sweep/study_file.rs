@@ -56,8 +56,8 @@ fn number(item: Option<&Item>, key: &str, cx: &Context) -> Result<(f64, bool)> {
 }
 
 /// The values of a range {start, stop, step}, stop included where the steps reach it (to 1e-9 of
-/// a step). Integers where all three are integers; floats rounded to 12 significant digits, so that
-/// 0.1 + 2 × 0.1 reads 0.3.
+/// a step). Integers where all three are integers; else numbers rounded to 12 significant digits of
+/// the range's largest magnitude.
 fn range_values(table: &dyn toml_edit::TableLike, study_key: &str, cx: &Context) -> Result<Vec<Value>> {
     let table = match table.get("range").and_then(Item::as_table_like) {
         Some(inner) if table.len() == 1 => inner,
@@ -83,13 +83,31 @@ fn range_values(table: &dyn toml_edit::TableLike, study_key: &str, cx: &Context)
         return Err(cx.error(study_key, format!("the range has more than {MAX_VARIANTS} values")));
     }
     let integers = i0 && i1 && i2;
+    // 12 significant digits of the range's largest magnitude: 0.1 + 2 × 0.1 reads 0.3, and
+    // −0.3 + 3 × 0.1 reads 0.
+    let magnitude = start.abs().max(stop.abs()).max(step.abs());
+    let digits = 12 - magnitude.log10().ceil() as i32;
+    let round = |v: f64| -> f64 {
+        let r = if digits >= 0 {
+            let f = 10f64.powi(digits.min(300));
+            (v * f).round() / f
+        } else {
+            let f = 10f64.powi((-digits).min(300));
+            (v / f).round() * f
+        };
+        if r.is_finite() {
+            r + 0.0
+        } else {
+            v
+        }
+    };
     Ok((0..=count as usize)
         .map(|i| {
             let v = start + i as f64 * step;
             if integers {
                 Value::from(v.round() as i64)
             } else {
-                Value::from(format!("{v:.11e}").parse::<f64>().unwrap_or(v))
+                Value::from(round(v))
             }
         })
         .collect())
@@ -142,7 +160,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
 
     // The base scene.
     let (base_text, scene_path) = match doc.get("base") {
-        None => (DEFAULT_SCENE_TOML.to_string(), PathBuf::from("default scene")),
+        None => (DEFAULT_SCENE_TOML.to_string(), PathBuf::from(super::DEFAULT_SCENE_PATH)),
         Some(item) => {
             let written = item.as_str().ok_or_else(|| cx.error("base", "must be the path of a scene file"))?;
             let base = cx.resolve(written);
@@ -171,12 +189,26 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
         let values: Vec<Value> = if let Some(array) = item.as_array() {
             array.iter().map(bare).collect()
         } else if let Some(table) = item.as_table_like() {
+            if !table.iter().any(|(k, _)| ["start", "stop", "step", "range"].contains(&k)) {
+                let (inner, _) = table.iter().next().unwrap_or(("…", item));
+                return Err(cx.error(
+                    &study_key,
+                    format!(
+                        "is a table, not a list or a range: write a key path in quotes, \"{key}.{inner}\" = [...], \
+                         or a range {{ start, stop, step }}"
+                    ),
+                ));
+            }
             range_values(table, &study_key, &cx)?
         } else {
             return Err(cx.error(&study_key, "must be a list of values or a range { start, stop, step }"));
         };
         if values.is_empty() {
             return Err(cx.error(&study_key, "has no values"));
+        }
+        let written: Vec<String> = values.iter().map(shown).collect();
+        if let Some(twice) = written.iter().enumerate().find(|(i, v)| written[..*i].contains(v)) {
+            return Err(cx.error(&study_key, format!("has the value {} twice", twice.1)));
         }
         // The key can be set in the base scene.
         let mut probe = base.clone();
@@ -313,7 +345,7 @@ mod tests {
         let values: Vec<Vec<&str>> = p.jobs.iter().map(|j| j.values.iter().map(String::as_str).collect()).collect();
         assert_eq!(values, [["0.1", "5"], ["0.2", "10"], ["0.3", "15"]]);
         // Without a base, the default scene.
-        assert_eq!(p.jobs[0].scene_path, PathBuf::from("default scene"));
+        assert_eq!(p.jobs[0].scene_path, PathBuf::from(crate::sweep::DEFAULT_SCENE_PATH));
         assert!(p.jobs[0].scene_text.contains("preset = \"23W\""));
         // The same study gives the same names.
         let again = plan(
@@ -341,6 +373,13 @@ mod tests {
             ("\"analysis.c_step_deg\" = []\n", 3, "has no values"),
             ("\"surface[2].name\" = [\"a\"]\n", 3, "index 2 is past the end: the base scene has 1 surface"),
             ("\"surface[0].generator..pitch_mm\" = [1]\n", 3, "is not a key path"),
+            // A value of the wrong type, a misspelt name, a table replaced, a duplicate value.
+            ("\"surface[0].generator.pitch_mm\" = [24, \"wide\"]\n", 3, "invalid type"),
+            ("\"surface[0].generator.kind\" = [\"spirall\"]\n", 3, "unknown variant"),
+            ("\"surface[0].generator\" = [1]\n", 3, "is a table in the base scene"),
+            ("\"surface[0].generator.pitch_mm\" = [24, 26, 24]\n", 3, "has the value 24 twice"),
+            // An unquoted key path is a table of TOML.
+            ("analysis.tolerance = [0.01]\n", 3, "write a key path in quotes, \"analysis.tolerance\""),
         ];
         for (vary, line, wanted) in cases {
             let (got_line, _, message) = error(&format!("{base}{vary}"));
@@ -362,6 +401,18 @@ mod tests {
         // A base that is not there names its path.
         let err = plan("base = \"nowhere.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n").unwrap_err();
         assert!(err.to_string().contains("nowhere.toml"), "{err}");
+        // Ranges that cross zero give zero, not a rounding error.
+        let p = plan(
+            "[vary]\n\"settings.seed\" = [1]\n\"surface[0].transform.translate_m[0]\" = \
+                      { start = -0.3, stop = 0.3, step = 0.1 }\n",
+        )
+        .unwrap();
+        let x: Vec<&str> = p.jobs.iter().map(|j| j.values[1].as_str()).collect();
+        assert_eq!(x, ["-0.3", "-0.2", "-0.1", "0.0", "0.1", "0.2", "0.3"]);
+        // A base given by a relative path is read from the study's folder, and its variants carry
+        // its path from the root (for workers in other folders).
+        let p = plan("base = \"./scene.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n").unwrap();
+        assert!(p.jobs[0].scene_path.is_absolute(), "{}", p.jobs[0].scene_path.display());
         // A value out of the lamp's range is not the study's error: the variant records it.
         let p = plan("base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [-3, 24]\n").unwrap();
         assert_eq!(p.jobs.len(), 2);

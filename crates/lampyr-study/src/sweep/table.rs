@@ -178,8 +178,15 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
                 y_label: plan.keys[1].clone(),
                 ..Default::default()
             };
-            heat_map(&values, &columns, &lines, "%", 2, &opts)?.save_png(out.join(MAP_PNG))?;
-            files.push(MAP_PNG.into());
+            match heat_map(&values, &columns, &lines, "%", 2, &opts) {
+                Ok(image) => {
+                    image.save_png(out.join(MAP_PNG))?;
+                    files.push(MAP_PNG.into());
+                }
+                // Too many cells for the picture: the line charts and the table say it all.
+                Err(Error::InvalidParameter(_)) => {}
+                Err(e) => return Err(e),
+            }
         }
     }
     Ok(files)

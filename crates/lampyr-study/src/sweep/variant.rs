@@ -133,8 +133,20 @@ pub fn run_job(job: &Job, keys: &[String], out: &Path, progress: &dyn Progress) 
             receivers: Vec::new(),
             seconds: 0.0,
         };
-        let setup = SceneFile::parse(&job.scene_text, &job.scene_path).and_then(|s| s.build());
-        match setup.and_then(|setup| run_study(setup, &CancelOnly(progress))) {
+        // A panic is a bug of lampyr's; it fails this variant, and the others go on.
+        let study = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let setup = SceneFile::parse(&job.scene_text, &job.scene_path).and_then(|s| s.build());
+            setup.and_then(|setup| run_study(setup, &CancelOnly(progress)))
+        }))
+        .unwrap_or_else(|payload| {
+            let message = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(Error::InvalidParameter(format!("internal error of lampyr (please report it): {message}")))
+        });
+        match study {
             Ok(study) => {
                 write_outputs(&study, &temporary)?;
                 row.radiometric = study.setup.radiometric;
