@@ -61,6 +61,18 @@ pub fn is_misplaced_key(error: &Error) -> bool {
     matches!(error, Error::Scene { message, .. } if KEY_ERRORS.iter().any(|k| message.starts_with(k)))
 }
 
+/// The text of a TOML file (a scene, a study): an error naming the file where it cannot be read or
+/// is not UTF-8.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    String::from_utf8(bytes).map_err(|e| Error::Scene {
+        path: path.to_path_buf(),
+        line: None,
+        key: String::new(),
+        message: format!("is not UTF-8 text (byte {} is not)", e.utf8_error().valid_up_to()),
+    })
+}
+
 /// A parsed and checked scene file, ready to [`build`](SceneFile::build).
 #[derive(Debug)]
 pub struct SceneFile {
@@ -72,14 +84,7 @@ impl SceneFile {
     /// Reads and checks the scene file at `path`.
     pub fn read(path: impl AsRef<Path>) -> Result<SceneFile> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let text = String::from_utf8(bytes).map_err(|e| Error::Scene {
-            path: path.to_path_buf(),
-            line: None,
-            key: String::new(),
-            message: format!("is not UTF-8 text (byte {} is not)", e.utf8_error().valid_up_to()),
-        })?;
-        SceneFile::parse(&text, path)
+        SceneFile::parse(&read_text(path)?, path)
     }
 
     /// Parses and checks scene `text`; `path` names it in messages, and relative paths inside it

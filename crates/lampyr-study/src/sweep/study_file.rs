@@ -136,14 +136,7 @@ pub(crate) fn shown(value: &Value) -> String {
 
 /// Reads the study file at `path` and expands it into its variants; see the module's docs.
 pub fn read(path: &Path) -> Result<Plan> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|e| Error::Scene {
-        path: path.to_path_buf(),
-        line: None,
-        key: String::new(),
-        message: format!("is not UTF-8 text (byte {} is not)", e.utf8_error().valid_up_to()),
-    })?;
-    parse(&text, path)
+    parse(&crate::scene_file::read_text(path)?, path)
 }
 
 /// Parses study `text` (read from `path`, which names it in messages and whose folder a relative

@@ -78,6 +78,19 @@ fn line_colour(k: usize, n: usize) -> super::Rgb {
     colour(0.85 * k as f64 / (n - 1) as f64)
 }
 
+/// The axes' names (x centred below the plot, y above its top-left corner) and the title.
+fn draw_labels(image: &mut Image, opts: &ChartOpts, plot_x: i64, plot_y: i64, plot_w: i64) {
+    let line = LINE_HEIGHT as i64 * opts.font_scale as i64;
+    let at = |image: &mut Image, x: i64, y: i64, text: &str, align: (HAlign, VAlign)| {
+        image.draw_text_aligned(x, y, text, BLACK, opts.font_scale, align);
+    };
+    at(image, plot_x + plot_w / 2, opts.height as i64 - line, &opts.x_label, (HAlign::Centre, VAlign::Middle));
+    at(image, plot_x, plot_y - line / 2, &opts.y_label, (HAlign::Left, VAlign::Bottom));
+    if !opts.title.is_empty() {
+        at(image, opts.width as i64 / 2, line, &opts.title, (HAlign::Centre, VAlign::Middle));
+    }
+}
+
 /// Draws `series` against a linear x and y axis with nice ticks, a grid, the axes' labels, the
 /// title and, for more than one line, a legend on the right. Errors
 /// ([`Error::InvalidParameter`]): no series with a finite point, or bad options.
@@ -169,33 +182,7 @@ pub fn line_chart(series: &[Series], opts: &ChartOpts) -> Result<Image> {
             image.draw_text_aligned(text_x, y, &one.label, BLACK, opts.font_scale, (HAlign::Left, VAlign::Middle));
         }
     }
-    let centre = plot_x + plot_w / 2;
-    image.draw_text_aligned(
-        centre,
-        opts.height as i64 - line,
-        &opts.x_label,
-        BLACK,
-        opts.font_scale,
-        (HAlign::Centre, VAlign::Middle),
-    );
-    image.draw_text_aligned(
-        plot_x,
-        plot_y - line / 2,
-        &opts.y_label,
-        BLACK,
-        opts.font_scale,
-        (HAlign::Left, VAlign::Bottom),
-    );
-    if !opts.title.is_empty() {
-        image.draw_text_aligned(
-            opts.width as i64 / 2,
-            line,
-            &opts.title,
-            BLACK,
-            opts.font_scale,
-            (HAlign::Centre, VAlign::Middle),
-        );
-    }
+    draw_labels(&mut image, opts, plot_x, plot_y, plot_w);
     Ok(image)
 }
 
@@ -296,33 +283,7 @@ pub fn heat_map(
     }
     image.stroke_rect(plot_x - 1, plot_y - 1, plot_w + 2, plot_h + 2, BLACK);
     bar.draw(&mut image);
-    let centre = plot_x + plot_w / 2;
-    image.draw_text_aligned(
-        centre,
-        opts.height as i64 - line,
-        &opts.x_label,
-        BLACK,
-        opts.font_scale,
-        (HAlign::Centre, VAlign::Middle),
-    );
-    image.draw_text_aligned(
-        plot_x,
-        plot_y - line / 2,
-        &opts.y_label,
-        BLACK,
-        opts.font_scale,
-        (HAlign::Left, VAlign::Bottom),
-    );
-    if !opts.title.is_empty() {
-        image.draw_text_aligned(
-            opts.width as i64 / 2,
-            line,
-            &opts.title,
-            BLACK,
-            opts.font_scale,
-            (HAlign::Centre, VAlign::Middle),
-        );
-    }
+    draw_labels(&mut image, opts, plot_x, plot_y, plot_w);
     Ok(image)
 }
 
