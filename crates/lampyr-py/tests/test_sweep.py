@@ -244,6 +244,8 @@ def test_a_failing_variant_is_recorded_and_the_others_run(tmp_path):
     assert (result.ran, result.failed) == (2, 1)
     bad, good = result.rows
     assert "neighbouring rings would touch" in bad["error"] and good["error"] is None
+    assert (bad["status"], good["status"]) == ("failed", "ok")
+    assert good["values"] == {"surface[0].generator.pitch_mm": "30"}
     row = Path(result.csv).read_text().splitlines()[1]
     assert ",8,failed," in row
 
@@ -252,6 +254,14 @@ def test_a_batch_runs_each_scene_file(tmp_path):
     write_study(tmp_path)
     second = tmp_path / "second.toml"
     second.write_text((tmp_path / "scene.toml").read_text().replace("flux_lm = 1500", "flux_lm = 3000"))
+    with pytest.raises(TypeError, match="a list of scene files"):
+        lampyr.batch(second, out=tmp_path / "out")
+    with pytest.raises(lampyr.ParameterError, match="at least one scene file"):
+        lampyr.batch([], out=tmp_path / "out")
+    # One scene has one name however its path is written.
+    (tmp_path / "sub").mkdir()
+    with pytest.raises(lampyr.ParameterError, match="given twice"):
+        lampyr.batch([second, tmp_path / "sub" / ".." / "second.toml"], out=tmp_path / "out")
     result = lampyr.batch([tmp_path / "scene.toml", second], out=tmp_path / "out", progress=False)
     assert result.ran == 2 and result.failed == 0
     header, first, other = Path(result.csv).read_text().splitlines()

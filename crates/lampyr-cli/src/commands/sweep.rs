@@ -63,7 +63,8 @@ pub fn run(args: Args) -> Result<()> {
     // Everything is checked before anything runs.
     let plan = Plan::read(&args.study)?;
     if args.dry_run {
-        crate::outln!("{} variants of {}", plan.jobs.len(), plan.keys.join(" × "));
+        let joined = if plan.combine == lampyr_study::sweep::Combine::Zip { " zipped with " } else { " × " };
+        crate::outln!("{} of {}", variants(plan.jobs.len()), plan.keys.join(joined));
         for job in &plan.jobs {
             let values: Vec<String> = plan.keys.iter().zip(&job.values).map(|(k, v)| format!("{k} = {v}")).collect();
             crate::outln!("{}  {}", job.id, values.join(", "));
@@ -76,8 +77,8 @@ pub fn run(args: Args) -> Result<()> {
     super::check_output_folder(&args.out)?;
     crate::interrupt::writing_variants_into(&args.out);
     eprintln!(
-        "lampyr: {} variants on {} threads into {}",
-        plan.jobs.len(),
+        "lampyr: {} on {} threads into {}",
+        variants(plan.jobs.len()),
         lampyr_study::sweep::local::threads(),
         args.out.join(VARIANTS_DIR).display()
     );
@@ -86,9 +87,9 @@ pub fn run(args: Args) -> Result<()> {
     bars.finish();
     let outcome = outcome?;
     crate::outln!(
-        "lampyr sweep: {}: {} variants, {} run now, {} done before, {} failed",
+        "lampyr sweep: {}: {}, {} run now, {} done before, {} failed",
         args.study.display(),
-        plan.jobs.len(),
+        variants(plan.jobs.len()),
         outcome.ran,
         outcome.reused,
         outcome.failed
@@ -107,6 +108,21 @@ pub fn run(args: Args) -> Result<()> {
         let values: Vec<String> = row.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         eprintln!("lampyr: variant {} ({}) failed: {}", row.id, values.join(", "), row.error.as_deref().unwrap_or(""));
     }
-    crate::outln!("{} in {}: {}", SWEEP_CSV, args.out.display(), outcome.files.join(", "));
+    // The table comes first, then the plots.
+    let plots = outcome.files.get(1..).unwrap_or_default();
+    if plots.is_empty() {
+        crate::outln!("{SWEEP_CSV} in {}", args.out.display());
+    } else {
+        crate::outln!("{SWEEP_CSV} in {}, with {}", args.out.display(), plots.join(", "));
+    }
     Ok(())
+}
+
+/// "1 variant", "3 variants".
+fn variants(n: usize) -> String {
+    if n == 1 {
+        "1 variant".into()
+    } else {
+        format!("{n} variants")
+    }
 }

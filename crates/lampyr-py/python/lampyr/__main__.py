@@ -1,6 +1,6 @@
-"""``python -m lampyr sweep STUDY.toml --out DIR [--scheduler tcp://HOST:8786]`` and
-``python -m lampyr batch SCENE.toml ... --out DIR [--scheduler ...]``: design studies on this
-machine or on a Dask cluster, as ``lampyr.sweep`` and ``lampyr.batch`` run them."""
+"""python -m lampyr sweep STUDY.toml --out DIR [--scheduler tcp://HOST:8786] and
+python -m lampyr batch SCENE.toml ... --out DIR [--scheduler ...]: design studies on this machine
+or on a Dask cluster, as lampyr.sweep and lampyr.batch run them."""
 
 from __future__ import annotations
 
@@ -27,6 +27,9 @@ def main(argv=None) -> int:
     except ImportError as e:
         print(f"lampyr: {e}", file=sys.stderr)
         return 2
+    except (OSError, TimeoutError) as e:
+        print(f"lampyr: cannot reach the Dask scheduler at {args.scheduler}: {e}", file=sys.stderr)
+        return 2
     try:
         if args.command == "sweep":
             result = sweep(args.study, out=args.out, client=client)
@@ -47,7 +50,7 @@ def main(argv=None) -> int:
     print(f"lampyr {args.command}: {what}: {total} variants, {result.ran} run now, {result.reused} done before, {result.failed} failed")
     for row in result.rows:
         if row.get("error"):
-            values = ", ".join(f"{k} = {v}" for k, v in row["values"])
+            values = ", ".join(f"{k} = {v}" for k, v in row["values"].items())
             print(f"lampyr: variant {row['id']} ({values}) failed: {row['error']}", file=sys.stderr)
     print(f"{result.csv}: {', '.join(result.files)}")
     return 0

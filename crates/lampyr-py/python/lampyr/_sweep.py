@@ -38,10 +38,13 @@ _DASK_MISSING = (
 @dataclass
 class SweepResult:
     """What a sweep or a batch did: ``ran`` variants now, ``reused`` from an earlier run,
-    ``failed`` (their rows hold the error); ``rows``, one dict a variant in the study's order (as
-    in ``summary.json``: ``id``, ``values``, ``error``, ``self_interception``,
-    ``escape_efficiency``, ``max_intensity``, ``photometric_distance_m``, ``receivers``); ``files``
-    written into ``out`` (``sweep.csv``, the plots, ``sweep.parquet`` with pyarrow)."""
+    ``failed`` (their rows hold the error); ``rows``, one dict a variant in the study's order,
+    what its ``summary.json`` holds: ``id`` (its folder's name, the table's ``variant``), ``values``
+    (a dict from each varied key to its value as the study wrote it), ``status`` (``ok`` or
+    ``failed``), ``error``, ``self_interception``, ``escape_efficiency`` (fractions),
+    ``max_intensity`` (cd), ``photometric_distance_m`` (None where not asked for), ``receivers``
+    (dicts of ``name``, ``mean``, ``min`` in lx and ``uniformity``), ``seconds``; ``files`` written
+    into ``out`` (``sweep.csv``, the plots, ``sweep.parquet`` with pyarrow)."""
 
     out: str
     ran: int
@@ -113,6 +116,14 @@ def _write_parquet(out: str, keys) -> Optional[str]:
     return SWEEP_PARQUET
 
 
+def _row(summary: dict) -> dict:
+    """A variant's summary as ``SweepResult.rows`` gives it: the values as a dict, and the status."""
+    row = dict(summary)
+    row["values"] = dict(row.get("values", []))
+    row["status"] = "failed" if row.get("error") else "ok"
+    return row
+
+
 def _finish(plan, out, ran) -> SweepResult:
     files = list(_lampyr.write_sweep_table(plan, out))
     parquet = _write_parquet(out, plan.keys)
@@ -123,7 +134,7 @@ def _finish(plan, out, ran) -> SweepResult:
         summary = os.path.join(out, "variants", job["id"], "summary.json")
         if os.path.exists(summary):
             with open(summary, encoding="utf-8") as f:
-                rows.append(json.load(f))
+                rows.append(_row(json.load(f)))
     failed = sum(1 for r in rows if r.get("error"))
     return SweepResult(out=out, ran=ran, reused=len(plan.jobs) - ran, failed=failed, files=files, rows=rows)
 
@@ -184,7 +195,7 @@ def _run(plan, out, client, progress) -> SweepResult:
         outcome = _lampyr.sweep_local(plan, out, progress=progress)
         parquet = _write_parquet(out, plan.keys)
         files = list(outcome["files"]) + ([parquet] if parquet else [])
-        rows = [json.loads(r) for r in outcome["rows"]]
+        rows = [_row(json.loads(r)) for r in outcome["rows"]]
         return SweepResult(
             out=out, ran=outcome["ran"], reused=outcome["reused"], failed=outcome["failed"], files=files, rows=rows
         )
@@ -205,6 +216,8 @@ def batch(paths: Sequence, out="lampyr-batch", client=None, progress=None) -> Sw
     """Runs each scene file of ``paths`` as ``lampyr run`` would, into ``out/variants/ID/``,
     with ``out/sweep.csv`` a row a scene (its path in the ``scene`` column); on this machine or,
     given a ``dask.distributed.Client``, on its cluster. Returns a ``SweepResult``."""
+    if isinstance(paths, (str, bytes, os.PathLike)):
+        raise TypeError("paths must be a list of scene files, not one path: batch([path])")
     plan = _lampyr.batch_plan([os.fspath(p) for p in paths])
     return _run(plan, out, client, progress)
 

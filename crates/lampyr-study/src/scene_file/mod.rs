@@ -51,16 +51,6 @@ use lampyr::{Error, Result};
 use locate::Context;
 use raw::RawScene;
 
-/// Whether `error` says that a scene names a key it does not know, one that does not apply where
-/// it stands (a lamp option of another kind of lamp, a receiver key of another kind of receiver),
-/// or gives a value of the wrong type or an unknown name (a string for a number, a misspelt
-/// `kind`), as opposed to a value out of range. A design study refuses the former before it runs
-/// anything, and records the latter as the failure of the one variant.
-pub fn is_misplaced_key(error: &Error) -> bool {
-    const KEY_ERRORS: [&str; 4] = ["unknown field", "does not apply", "invalid type", "unknown variant"];
-    matches!(error, Error::Scene { message, .. } if KEY_ERRORS.iter().any(|k| message.starts_with(k)))
-}
-
 /// The text of a TOML file (a scene, a study): an error naming the file where it cannot be read or
 /// is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String> {

@@ -100,7 +100,7 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
             match node {
                 Node::Table(table) => {
                     if !table.contains_key(key) && matches!(rest.first(), Some(Step::Index(_))) {
-                        return Err(format!("the base scene has no {here}"));
+                        return Err(format!("the base scene has no {here} (is it misspelt?)"));
                     }
                     if !table.contains_key(key) {
                         // A placeholder the next step replaces.
@@ -215,7 +215,7 @@ mod tests {
         let err = edited(text, "surface[0].generator", Value::from(1)).unwrap_err();
         assert!(err.starts_with("surface[0].generator is a table in the base scene"), "{err}");
         let err = edited(text, "receiver[0].name", Value::from("x")).unwrap_err();
-        assert_eq!(err, "the base scene has no receiver");
+        assert_eq!(err, "the base scene has no receiver (is it misspelt?)");
         let err = edited(text, "surface.name", Value::from("x")).unwrap_err();
         assert_eq!(err, "surface is a list of tables: name one of them, as surface[0].name");
     }

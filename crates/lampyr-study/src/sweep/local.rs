@@ -115,7 +115,7 @@ mod tests {
     fn study(dir: &Path) -> Plan {
         std::fs::write(dir.join("scene.toml"), BASE).unwrap();
         let path = dir.join("study.toml");
-        std::fs::write(&path, "base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [26, -3, 30]\n")
+        std::fs::write(&path, "base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [26, 8, 30]\n")
             .unwrap();
         Plan::read(&path).unwrap()
     }
@@ -133,9 +133,9 @@ mod tests {
         assert!(lines[0].starts_with("variant,surface[0].generator.pitch_mm,status,error,self_interception"), "{csv}");
         assert!(lines[0].ends_with("floor mean_lx,floor min_lx,floor U0"), "{csv}");
         assert!(lines[1].contains(",26,ok,,0."), "{csv}");
-        assert!(lines[2].contains(",-3,failed,") && lines[2].contains("pitch_mm: must be positive"), "{csv}");
+        assert!(lines[2].contains(",8,failed,") && lines[2].contains("neighbouring rings would touch"), "{csv}");
         // The failed variant's row has no numbers; the others have every one.
-        assert!(lines[2].ends_with("\",,,,,,,"), "{csv}");
+        assert!(lines[2].ends_with(",,,,,,,"), "{csv}");
         // The others have every number but the photometric distance, which the scene does not ask for.
         let fields: Vec<&str> = lines[3].split(',').collect();
         assert_eq!(fields.len(), 11, "{csv}");

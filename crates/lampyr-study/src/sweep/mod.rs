@@ -52,12 +52,13 @@ impl Job {
     }
 }
 
-/// `path` from the root, where it is a file's path (not the default scene's name).
+/// `path` from the root, canonical where the file is there (not for the default scene's name).
 fn absolute(path: PathBuf) -> PathBuf {
     if path.as_os_str() == DEFAULT_SCENE_PATH {
         return path;
     }
-    std::path::absolute(&path).unwrap_or(path)
+    // Canonical (no `..`, no links), so that one scene has one name however it is reached.
+    std::fs::canonicalize(&path).or_else(|_| std::path::absolute(&path)).unwrap_or(path)
 }
 
 /// The name the built-in default scene is read as (it names it in messages).
@@ -81,6 +82,8 @@ pub fn variant_id(scene_text: &str, scene_path: &Path) -> String {
 pub struct Plan {
     /// The varied keys (for a batch of scene files, `scene`), the table's first columns.
     pub keys: Vec<String>,
+    /// How the keys' values were combined (a batch is zipped: one value a scene).
+    pub combine: Combine,
     pub jobs: Vec<Job>,
 }
 
@@ -93,6 +96,9 @@ impl Plan {
     /// A batch of scene files, each one a variant named by its path. Every file is read and checked
     /// before any runs; a scene that fails to build or run is recorded as that variant's failure.
     pub fn batch(paths: &[PathBuf]) -> lampyr::Result<Plan> {
+        if paths.is_empty() {
+            return Err(lampyr::Error::InvalidParameter("a batch needs at least one scene file".into()));
+        }
         let mut jobs = Vec::with_capacity(paths.len());
         for (index, path) in paths.iter().enumerate() {
             let text = std::fs::read_to_string(path).map_err(|e| lampyr::Error::io(path, e))?;
@@ -110,6 +116,6 @@ impl Plan {
                 )));
             }
         }
-        Ok(Plan { keys: vec!["scene".into()], jobs })
+        Ok(Plan { keys: vec!["scene".into()], combine: Combine::Zip, jobs })
     }
 }

@@ -10,9 +10,10 @@
 //! ```
 //!
 //! Everything is checked before any variant runs: the file's keys, each list and range, that every
-//! key can be set in the base scene, and that every variant's scene knows each key and that it
-//! applies (a `legs` on a spiral lamp is refused here, naming the study file's line). A value out of
-//! range for the lamp model is the variant's own failure: it is recorded, and the others run.
+//! key can be set in the base scene, and every variant's scene by the scene file's own checks (a
+//! `limbs` on a spiral lamp, a negative pitch, a string for a length are refused here, naming the
+//! study file's line). What only the lamp model finds when it builds the lamp (a pitch so small
+//! that the turns touch) is the variant's own failure: it is recorded, and the others run.
 
 use std::path::{Path, PathBuf};
 
@@ -21,7 +22,7 @@ use toml_edit::{DocumentMut, Item, Value};
 use super::key_path::{self, Step};
 use super::{Job, Plan};
 use crate::scene_file::locate::Context;
-use crate::scene_file::{is_misplaced_key, SceneFile, DEFAULT_SCENE_TOML};
+use crate::scene_file::{SceneFile, DEFAULT_SCENE_TOML};
 use lampyr::{Error, Result};
 
 /// Most variants one study may have.
@@ -113,6 +114,15 @@ fn range_values(table: &dyn toml_edit::TableLike, study_key: &str, cx: &Context)
         .collect())
 }
 
+/// A value's number, where it is one.
+fn number_of(value: &Value) -> Option<f64> {
+    match value {
+        Value::Integer(i) => Some(*i.value() as f64),
+        Value::Float(f) => Some(*f.value()),
+        _ => None,
+    }
+}
+
 /// A value with no comments or spacing of its own, as it is written into a variant's scene.
 fn bare(value: &Value) -> Value {
     let mut value = value.clone();
@@ -157,7 +167,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
         Some(item) => {
             let written = item.as_str().ok_or_else(|| cx.error("base", "must be the path of a scene file"))?;
             let base = cx.resolve(written);
-            let text = std::fs::read_to_string(&base).map_err(|e| Error::io(&base, e))?;
+            let text = std::fs::read_to_string(&base)
+                .map_err(|e| cx.error("base", format!("cannot read the scene file {}: {e}", base.display())))?;
             (text, base)
         }
     };
@@ -199,9 +210,14 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
         if values.is_empty() {
             return Err(cx.error(&study_key, "has no values"));
         }
-        let written: Vec<String> = values.iter().map(shown).collect();
-        if let Some(twice) = written.iter().enumerate().find(|(i, v)| written[..*i].contains(v)) {
-            return Err(cx.error(&study_key, format!("has the value {} twice", twice.1)));
+        // Numbers compare as numbers: 24 and 24.0 are one value.
+        let same = |a: &Value, b: &Value| match (number_of(a), number_of(b)) {
+            (Some(x), Some(y)) => x == y,
+            _ => shown(a) == shown(b),
+        };
+        if let Some((i, twice)) = values.iter().enumerate().find(|(i, v)| values[..*i].iter().any(|w| same(v, w))) {
+            let first = values[..i].iter().find(|w| same(twice, w)).map(shown).unwrap_or_default();
+            return Err(cx.error(&study_key, format!("has the value {first} twice (again as {})", shown(twice))));
         }
         // The key can be set in the base scene.
         let mut probe = base.clone();
@@ -254,17 +270,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
         let scene_text = doc.to_string();
         let values: Vec<String> = swept.iter().zip(choice).map(|(s, &i)| shown(&s.values[i])).collect();
         if let Err(e) = SceneFile::parse(&scene_text, &scene_path) {
-            if is_misplaced_key(&e) {
-                return Err(misplaced(&e, &swept, &values, &cx));
-            }
+            return Err(misplaced(&e, &swept, &values, &cx));
         }
         jobs.push(Job::new(index, values, scene_text, scene_path.clone()));
     }
-    Ok(Plan { keys: swept.into_iter().map(|s| s.key).collect(), jobs })
+    Ok(Plan { keys: swept.into_iter().map(|s| s.key).collect(), combine, jobs })
 }
 
-/// The error for a variant whose scene does not know a key or to which a key does not apply, at
-/// the swept key it is about.
+/// The error for a variant whose scene the scene file's checks refuse, at the swept key it is
+/// about.
 fn misplaced(error: &Error, swept: &[Swept], values: &[String], cx: &Context) -> Error {
     let (key, message) = match error {
         Error::Scene { key, message, .. } => (key.as_str(), message.as_str()),
@@ -371,6 +385,7 @@ mod tests {
             ("\"surface[0].generator.kind\" = [\"spirall\"]\n", 3, "unknown variant"),
             ("\"surface[0].generator\" = [1]\n", 3, "is a table in the base scene"),
             ("\"surface[0].generator.pitch_mm\" = [24, 26, 24]\n", 3, "has the value 24 twice"),
+            ("\"surface[0].generator.pitch_mm\" = [24, 24.0]\n", 3, "has the value 24 twice (again as 24.0)"),
             // An unquoted key path is a table of TOML.
             ("analysis.tolerance = [0.01]\n", 3, "write a key path in quotes, \"analysis.tolerance\""),
         ];
@@ -391,9 +406,6 @@ mod tests {
         let (line, _, message) = error("combine = \"all\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n");
         assert_eq!(line, Some(1));
         assert!(message.contains("\"product\" or \"zip\""), "{message}");
-        // A base that is not there names its path.
-        let err = plan("base = \"nowhere.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n").unwrap_err();
-        assert!(err.to_string().contains("nowhere.toml"), "{err}");
         // Ranges that cross zero give zero, not a rounding error.
         let p = plan(
             "[vary]\n\"settings.seed\" = [1]\n\"surface[0].transform.translate_m[0]\" = \
@@ -406,9 +418,17 @@ mod tests {
         // its path from the root (for workers in other folders).
         let p = plan("base = \"./scene.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n").unwrap();
         assert!(p.jobs[0].scene_path.is_absolute(), "{}", p.jobs[0].scene_path.display());
-        // A value out of the lamp's range is not the study's error: the variant records it.
-        let p = plan("base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [-3, 24]\n").unwrap();
+        // A value the scene's checks refuse is the study's error; one that only the lamp model
+        // refuses (turns that would touch) is the variant's, which records it.
+        let (line, _, message) = error("base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [24, -3]\n");
+        assert_eq!(line, Some(3));
+        assert!(message.contains("must be positive, got -3"), "{message}");
+        let p = plan("base = \"scene.toml\"\n[vary]\n\"surface[0].generator.pitch_mm\" = [8, 24]\n").unwrap();
         assert_eq!(p.jobs.len(), 2);
+        // A base that is not there is named at its line.
+        let (line, _, message) = error("base = \"nope.toml\"\n[vary]\n\"analysis.c_step_deg\" = [5]\n");
+        assert_eq!(line, Some(1));
+        assert!(message.contains("cannot read the scene file") && message.contains("nope.toml"), "{message}");
     }
 
     #[test]

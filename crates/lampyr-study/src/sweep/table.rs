@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::variant::{read_row, Row};
-use super::Plan;
+use super::{Combine, Plan};
 use lampyr::render::{heat_map, line_chart, ChartOpts, Series};
 use lampyr::{Error, Result};
 
@@ -17,6 +17,8 @@ use lampyr::{Error, Result};
 pub const SWEEP_CSV: &str = "sweep.csv";
 /// The heat map over two keys.
 pub const MAP_PNG: &str = "sweep_escape_efficiency_map.png";
+/// The table as Parquet (written by the Python package where pyarrow is installed).
+pub const SWEEP_PARQUET: &str = "sweep.parquet";
 
 /// A CSV field: quoted (its quotes doubled) where it holds a comma, a quote or a line break.
 fn field(text: &str) -> String {
@@ -128,13 +130,14 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
         return Ok(Vec::new());
     }
     let mut files = Vec::new();
+    let zipped = plan.combine == Combine::Zip;
     for (k, key) in plan.keys.iter().enumerate() {
         let Some(x) = numeric(plan, k) else { continue };
-        // A line for each setting of the other keys.
+        // A line for each setting of the other keys; one line where the keys change together.
         let mut series: Vec<(String, Series)> = Vec::new();
         for (j, job) in plan.jobs.iter().enumerate() {
             let others: Vec<String> = (plan.keys.iter().zip(&job.values).enumerate())
-                .filter(|(i, _)| *i != k)
+                .filter(|(i, _)| *i != k && !zipped)
                 .map(|(_, (key, v))| format!("{} = {v}", key.rsplit('.').next().unwrap_or(key)))
                 .collect();
             let label = others.join(", ");
@@ -162,7 +165,7 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
         }
     }
     // The heat map over two keys that vary over every combination.
-    if plan.keys.len() == 2 {
+    if plan.keys.len() == 2 && !zipped {
         let columns: Vec<String> = distinct(&plan.jobs.iter().map(|j| j.values[0].clone()).collect::<Vec<_>>());
         let lines: Vec<String> = distinct(&plan.jobs.iter().map(|j| j.values[1].clone()).collect::<Vec<_>>());
         if columns.len() * lines.len() == plan.jobs.len() && columns.len() > 1 && lines.len() > 1 {
@@ -192,10 +195,30 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
     Ok(files)
 }
 
+/// Removes the plots and the Parquet table an earlier study left in `out`, so that what is there
+/// belongs to this one (the Parquet table is written anew after the CSV where pyarrow is).
+fn remove_old_pictures(out: &Path) -> Result<()> {
+    let entries = match std::fs::read_dir(out) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(Error::io(out, e)),
+    };
+    for entry in entries {
+        let entry = entry.map_err(|e| Error::io(out, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = (name.starts_with("sweep_escape_efficiency_") && name.ends_with(".png")) || name == SWEEP_PARQUET;
+        if ours && entry.file_type().is_ok_and(|t| t.is_file()) {
+            std::fs::remove_file(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
 /// Writes `sweep.csv` and the plots of `plan` into `out` from the variants' folders there; returns
 /// the files written, and the rows.
 pub fn write_table(plan: &Plan, out: &Path) -> Result<(Vec<String>, Vec<Option<Row>>)> {
     let rows = read_rows(plan, out)?;
+    remove_old_pictures(out)?;
     lampyr::io::write_atomically(&out.join(SWEEP_CSV), csv_text(plan, &rows).as_bytes())?;
     let mut files = vec![SWEEP_CSV.to_string()];
     files.extend(write_plots(plan, &rows, out)?);
