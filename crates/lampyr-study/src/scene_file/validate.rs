@@ -286,10 +286,20 @@ fn check_generator(g: &RawGenerator, key: &str, cx: &Context) -> Result<()> {
     use GeneratorKind::*;
     // Keys of no kind.
     if let Some(name) = g.unknown.keys().next() {
-        let known: Vec<String> = g.given().iter().map(|(k, _, _)| format!("`{k}`")).collect();
+        // The keys of this kind of generator only.
+        let known: Vec<String> = g
+            .given()
+            .iter()
+            .filter(|(_, _, kinds)| kinds.contains(&g.kind))
+            .map(|(k, _, _)| format!("`{k}`"))
+            .collect();
         return Err(cx.error(
             &format!("{key}.{name}"),
-            format!("unknown field `{name}`, expected one of `kind`, {}", known.join(", ")),
+            format!(
+                "unknown field `{name}`, expected one of `kind`, {} (the keys of a {} generator)",
+                known.join(", "),
+                g.kind.name()
+            ),
         ));
     }
     // Keys of other kinds.

@@ -394,6 +394,10 @@ mod tests {
             assert!(message.contains(wanted), "{vary}: {message}");
             assert_eq!(got_line, Some(line), "{vary}: {message}");
         }
+        // A misspelt lamp option is told the options of its own kind of lamp.
+        let (_, _, message) = error(&format!("{base}\"surface[0].generator.pich_mm\" = [24]\n"));
+        assert!(message.contains("`pitch_mm`") && message.contains("(the keys of a spiral generator)"), "{message}");
+        assert!(!message.contains("width_m") && !message.contains("limbs"), "{message}");
         let (line, key, message) =
             error("combine = \"zip\"\n[vary]\n\"analysis.c_step_deg\" = [5, 10]\n\"analysis.gamma_step_deg\" = [5]\n");
         assert_eq!((line, key.as_str()), (Some(4), "vary.\"analysis.gamma_step_deg\""));
