@@ -64,11 +64,18 @@ pub fn run_local(plan: &Plan, out: &Path, progress: &dyn Progress) -> Result<Out
             .map(|h| h.join().unwrap_or_else(|_| Err(Error::InvalidParameter("a variant's thread panicked".into()))))
             .collect()
     });
-    // A real error before a cancellation caused by it.
-    if let Some(e) = results.iter().find_map(|r| r.as_ref().err().filter(|e| !matches!(e, Error::Cancelled))) {
-        return Err(clone_error(e));
+    // A real error before the cancellations it caused in the other threads.
+    let mut cancelled = false;
+    for result in results {
+        match result {
+            Ok(()) => {}
+            Err(Error::Cancelled) => cancelled = true,
+            Err(e) => return Err(e),
+        }
     }
-    results.into_iter().collect::<Result<Vec<()>>>()?;
+    if cancelled {
+        return Err(Error::Cancelled);
+    }
     let (files, rows) = table::write_table(plan, out)?;
     let rows: Vec<Row> = rows.into_iter().flatten().collect();
     let ran = ran.into_inner();
@@ -79,16 +86,6 @@ pub fn run_local(plan: &Plan, out: &Path, progress: &dyn Progress) -> Result<Out
         files,
         rows,
     })
-}
-
-/// The error again, as a message where it cannot be cloned.
-fn clone_error(e: &Error) -> Error {
-    match e {
-        Error::Scene { path, line, key, message } => {
-            Error::Scene { path: path.clone(), line: *line, key: key.clone(), message: message.clone() }
-        }
-        other => Error::InvalidParameter(other.to_string()),
-    }
 }
 
 /// Threads the variants run on (every core, or `RAYON_NUM_THREADS`).
