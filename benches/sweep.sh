@@ -4,7 +4,7 @@
 # folder: `lampyr sweep` on one thread (one core's throughput), `lampyr sweep` on every core, and
 # `lampyr.sweep(client=...)` on a 2-worker Dask LocalCluster (one thread a worker process), in
 # ROUNDS rounds. Prints each leg's median variants per second and the ratios, and checks that every
-# table is the same bytes. About 4 minutes a round on two cores.
+# table is the same bytes. A round took 4 to 5 minutes on two cores.
 # Needs the Python package with dask (scripts/test-python builds it into .venv).
 # Usage: [ROUNDS=2] [SKIP_ONE_THREAD=1] benches/sweep.sh [STUDY.toml]
 set -euo pipefail

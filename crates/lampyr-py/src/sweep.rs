@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::{errors, progress};
+use lampyr_study::sweep::table::read_rows;
 use lampyr_study::sweep::variant::remove_stale_variants;
 use lampyr_study::sweep::{run_job, run_local, write_table, Job, Plan, Row};
 
@@ -41,6 +42,12 @@ impl PyPlan {
                 Ok(d)
             })
             .collect()
+    }
+
+    /// The indices of the variants not done under `out` (no folder with a summary there).
+    fn missing(&self, py: Python<'_>, out: PathBuf) -> PyResult<Vec<usize>> {
+        let rows = errors::detached(py, || read_rows(&self.plan, &out))?;
+        Ok(rows.iter().enumerate().filter(|(_, r)| r.is_none()).map(|(i, _)| i).collect())
     }
 
     fn __len__(&self) -> usize {
@@ -104,11 +111,24 @@ fn run_variant(
     Ok((row_json(&row), ran))
 }
 
-/// Writes `sweep.csv` and the plots of `plan` into `out` from the variants' folders; returns the
-/// files written.
+/// Writes `sweep.csv` and the plots of `plan` into `out` from the variants' folders; returns a
+/// dict with `files` (those written) and `rows` (one JSON string a variant that is done).
 #[pyfunction]
-fn write_sweep_table(py: Python<'_>, plan: &PyPlan, out: PathBuf) -> PyResult<Vec<String>> {
-    errors::detached(py, || write_table(&plan.plan, &out)).map(|(files, _)| files)
+fn write_sweep_table<'py>(py: Python<'py>, plan: &PyPlan, out: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let (files, rows) = errors::detached(py, || write_table(&plan.plan, &out))?;
+    table_dict(py, files, rows.iter().flatten())
+}
+
+/// The files and rows of a table, as the Python layer takes them.
+fn table_dict<'py, 'a>(
+    py: Python<'py>,
+    files: Vec<String>,
+    rows: impl Iterator<Item = &'a Row>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("files", files)?;
+    d.set_item("rows", rows.map(row_json).collect::<Vec<_>>())?;
+    Ok(d)
 }
 
 /// Removes the half-written variant folders that killed processes left under `out`; returns how
@@ -119,7 +139,7 @@ fn remove_stale_sweep_variants(py: Python<'_>, out: PathBuf) -> PyResult<usize> 
 }
 
 /// Runs every variant of `plan` not done under `out` on this machine, then the table; returns
-/// a dict with `ran`, `reused`, `failed`, `files` and `rows` (one JSON string a variant).
+/// the dict of [`write_sweep_table`] with `ran`, the variants run now.
 #[pyfunction]
 #[pyo3(signature = (plan, out, progress = None))]
 fn sweep_local<'py>(
@@ -129,12 +149,8 @@ fn sweep_local<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let outcome = progress::run(py, progress.as_ref(), "variants", 0, |monitor| run_local(&plan.plan, &out, monitor))?;
-    let d = PyDict::new(py);
+    let d = table_dict(py, outcome.files, outcome.rows.iter())?;
     d.set_item("ran", outcome.ran)?;
-    d.set_item("reused", outcome.reused)?;
-    d.set_item("failed", outcome.failed)?;
-    d.set_item("files", outcome.files)?;
-    d.set_item("rows", outcome.rows.iter().map(row_json).collect::<Vec<_>>())?;
     Ok(d)
 }
 

@@ -79,9 +79,6 @@ pub fn read_mesh(path: &Path, unit: &str) -> Result<Mesh> {
     Ok(mesh)
 }
 
-/// Makes sure files can be written into `folder` before any work is done: creates it when missing
-/// (to be removed again if the command is interrupted before it writes there), then writes a probe
-/// file in it and removes the probe.
 /// `--tolerance`, checked against the engine's rule ([`lampyr::lighting::check_tolerance`]).
 pub fn check_tolerance_flag(tolerance: f64) -> Result<f64> {
     lampyr::lighting::check_tolerance(tolerance).map_err(|_| {
@@ -89,6 +86,9 @@ pub fn check_tolerance_flag(tolerance: f64) -> Result<f64> {
     })
 }
 
+/// Makes sure files can be written into `folder` before any work is done: creates it when missing
+/// (to be removed again if the command is interrupted before it writes there), then writes a probe
+/// file in it and removes the probe.
 pub fn check_output_folder(folder: &Path) -> Result<()> {
     let missing: Vec<&Path> =
         folder.ancestors().filter(|a| !a.as_os_str().is_empty()).take_while(|a| !a.exists()).collect();

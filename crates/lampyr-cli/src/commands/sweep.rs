@@ -66,8 +66,7 @@ pub fn run(args: Args) -> Result<()> {
         let joined = if plan.combine == lampyr_study::sweep::Combine::Zip { " zipped with " } else { " × " };
         crate::outln!("{} of {}", variants(plan.jobs.len()), plan.keys.join(joined));
         for job in &plan.jobs {
-            let values: Vec<String> = plan.keys.iter().zip(&job.values).map(|(k, v)| format!("{k} = {v}")).collect();
-            crate::outln!("{}  {}", job.id, values.join(", "));
+            crate::outln!("{}  {}", job.id, settings(plan.keys.iter().zip(&job.values)));
         }
         return Ok(());
     }
@@ -101,12 +100,15 @@ pub fn run(args: Args) -> Result<()> {
         .filter_map(|r| Some((r.escape_efficiency?, r)))
         .max_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((e, row)) = best {
-        let values: Vec<String> = row.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-        crate::outln!("highest escape efficiency {:.3} % at {}", 100.0 * e, values.join(", "));
+        crate::outln!(
+            "highest escape efficiency {:.3} % at {}",
+            100.0 * e,
+            settings(row.values.iter().map(|(k, v)| (k, v)))
+        );
     }
     for row in outcome.rows.iter().filter(|r| r.error.is_some()) {
-        let values: Vec<String> = row.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-        eprintln!("lampyr: variant {} ({}) failed: {}", row.id, values.join(", "), row.error.as_deref().unwrap_or(""));
+        let given = settings(row.values.iter().map(|(k, v)| (k, v)));
+        eprintln!("lampyr: variant {} ({given}) failed: {}", row.id, row.error.as_deref().unwrap_or(""));
     }
     // The table comes first, then the plots.
     let plots = outcome.files.get(1..).unwrap_or_default();
@@ -116,6 +118,11 @@ pub fn run(args: Args) -> Result<()> {
         crate::outln!("{SWEEP_CSV} in {}, with {}", args.out.display(), plots.join(", "));
     }
     Ok(())
+}
+
+/// A variant's values: `key = value, key = value`.
+fn settings<'a>(pairs: impl Iterator<Item = (&'a String, &'a String)>) -> String {
+    pairs.map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")
 }
 
 /// "1 variant", "3 variants".

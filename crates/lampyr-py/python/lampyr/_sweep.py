@@ -124,23 +124,16 @@ def _row(summary: dict) -> dict:
     return row
 
 
-def _finish(plan, out, ran) -> SweepResult:
-    files = list(_lampyr.write_sweep_table(plan, out))
+def _result(plan, out, ran, table) -> SweepResult:
+    """The result of a sweep that ran ``ran`` variants now, from the ``files`` and ``rows`` of its
+    table (``_lampyr.write_sweep_table``), with the Parquet table added where pyarrow is."""
+    files = list(table["files"])
     parquet = _write_parquet(out, plan.keys)
     if parquet:
         files.append(parquet)
-    rows = []
-    for job in plan.jobs:
-        summary = os.path.join(out, "variants", job["id"], "summary.json")
-        if os.path.exists(summary):
-            with open(summary, encoding="utf-8") as f:
-                rows.append(_row(json.load(f)))
-    failed = sum(1 for r in rows if r.get("error"))
+    rows = [_row(json.loads(r)) for r in table["rows"]]
+    failed = sum(1 for r in rows if r["error"])
     return SweepResult(out=out, ran=ran, reused=len(plan.jobs) - ran, failed=failed, files=files, rows=rows)
-
-
-def _done(out, job) -> bool:
-    return os.path.exists(os.path.join(out, "variants", job["id"], "summary.json"))
 
 
 def _run_on_client(plan, out, client, progress) -> SweepResult:
@@ -151,7 +144,8 @@ def _run_on_client(plan, out, client, progress) -> SweepResult:
     os.makedirs(out, exist_ok=True)
     _lampyr.remove_stale_sweep_variants(out)
     keys = list(plan.keys)
-    todo = [j for j in plan.jobs if not _done(out, j)]
+    jobs = plan.jobs
+    todo = [jobs[i] for i in plan.missing(out)]
     # A task's key names its variant and its output folder: the same variant swept into another
     # folder is another task.
     folder = hashlib.sha256(out.encode()).hexdigest()[:12]
@@ -186,19 +180,14 @@ def _run_on_client(plan, out, client, progress) -> SweepResult:
             shown.close()
     # What workers killed mid-task left (their tasks ran again elsewhere).
     _lampyr.remove_stale_sweep_variants(out)
-    return _finish(plan, out, ran)
+    return _result(plan, out, ran, _lampyr.write_sweep_table(plan, out))
 
 
 def _run(plan, out, client, progress) -> SweepResult:
     out = os.path.abspath(os.fspath(out))
     if client is None:
         outcome = _lampyr.sweep_local(plan, out, progress=progress)
-        parquet = _write_parquet(out, plan.keys)
-        files = list(outcome["files"]) + ([parquet] if parquet else [])
-        rows = [_row(json.loads(r)) for r in outcome["rows"]]
-        return SweepResult(
-            out=out, ran=outcome["ran"], reused=outcome["reused"], failed=outcome["failed"], files=files, rows=rows
-        )
+        return _result(plan, out, outcome["ran"], outcome)
     return _run_on_client(plan, out, client, progress)
 
 

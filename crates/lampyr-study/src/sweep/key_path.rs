@@ -69,29 +69,22 @@ fn describe(path: &str) -> &str {
 
 fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<(), String> {
     let Some((step, rest)) = steps.split_first() else {
+        // The value replaces what is there, keeping its spacing and comment.
+        let replace = |old: &mut Value, mut value: Value| {
+            *value.decor_mut() = old.decor().clone();
+            *old = value;
+        };
         return match node {
-            Node::Item(item) if item.is_table_like() || item.is_array_of_tables() => {
-                Err(format!("{path} is a table in the base scene, not a value: vary the keys inside it"))
-            }
-            Node::Value(Value::InlineTable(_)) => {
-                Err(format!("{path} is a table in the base scene, not a value: vary the keys inside it"))
+            Node::Table(_) | Node::Value(Value::InlineTable(_)) => Err(table_not_value(path)),
+            Node::Item(item) if item.is_table_like() || item.is_array_of_tables() => Err(table_not_value(path)),
+            Node::Item(Item::Value(old)) | Node::Value(old) => {
+                replace(old, value);
+                Ok(())
             }
             Node::Item(item) => {
-                let decor = item.as_value().map(|v| v.decor().clone());
-                let mut value = value;
-                if let Some(decor) = decor {
-                    *value.decor_mut() = decor;
-                }
                 *item = Item::Value(value);
                 Ok(())
             }
-            Node::Value(v) => {
-                let mut value = value;
-                *value.decor_mut() = v.decor().clone();
-                *v = value;
-                Ok(())
-            }
-            Node::Table(_) => Err(format!("{path} is a table in the base scene, not a value: vary the keys inside it")),
         };
     };
     match step {
@@ -154,6 +147,10 @@ fn set_in(node: Node<'_>, steps: &[Step], value: Value, path: &str) -> Result<()
             }
         }
     }
+}
+
+fn table_not_value(path: &str) -> String {
+    format!("{path} is a table in the base scene, not a value: vary the keys inside it")
 }
 
 fn past_end(path: &str, i: usize, n: usize) -> String {

@@ -31,7 +31,7 @@ pub use variant::{run_job, Row, VARIANTS_DIR};
 pub struct Job {
     /// Its place in the study (the table's row).
     pub index: usize,
-    /// Names its folder: a hash of its scene and of lampyr's version.
+    /// Names its folder ([`variant_id`]).
     pub id: String,
     /// The value of each key of the [`Plan`], as the table shows it.
     pub values: Vec<String>,
@@ -43,8 +43,8 @@ pub struct Job {
 }
 
 impl Job {
-    /// A variant of `scene_text` read as `scene_path` (made absolute, so that every worker of a
-    /// cluster finds what the scene names where the caller does).
+    /// A variant of `scene_text` read as `scene_path` (made canonical: one name however the path is
+    /// written, and every worker of a cluster finds what the scene names where the caller does).
     pub fn new(index: usize, values: Vec<String>, scene_text: String, scene_path: PathBuf) -> Job {
         let scene_path = absolute(scene_path);
         let id = variant_id(&scene_text, &scene_path);
@@ -101,7 +101,7 @@ impl Plan {
         }
         let mut jobs = Vec::with_capacity(paths.len());
         for (index, path) in paths.iter().enumerate() {
-            let text = std::fs::read_to_string(path).map_err(|e| lampyr::Error::io(path, e))?;
+            let text = crate::scene_file::read_text(path)?;
             crate::scene_file::SceneFile::parse(&text, path)?;
             jobs.push(Job::new(index, vec![path.display().to_string()], text, path.clone()));
         }

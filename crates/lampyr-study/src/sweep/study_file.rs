@@ -48,11 +48,11 @@ struct Swept {
 
 /// A number of a range: its value and whether it was written as an integer.
 fn number(item: Option<&Item>, key: &str, cx: &Context) -> Result<(f64, bool)> {
-    match item.and_then(Item::as_value) {
-        Some(Value::Integer(i)) => Ok((*i.value() as f64, true)),
-        Some(Value::Float(f)) if f.value().is_finite() => Ok((*f.value(), false)),
-        Some(_) => Err(cx.error(key, "must be a finite number")),
-        None => Err(cx.error(key, "is missing: a range needs start, stop and step")),
+    let value =
+        item.and_then(Item::as_value).ok_or_else(|| cx.error(key, "is missing: a range needs start, stop and step"))?;
+    match number_of(value) {
+        Some(v) if v.is_finite() => Ok((v, value.is_integer())),
+        _ => Err(cx.error(key, "must be a finite number")),
     }
 }
 
@@ -167,8 +167,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
         Some(item) => {
             let written = item.as_str().ok_or_else(|| cx.error("base", "must be the path of a scene file"))?;
             let base = cx.resolve(written);
-            let text = std::fs::read_to_string(&base)
-                .map_err(|e| cx.error("base", format!("cannot read the scene file {}: {e}", base.display())))?;
+            let text = crate::scene_file::read_text(&base)
+                .map_err(|e| cx.error("base", format!("cannot read the scene file: {e}")))?;
             (text, base)
         }
     };
@@ -270,7 +270,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
         let scene_text = doc.to_string();
         let values: Vec<String> = swept.iter().zip(choice).map(|(s, &i)| shown(&s.values[i])).collect();
         if let Err(e) = SceneFile::parse(&scene_text, &scene_path) {
-            return Err(misplaced(&e, &swept, &values, &cx));
+            return Err(variant_error(&e, &swept, &values, &cx));
         }
         jobs.push(Job::new(index, values, scene_text, scene_path.clone()));
     }
@@ -279,7 +279,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Plan> {
 
 /// The error for a variant whose scene the scene file's checks refuse, at the swept key it is
 /// about.
-fn misplaced(error: &Error, swept: &[Swept], values: &[String], cx: &Context) -> Error {
+fn variant_error(error: &Error, swept: &[Swept], values: &[String], cx: &Context) -> Error {
     let (key, message) = match error {
         Error::Scene { key, message, .. } => (key.as_str(), message.as_str()),
         _ => ("", ""),

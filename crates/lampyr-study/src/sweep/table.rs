@@ -134,19 +134,18 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
     for (k, key) in plan.keys.iter().enumerate() {
         let Some(x) = numeric(plan, k) else { continue };
         // A line for each setting of the other keys; one line where the keys change together.
-        let mut series: Vec<(String, Series)> = Vec::new();
+        let mut series: Vec<Series> = Vec::new();
         for (j, job) in plan.jobs.iter().enumerate() {
             let others: Vec<String> = (plan.keys.iter().zip(&job.values).enumerate())
                 .filter(|(i, _)| *i != k && !zipped)
                 .map(|(_, (key, v))| format!("{} = {v}", key.rsplit('.').next().unwrap_or(key)))
                 .collect();
             let label = others.join(", ");
-            match series.iter_mut().find(|(l, _)| *l == label) {
-                Some((_, s)) => s.points.push((x[j], escape[j])),
-                None => series.push((label.clone(), Series { label, points: vec![(x[j], escape[j])] })),
+            match series.iter_mut().find(|s| s.label == label) {
+                Some(s) => s.points.push((x[j], escape[j])),
+                None => series.push(Series { label, points: vec![(x[j], escape[j])] }),
             }
         }
-        let series: Vec<Series> = series.into_iter().map(|(_, s)| s).collect();
         let opts = ChartOpts {
             title: format!("escape efficiency against {key}"),
             x_label: key.clone(),

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::Job;
 use crate::scene_file::SceneFile;
 use crate::study::{output::write_outputs, run as run_study};
-use lampyr::io::atomic::{parse_temporary_name, temporary_path};
+use lampyr::io::atomic::{remove_stale_temporary_folders, temporary_path};
 use lampyr::io::write_atomically;
 use lampyr::progress::Progress;
 use lampyr::{Error, Result};
@@ -77,23 +77,7 @@ pub fn read_row(out: &Path, id: &str) -> Result<Option<Row>> {
 /// Removes the temporary folders that variants of other processes left under `out` when they were
 /// cut short. Call it before a sweep starts, never while one runs into the same folder.
 pub fn remove_stale_variants(out: &Path) -> Result<usize> {
-    let folder = out.join(VARIANTS_DIR);
-    let entries = match std::fs::read_dir(&folder) {
-        Ok(entries) => entries,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
-        Err(e) => return Err(Error::io(&folder, e)),
-    };
-    let mut removed = 0;
-    for entry in entries {
-        let entry = entry.map_err(|e| Error::io(&folder, e))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        let stale = parse_temporary_name(&name).is_some_and(|(_, pid)| pid != std::process::id());
-        if stale && entry.file_type().is_ok_and(|t| t.is_dir()) {
-            std::fs::remove_dir_all(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
-            removed += 1;
-        }
-    }
-    Ok(removed)
+    Ok(remove_stale_temporary_folders(&out.join(VARIANTS_DIR))?.len())
 }
 
 /// Only the cancel flag of the caller's progress: a variant's own stages are not shown.

@@ -64,6 +64,17 @@ pub fn write_atomically_with(
 /// Two runs writing into one folder at the same time are not supported: the later one removes the
 /// earlier one's unfinished temporaries (its finished files stay).
 pub fn remove_stale_temporaries(folder: &Path) -> Result<Vec<String>> {
+    remove_stale(folder, false)
+}
+
+/// [`remove_stale_temporaries`] for temporary folders: a folder written under a
+/// [`temporary_path`] and renamed once complete (a design study's variant).
+pub fn remove_stale_temporary_folders(folder: &Path) -> Result<Vec<String>> {
+    remove_stale(folder, true)
+}
+
+/// The stale temporaries in `folder`, folders or files, removed; their names, sorted.
+fn remove_stale(folder: &Path, folders: bool) -> Result<Vec<String>> {
     let mut removed = Vec::new();
     let entries = match std::fs::read_dir(folder) {
         Ok(entries) => entries,
@@ -74,8 +85,10 @@ pub fn remove_stale_temporaries(folder: &Path) -> Result<Vec<String>> {
         let entry = entry.map_err(|e| Error::io(folder, e))?;
         let name = entry.file_name().to_string_lossy().into_owned();
         let stale = parse_temporary_name(&name).is_some_and(|(_, pid)| pid != std::process::id());
-        if stale && entry.file_type().is_ok_and(|t| t.is_file()) {
-            std::fs::remove_file(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
+        let kind = entry.file_type().ok();
+        if stale && kind.is_some_and(|t| if folders { t.is_dir() } else { t.is_file() }) {
+            let gone = if folders { std::fs::remove_dir_all(entry.path()) } else { std::fs::remove_file(entry.path()) };
+            gone.map_err(|e| Error::io(entry.path(), e))?;
             removed.push(name);
         }
     }
