@@ -43,6 +43,10 @@ enum Command {
     /// The intensity distribution of a lamp mesh of a given flux, as IES LM-63-2019 or EULUMDAT.
     #[command(allow_negative_numbers = true)]
     Photometry(commands::emitter::PhotometryArgs),
+    /// Rays that leave a lamp mesh (its self-interception and the tube's reflectance and
+    /// transmittance included), as an IES TM-25 ray file for optical design programs.
+    #[command(allow_negative_numbers = true)]
+    Rayfile(commands::rayfile::Args),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     #[command(allow_negative_numbers = true)]
     ViewFactor(commands::view_factor::Args),
@@ -78,6 +82,7 @@ fn main() -> ExitCode {
         Command::Room(args) => commands::room::run(args),
         Command::Illuminance(args) => commands::emitter::run_illuminance(args),
         Command::Photometry(args) => commands::emitter::run_photometry(args),
+        Command::Rayfile(args) => commands::rayfile::run(args),
         Command::ViewFactor(args) => commands::view_factor::run(args),
         Command::ViewFactorMatrix(args) => commands::matrix::run(args),
         Command::Validate(args) => commands::validate::run(args),

@@ -42,11 +42,6 @@ pub fn mesh(py: Python<'_>, message: impl Into<String>) -> PyErr {
     raise(py, "MeshError", message.into())
 }
 
-/// A photometry error raised by the binding itself.
-pub fn photometry(py: Python<'_>, message: impl Into<String>) -> PyErr {
-    raise(py, "PhotometryError", message.into())
-}
-
 /// The text of a panic's payload.
 fn panic_text(payload: &(dyn Any + Send)) -> String {
     payload

@@ -12,6 +12,7 @@ mod lighting;
 mod mesh;
 mod photometry;
 mod progress;
+mod rayfile;
 mod scene;
 mod study;
 mod sweep;
@@ -37,6 +38,7 @@ fn _lampyr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     lamp::register(m)?;
     lighting::register(m)?;
     photometry::register(m)?;
+    rayfile::register(m)?;
     scene::register(m)?;
     study::register(m)?;
     sweep::register(m)?;

@@ -15,7 +15,7 @@ use crate::mesh::PyMesh;
 use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::photometry::eulumdat::{LuminaireDimensions, LuminousArea};
 use lampyr::photometry::ies::{file_generation_type, REQUIRED_KEYWORDS};
-use lampyr::photometry::{IesFile, IesVersion, IntensityDistribution, LampSet, LdtFile, Symmetry};
+use lampyr::photometry::{IesFile, IesVersion, IntensityDistribution, LampSet, LdtFile, PhotometryFormat, Symmetry};
 
 /// Symmetries by name.
 const SYMMETRIES: [(&str, Symmetry); 5] = [
@@ -609,29 +609,12 @@ impl PyLdtFile {
     }
 }
 
-/// Whether `path` names a EULUMDAT file (true), an IES file (false), or neither (None).
-fn is_ldt(path: &std::path::Path) -> Option<bool> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("ies") => Some(false),
-        Some("ldt") => Some(true),
-        _ => None,
-    }
-}
-
-/// The luminous intensity (cd) of an .ies or .ldt file, as a scene's point source takes it: an IES
-/// file's candela × multiplier × ballast factor; a EULUMDAT file's cd/klm × lamp flux / 1000.
+/// The luminous intensity (cd) of an .ies, .ldt or .TM25RAY file, as a scene's point source takes
+/// it: an IES file's candela × multiplier × ballast factor; a EULUMDAT file's cd/klm × lamp flux /
+/// 1000; a ray file's far field, its rays binned every 5° in C and γ.
 #[pyfunction]
 fn read_photometry(py: Python<'_>, path: PathBuf) -> PyResult<PyDistribution> {
-    let ldt = is_ldt(&path)
-        .ok_or_else(|| errors::photometry(py, format!("{}: expected an .ies or .ldt file", path.display())))?;
-    errors::detached(py, move || {
-        if ldt {
-            LdtFile::read(&path)?.luminous_intensity()
-        } else {
-            IesFile::read(&path).map(|f| f.luminaire_distribution())
-        }
-    })
-    .map(PyDistribution::wrap)
+    errors::detached(py, move || lampyr::photometry::read_luminaire(&path)).map(PyDistribution::wrap)
 }
 
 /// Writes `distribution` (cd) as .ies (LM-63-2019) or .ldt (EULUMDAT) by the extension, with the
@@ -648,8 +631,11 @@ fn write_photometry(
     name: &str,
     emitter: Option<PyRef<'_, PyMesh>>,
 ) -> PyResult<()> {
-    let ldt = is_ldt(&path)
-        .ok_or_else(|| errors::parameter(py, format!("{}: the output must end in .ies or .ldt", path.display())))?;
+    let ldt = match PhotometryFormat::of(&path) {
+        Some(PhotometryFormat::Ies) => false,
+        Some(PhotometryFormat::Eulumdat) => true,
+        _ => return Err(errors::parameter(py, format!("{}: the output must end in .ies or .ldt", path.display()))),
+    };
     let d = distribution.inner.clone();
     let (size_m, round) =
         emitter.map_or((lampyr::geometry::DVec3::ZERO, false), |m| luminous_size(m.inner.vertices.iter().copied()));

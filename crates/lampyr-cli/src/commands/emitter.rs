@@ -14,9 +14,9 @@ use lampyr::Mesh;
 
 use super::read_mesh;
 
-/// The emitter and its light, shared by both commands.
+/// The lamp and its light, shared by `illuminance`, `photometry` and `rayfile`.
 #[derive(clap::Args)]
-pub struct EmitterArgs {
+pub struct LampArgs {
     /// The lamp mesh (OBJ, STL, PLY, glTF, 3DS). Its tube or globe object emits where it has one
     /// (meshes from `lampyr lamp`), else every triangle; every triangle blocks.
     pub emitter: PathBuf,
@@ -35,6 +35,13 @@ pub struct EmitterArgs {
     /// Unit of the mesh files' coordinates: mm, cm, m or in.
     #[arg(long, default_value = "m")]
     pub unit: String,
+}
+
+/// The lamp and the view of it, shared by `illuminance` and `photometry`.
+#[derive(clap::Args)]
+pub struct EmitterArgs {
+    #[command(flatten)]
+    pub lamp: LampArgs,
     /// Pixels across the view of the lamp.
     #[arg(long, default_value_t = IlluminanceParams::default().resolution)]
     pub resolution: usize,
@@ -45,8 +52,7 @@ pub struct EmitterArgs {
 }
 
 impl EmitterArgs {
-    /// The lamp mesh, its exitance (after interreflection within it when it reflects or transmits)
-    /// and the scene with `blockers`.
+    /// [`LampArgs::scene`], the view's options checked first.
     fn scene(&self, blockers: &[Mesh]) -> Result<(Mesh, LightScene)> {
         anyhow::ensure!(
             (8..=lampyr_study::scene_file::MAX_RESOLUTION).contains(&self.resolution),
@@ -55,6 +61,14 @@ impl EmitterArgs {
             self.resolution
         );
         super::check_tolerance_flag(self.tolerance)?;
+        self.lamp.scene(blockers)
+    }
+}
+
+impl LampArgs {
+    /// The lamp mesh, its exitance (after interreflection within it when it reflects or transmits)
+    /// and the scene with `blockers`.
+    pub fn scene(&self, blockers: &[Mesh]) -> Result<(Mesh, LightScene)> {
         let mesh = read_mesh(&self.emitter, &self.unit)?;
         let spec = EmitterSpec {
             emission: Emission::Flux(self.flux),
@@ -133,7 +147,7 @@ pub fn read_points(path: &Path) -> Result<Vec<(lampyr::Vec3, lampyr::Vec3)>> {
 pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
     let method: IlluminanceMethod = args.method.parse()?;
     let points = read_points(&args.points)?;
-    let blockers = args.blockers.iter().map(|b| read_mesh(b, &args.emitter.unit)).collect::<Result<Vec<_>>>()?;
+    let blockers = args.blockers.iter().map(|b| read_mesh(b, &args.emitter.lamp.unit)).collect::<Result<Vec<_>>>()?;
     let (_, scene) = args.emitter.scene(&blockers)?;
     let params = IlluminanceParams {
         method,
@@ -149,8 +163,8 @@ pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
     let e = result.values;
     if args.json {
         let out = serde_json::json!({
-            "emitter": args.emitter.emitter,
-            "flux_lm": args.emitter.flux,
+            "emitter": args.emitter.lamp.emitter,
+            "flux_lm": args.emitter.lamp.flux,
             "method": method.name(),
             "method_used": method.resolve(&scene).name(),
             "resolution": params.resolution,
@@ -214,7 +228,7 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
         luminous_size(corners.iter().zip(scene.exitance()).filter(|(_, &m)| m > 0.0).flat_map(|(c, _)| *c));
     let computed = ComputedLamp {
         name: mesh.name.clone(),
-        flux: args.emitter.flux,
+        flux: args.emitter.lamp.flux,
         flux_unit: "lm".into(),
         input_watts: None,
         size_m,
@@ -232,8 +246,8 @@ pub fn run_photometry(args: PhotometryArgs) -> Result<()> {
         d.max_intensity(),
         d.intensity_at(0.0, 0.0),
         d.total_flux(),
-        args.emitter.flux,
-        100.0 * d.total_flux() / args.emitter.flux
+        args.emitter.lamp.flux,
+        100.0 * d.total_flux() / args.emitter.lamp.flux
     );
     Ok(())
 }

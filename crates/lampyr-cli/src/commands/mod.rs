@@ -4,6 +4,7 @@ pub mod emitter;
 pub mod lamp;
 pub mod matrix;
 pub mod mesh_info;
+pub mod rayfile;
 pub mod room;
 pub mod run;
 pub mod sweep;

@@ -118,6 +118,7 @@ mod distance;
 mod illuminance;
 mod intensity;
 mod interception;
+mod rays;
 mod sources;
 
 pub use distance::PyPhotometricDistance;
@@ -133,5 +134,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(interception::self_interception, m)?)?;
     m.add_function(wrap_pyfunction!(intensity::intensity_distribution, m)?)?;
     m.add_function(wrap_pyfunction!(distance::photometric_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(rays::lamp_rays, m)?)?;
     Ok(())
 }

@@ -11,7 +11,7 @@ use crate::errors;
 use crate::photometry::PyDistribution;
 use lampyr::geometry::DMat3;
 use lampyr::lighting::PointSource;
-use lampyr::photometry::{IesFile, IntensityDistribution, LdtFile};
+use lampyr::photometry::IntensityDistribution;
 
 /// A point source: E = I(ω) cos θ / d² where nothing blocks the segment to it (eq. 1 of the
 /// paper). Intensity in cd, position in m.
@@ -24,7 +24,7 @@ pub struct PyPointSource {
 #[pymethods]
 impl PyPointSource {
     /// A point source at `position` (m) with one of: `intensity_cd`, the same in every direction;
-    /// `distribution`, an IntensityDistribution (cd); `photometry`, an .ies or .ldt file (read as
+    /// `distribution`, an IntensityDistribution (cd); `photometry`, an .ies, .ldt or .TM25RAY file (read as
     /// `read_photometry` reads it). `flux_lm` rescales it to that flux (alone: I = Φ / 4π).
     /// `rotate_deg` (about x, then y, then z) turns its photometric frame (γ = 0 down, C = 0
     /// along +x) into the world.
@@ -52,18 +52,7 @@ impl PyPointSource {
         let mut d: IntensityDistribution = if let Some(d) = distribution {
             d.inner.clone()
         } else if let Some(path) = photometry {
-            let ldt = match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-                Some("ldt") => true,
-                Some("ies") => false,
-                _ => return Err(errors::photometry(py, format!("{}: expected an .ies or .ldt file", path.display()))),
-            };
-            errors::detached(py, move || {
-                if ldt {
-                    LdtFile::read(&path)?.luminous_intensity()
-                } else {
-                    IesFile::read(&path).map(|f| f.luminaire_distribution())
-                }
-            })?
+            errors::detached(py, move || lampyr::photometry::read_luminaire(&path))?
         } else {
             let i = match (intensity_cd, flux_lm) {
                 (Some(i), _) => i,

@@ -1,31 +1,24 @@
-//! Point sources: a uniform intensity, or the distribution of an IES or EULUMDAT file, optionally
+//! Point sources: a uniform intensity, or the distribution of an IES or EULUMDAT file or the far
+//! field of a TM-25 ray file, optionally
 //! rescaled to a flux and turned.
 
 use super::locate::Context;
 use super::raw::RawPointSource;
 use super::setup::PointSourceSetup;
 use super::surface::rotation;
-use super::validate::photometry_format;
 use lampyr::geometry::DVec3;
-use lampyr::photometry::{IesFile, IntensityDistribution, LdtFile};
+use lampyr::photometry::{read_luminaire, IntensityDistribution};
 use lampyr::Result;
 
 /// The luminous intensity (cd) a checked point source asks for: I uniform, or the file's luminaire
-/// distribution (an IES file's candela values × multiplier × ballast factor; a EULUMDAT file's
-/// cd/klm × its lamps' flux / 1000), scaled by Φ_asked / Φ_file when `flux_lm` is given.
+/// distribution ([`read_luminaire`]), scaled by Φ_asked / Φ_file when `flux_lm` is given.
 fn distribution(source: &RawPointSource, key: &str, cx: &Context) -> Result<IntensityDistribution> {
     let at = |name: &str| format!("{key}.{name}");
     let Some(file) = &source.photometry else {
         let intensity = source.intensity_cd.unwrap_or(0.0);
         return IntensityDistribution::uniform(intensity).map_err(|e| cx.error(&at("intensity_cd"), e.to_string()));
     };
-    let path = cx.resolve(file);
-    let read = match photometry_format(file) {
-        Some(false) => IesFile::read(&path).map(|f| f.luminaire_distribution()),
-        Some(true) => LdtFile::read(&path).and_then(|f| f.luminous_intensity()),
-        None => return Err(cx.error(&at("photometry"), format!("expected an .ies or .ldt file, got {file:?}"))),
-    };
-    let distribution = read.map_err(|e| cx.error(&at("photometry"), e.to_string()))?;
+    let distribution = read_luminaire(&cx.resolve(file)).map_err(|e| cx.error(&at("photometry"), e.to_string()))?;
     let Some(flux) = source.flux_lm else {
         return Ok(distribution);
     };

@@ -12,6 +12,7 @@ use super::setup::{
     MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 use lampyr::lamp::MAX_SEGMENTS_AROUND;
+use lampyr::photometry::file::{PhotometryFormat, FORMATS};
 use lampyr::Result;
 
 /// Most cells (quadrilaterals or triangles) one primitive generator may make.
@@ -424,7 +425,7 @@ fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Resul
             return Err(cx.error(&format!("{key}.photometry"), "give either intensity_cd or photometry, not both"))
         }
         (None, None) => {
-            return Err(cx.error(key, "give intensity_cd (a uniform source) or photometry (an .ies or .ldt file)"))
+            return Err(cx.error(key, format!("give intensity_cd (a uniform source) or photometry ({FORMATS})")))
         }
         (Some(intensity), None) => {
             positive(cx, &format!("{key}.intensity_cd"), intensity)?;
@@ -438,8 +439,8 @@ fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Resul
         (None, Some(file)) => {
             let k = format!("{key}.photometry");
             not_empty(cx, &k, file)?;
-            if photometry_format(file).is_none() {
-                return Err(cx.error(&k, format!("expected an .ies or .ldt file, got {file:?}")));
+            if PhotometryFormat::of(std::path::Path::new(file)).is_none() {
+                return Err(cx.error(&k, format!("expected {FORMATS}, got {file:?}")));
             }
         }
     }
@@ -447,17 +448,6 @@ fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Resul
         positive(cx, &format!("{key}.flux_lm"), flux)?;
     }
     Ok(())
-}
-
-/// The format of a photometry file by its extension (case-insensitive): `Some(true)` for EULUMDAT
-/// (.ldt), `Some(false)` for IES (.ies).
-pub(crate) fn photometry_format(file: &str) -> Option<bool> {
-    let ext = std::path::Path::new(file).extension()?.to_str()?.to_ascii_lowercase();
-    match ext.as_str() {
-        "ies" => Some(false),
-        "ldt" => Some(true),
-        _ => None,
-    }
 }
 
 fn check_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<()> {

@@ -10,6 +10,7 @@
 //!   when the tube reflects and transmits.
 //! - [`intensity`]: I(C, γ) = Σ_t L_t A_t,visible,projected(ω), cd.
 //! - [`distance`]: near field against far field, the photometric distance.
+//! - [`rays`]: rays that leave a lamp, for ray files (IES TM-25).
 //!
 //! Units: lengths m, areas m², exitance lm/m², luminance cd/m², intensity cd, illuminance lx,
 //! flux lm (or W, W/m², W/sr and W/m² throughout for radiometric work).
@@ -21,6 +22,7 @@ pub mod illuminance;
 pub mod intensity;
 pub mod interception;
 mod raster;
+pub mod rays;
 mod refine;
 pub mod sources;
 mod view;

@@ -104,7 +104,11 @@ pub fn luminous_size(points: impl IntoIterator<Item = DVec3>) -> (DVec3, bool) {
 
 /// Today's date (UTC) as `YYYY-MM-DD`.
 pub fn today() -> String {
-    let days = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs() / 86_400) as i64;
+    date_of_days(SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs() / 86_400) as i64)
+}
+
+/// The date (`YYYY-MM-DD`) `days` after 1970-01-01.
+pub(crate) fn date_of_days(days: i64) -> String {
     let (y, m, d) = civil_from_days(days);
     format!("{y:04}-{m:02}-{d:02}")
 }
