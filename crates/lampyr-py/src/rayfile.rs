@@ -98,6 +98,12 @@ impl PyRayFile {
         self.inner.total_flux()
     }
 
+    /// The source's total flux: the header's where it gives one above zero, else the rays' sum
+    /// (some writers give each ray a relative weight and the total in the header).
+    fn source_flux(&self) -> f64 {
+        self.inner.source_flux()
+    }
+
     /// The header as a dict, keys named after the standard's fields.
     #[getter]
     fn header<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -181,7 +181,7 @@ def test_bad_input_names_what_is_wrong():
         lampyr.intensity_distribution(square, flux_lm=1.0, c_step=7.0)
     with pytest.raises(lampyr.ParameterError, match="give one of intensity_cd, distribution and photometry"):
         lampyr.PointSource([0, 0, 0], 1.0, distribution=lampyr.IntensityDistribution.uniform(1.0))
-    with pytest.raises(lampyr.PhotometryError, match="expected an .ies or .ldt file"):
+    with pytest.raises(lampyr.PhotometryError, match=r"lamp.txt: expected an .ies \(IES LM-63\), .ldt \(EULUMDAT\) or .TM25RAY \(IES TM-25\) file"):
         lampyr.PointSource([0, 0, 0], photometry="lamp.txt")
     with pytest.raises(TypeError):
         lampyr.illuminance(SQUARE_POINTS, [0, 0, 1], "square.obj", flux_lm=1.0)

@@ -10,7 +10,8 @@
   ``self_interception`` (the lamp's escape efficiency), ``intensity_distribution`` (I(C, γ), cd),
   ``photometric_distance`` (m), ``PointSource``.
 - Photometric files: ``IesFile`` (LM-63), ``LdtFile`` (EULUMDAT), ``read_photometry``,
-  ``write_photometry``, ``IntensityDistribution``.
+  ``write_photometry``, ``IntensityDistribution``; IES TM-25 ray files: ``lamp_rays`` (the rays
+  that leave a lamp), ``read_rayfile``, ``write_rayfile`` → ``RayFile`` (numpy arrays).
 - Scenes and the main job: ``load_scene``, ``parse_scene``, ``default_scene``, ``run`` → ``Report``.
 - Design studies: ``sweep`` (a study file's variants) and ``batch`` (many scene files), on every
   core or on a Dask cluster (``client=``, ``pip install 'lampyr[dask]'``) → ``SweepResult``.
@@ -44,6 +45,7 @@ from ._lampyr import (
     Mesh,
     PhotometricDistance,
     PointSource,
+    RayFile,
     ReceiverReport,
     Report,
     Scene,
@@ -56,12 +58,14 @@ from ._lampyr import (
     geodesic_sphere,
     illuminance,
     intensity_distribution,
+    lamp_rays,
     load_scene,
     object_area,
     parse_scene,
     photometric_distance,
     point_form_factors,
     read_photometry,
+    read_rayfile,
     rectangle,
     run,
     self_interception,
@@ -69,6 +73,7 @@ from ._lampyr import (
     view_factor,
     view_factor_matrix,
     write_photometry,
+    write_rayfile,
 )
 from .grid import Grid, grid
 from ._sweep import SweepResult, batch, sweep
@@ -103,6 +108,7 @@ __all__ = [
     "PhotometricDistance",
     "PhotometryError",
     "PointSource",
+    "RayFile",
     "ReceiverReport",
     "Report",
     "Scene",
@@ -122,12 +128,14 @@ __all__ = [
     "grid",
     "illuminance",
     "intensity_distribution",
+    "lamp_rays",
     "load_scene",
     "object_area",
     "parse_scene",
     "photometric_distance",
     "point_form_factors",
     "read_photometry",
+    "read_rayfile",
     "rectangle",
     "run",
     "self_interception",
@@ -139,4 +147,5 @@ __all__ = [
     "view_factor",
     "view_factor_matrix",
     "write_photometry",
+    "write_rayfile",
 ]

@@ -459,6 +459,71 @@ def write_photometry(
 ) -> None: ...
 def ies_required_keywords() -> list[str]: ...
 
+# Ray files (IES TM-25) ---------------------------------------------------------------------------
+
+_Floats32 = npt.NDArray[np.float32]
+
+class RayFile:
+    """An IES TM-25 ray file: rays as the file holds them (start points in mm) and its header."""
+
+    def __len__(self) -> int: ...
+    @property
+    def items(self) -> list[str]: ...
+    @property
+    def data(self) -> _Floats32:
+        """Every item of every ray, shape (rays, items)."""
+    @property
+    def positions_mm(self) -> _Floats32: ...
+    @property
+    def positions_m(self) -> _Floats: ...
+    @property
+    def directions(self) -> _Floats32: ...
+    @property
+    def flux(self) -> _Floats32:
+        """Luminous flux (lm) of each ray where the file carries it, else radiant flux (W)."""
+    @property
+    def photometric(self) -> bool: ...
+    @property
+    def luminous_flux_lm(self) -> Optional[float]: ...
+    @property
+    def radiant_flux_w(self) -> Optional[float]: ...
+    def total_flux(self) -> float: ...
+    def source_flux(self) -> float:
+        """The header's total flux where it gives one above zero, else the rays' sum."""
+    @property
+    def header(self) -> dict: ...
+    def far_field(self, c_step: float = 5.0, gamma_step: float = 5.0) -> Tuple["IntensityDistribution", _Floats]:
+        """The rays' flux binned by direction (cd), and each value's standard error."""
+    def write(self, path: _Path) -> None: ...
+
+def read_rayfile(path: _Path) -> RayFile: ...
+def write_rayfile(
+    path: _Path,
+    positions_m: npt.ArrayLike,
+    directions: npt.ArrayLike,
+    flux_lm: Union[float, npt.ArrayLike],
+    *,
+    name: str = "unknown",
+    manufacturer: str = "unknown",
+    description: Optional[dict] = None,
+) -> RayFile: ...
+def lamp_rays(
+    emitter: Mesh,
+    *,
+    rays: int = 1_000_000,
+    flux_lm: Optional[float] = None,
+    exitance: Union[float, npt.ArrayLike, None] = None,
+    luminance: Optional[float] = None,
+    emit_objects: Optional[Sequence[str]] = None,
+    reflectance: Union[float, npt.ArrayLike, None] = None,
+    transmittance: Union[float, npt.ArrayLike, None] = None,
+    rays_per_patch: int = 4096,
+    seed: int = 0,
+    name: Optional[str] = None,
+    progress: _Progress = None,
+) -> RayFile:
+    """Rays that leave a lamp mesh, its self-interception and the tube's ρ and τ included."""
+
 # Scenes and the main job -----------------------------------------------------------------------
 
 class Scene:

@@ -292,6 +292,20 @@ impl RaySet {
         self.data.chunks_exact(self.items).map(|r| r[column] as f64).sum()
     }
 
+    /// The source's total flux: the header's (4.7.1.4 luminous or 4.7.1.5 radiant, as
+    /// [`RaySet::flux_column`]) where it gives one above zero, else the rays' sum. Writers differ:
+    /// some make the rays sum to the total, others give each ray a relative weight (1) and the
+    /// total in the header.
+    pub fn source_flux(&self) -> f64 {
+        let h = &self.header;
+        let header = if self.flux_column().1 { h.luminous_flux } else { h.radiant_flux } as f64;
+        if header > 0.0 && header.is_finite() {
+            header
+        } else {
+            self.total_flux()
+        }
+    }
+
     /// The file's bytes.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
         let mut bytes = Vec::with_capacity(FIXED_HEADER_BYTES + self.header.variable_bytes() + 4 * self.data.len());
@@ -397,8 +411,8 @@ impl RaySet {
         Reader { bytes, at: 0, path }.ray_set()
     }
 
-    /// The far field of the rays, each ray's flux binned by its direction: I = Σ flux / Ω over
-    /// the bin around each node of a grid with C planes every `c_step` and γ every `gamma_step`
+    /// The far field of the rays, each ray's flux (scaled so that they sum to
+    /// [`RaySet::source_flux`]) binned by its direction: I = Σ flux / Ω over the bin around each node of a grid with C planes every `c_step` and γ every `gamma_step`
     /// degrees (the caps γ < Δγ/2 and γ > 180° − Δγ/2 are single bins, shared by every C plane),
     /// in cd for a photometric file (W/sr for a radiometric one), in the photometric frame of
     /// the rays' own coordinates (γ = 0 along −z). Also the standard error of each value,
@@ -415,6 +429,8 @@ impl RaySet {
         let nc = count(360.0, c_step, "C")?;
         let ng = count(180.0, gamma_step, "γ")? + 1;
         let (column, _) = self.flux_column();
+        let rays_flux = self.total_flux();
+        let scale = if rays_flux > 0.0 { self.source_flux() / rays_flux } else { 1.0 };
         let mut sum = vec![0.0; nc * ng];
         let mut squares = vec![0.0; nc * ng];
         for r in self.data.chunks_exact(self.items) {
@@ -422,7 +438,7 @@ impl RaySet {
             let j = ((g / gamma_step).round() as usize).min(ng - 1);
             // The caps belong to plane 0 here and are shared out below.
             let i = if j == 0 || j == ng - 1 { 0 } else { ((c / c_step).round() as usize) % nc };
-            let flux = r[column] as f64;
+            let flux = scale * r[column] as f64;
             sum[i * ng + j] += flux;
             squares[i * ng + j] += flux * flux;
         }
