@@ -203,6 +203,17 @@ pub fn illuminance_with_errors(
     params: &IlluminanceParams,
     progress: &dyn Progress,
 ) -> Result<Illuminance> {
+    illuminance_of(scene, points, params, true, progress)
+}
+
+/// [`illuminance_with_errors`], the point sources' light included or left out.
+pub(crate) fn illuminance_of(
+    scene: &LightScene,
+    points: &[(DVec3, DVec3)],
+    params: &IlluminanceParams,
+    with_point_sources: bool,
+    progress: &dyn Progress,
+) -> Result<Illuminance> {
     check_tolerance(params.tolerance)?;
     if params.resolution == 0 || params.resolution > 8192 {
         return Err(Error::InvalidParameter(format!(
@@ -225,7 +236,8 @@ pub fn illuminance_with_errors(
             for (e, &(x, n)) in chunk.iter_mut().zip(pts) {
                 let n = n.normalize_or_zero();
                 let (value, error) = if emitting { surface(x, n) } else { (0.0, 0.0) };
-                *e = (value + point_sources(scene, x, n), error);
+                let points = if with_point_sources { point_sources(scene, x, n) } else { 0.0 };
+                *e = (value + points, error);
             }
             progress.advance(pts.len() as u64);
             Ok(())

@@ -10,6 +10,8 @@
 //!   when the tube reflects and transmits.
 //! - [`intensity`]: I(C, γ) = Σ_t L_t A_t,visible,projected(ω), cd.
 //! - [`distance`]: near field against far field, the photometric distance.
+//! - [`quantity`]: what a point measures: planar, vertical, cylindrical or semi-cylindrical
+//!   illuminance.
 //! - [`rays`]: rays that leave a lamp, for ray files (IES TM-25).
 //!
 //! Units: lengths m, areas m², exitance lm/m², luminance cd/m², intensity cd, illuminance lx,
@@ -21,6 +23,7 @@ pub mod focused;
 pub mod illuminance;
 pub mod intensity;
 pub mod interception;
+pub mod quantity;
 mod raster;
 pub mod rays;
 mod refine;
@@ -34,6 +37,7 @@ pub use illuminance::{
     check_tolerance, illuminance, illuminance_with_errors, Illuminance, IlluminanceMethod, IlluminanceParams,
     DEFAULT_RESOLUTION, DEFAULT_TOLERANCE,
 };
+pub use quantity::{quantity_illuminance, Quantity};
 pub use sources::{emitting_triangles, uniform_exitance, LightScene, PointSource, SurfaceSource};
 
 /// Whether `v` is a number above 0 (false for NaN).
