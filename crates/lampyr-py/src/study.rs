@@ -189,6 +189,16 @@ impl PyReceiverReport {
     fn kind(&self) -> String {
         format!("{:?}", self.result().kind).to_lowercase()
     }
+    /// What the points measure: "planar", "vertical", "cylindrical" or "semi-cylindrical".
+    #[getter]
+    fn quantity(&self) -> &'static str {
+        self.setup().quantity.name()
+    }
+    /// The horizontal unit direction a vertical or semi-cylindrical quantity faces (else None).
+    #[getter]
+    fn facing(&self) -> Option<[f64; 3]> {
+        self.setup().quantity.facing().map(|f| f.to_array())
+    }
     /// Measuring points, (N, 3) m.
     #[getter]
     fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

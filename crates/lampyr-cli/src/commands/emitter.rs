@@ -7,7 +7,8 @@ use anyhow::{bail, Context, Result};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::InterceptionParams;
 use lampyr::lighting::{
-    illuminance_with_errors, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
+    quantity_illuminance, Emission, EmitterSpec, IlluminanceMethod, IlluminanceParams, LightScene, PerTriangle,
+    Quantity,
 };
 use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::Mesh;
@@ -106,6 +107,14 @@ pub struct IlluminanceArgs {
     /// (exact, slow where the lamp shades itself), hemicube, cubic-tetrahedron, hemisphere.
     #[arg(long, short = 'm', default_value = "auto")]
     pub method: String,
+    /// What each point measures: planar (on its normal), vertical (a vertical plane facing
+    /// --facing), cylindrical or semi-cylindrical (facing --facing), as EN 12464-1 and EN 13201
+    /// define them; z is up.
+    #[arg(long, default_value = "planar")]
+    pub quantity: String,
+    /// The horizontal direction a vertical or semi-cylindrical quantity faces: `x,y,z`.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub facing: Option<Vec<f64>>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -146,6 +155,13 @@ pub fn read_points(path: &Path) -> Result<Vec<(lampyr::Vec3, lampyr::Vec3)>> {
 
 pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
     let method: IlluminanceMethod = args.method.parse()?;
+    let facing = match args.facing.as_deref() {
+        None => None,
+        Some(&[x, y, z]) => Some(lampyr::Vec3::new(x, y, z)),
+        Some(f) => bail!("--facing takes three numbers x,y,z, got {}", f.len()),
+    };
+    let quantity =
+        Quantity::new(&args.quantity, facing).map_err(|m| anyhow::anyhow!("--quantity {}: {m}", args.quantity))?;
     let points = read_points(&args.points)?;
     let blockers = args.blockers.iter().map(|b| read_mesh(b, &args.emitter.lamp.unit)).collect::<Result<Vec<_>>>()?;
     let (_, scene) = args.emitter.scene(&blockers)?;
@@ -155,9 +171,9 @@ pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
         tolerance: args.emitter.tolerance,
         ..Default::default()
     };
-    let bar = crate::progress::bar("illuminance", points.len() as u64);
+    let bar = crate::progress::bar("illuminance", (points.len() * quantity.planes_per_point()) as u64);
     let progress = crate::progress::BarProgress(&bar);
-    let result = illuminance_with_errors(&scene, &points, &params, &progress)?;
+    let result = quantity_illuminance(&scene, &points, &quantity, &params, &progress)?;
     bar.finish_and_clear();
     let estimated = result.relative_errors();
     let e = result.values;
@@ -167,6 +183,8 @@ pub fn run_illuminance(args: IlluminanceArgs) -> Result<()> {
             "flux_lm": args.emitter.lamp.flux,
             "method": method.name(),
             "method_used": method.resolve(&scene).name(),
+            "quantity": quantity.name(),
+            "facing": quantity.facing().map(|f| f.to_array()),
             "resolution": params.resolution,
             "tolerance": params.tolerance,
             "points": args.points,

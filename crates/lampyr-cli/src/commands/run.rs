@@ -195,9 +195,13 @@ pub fn run_and_report(
             format!("flux {flux_unit}"),
             "util."
         );
-        for r in &study.receivers {
-            let rows = std::iter::once((r.name.clone(), r))
-                .chain(r.direct.as_deref().map(|d| ("  direct only".to_string(), d)));
+        for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
+            // What the points measure, where it is not the plane's own illuminance.
+            let name = match setup.quantity {
+                lampyr::lighting::Quantity::Planar => r.name.clone(),
+                q => format!("{} ({})", r.name, q.name()),
+            };
+            let rows = std::iter::once((name, r)).chain(r.direct.as_deref().map(|d| ("  direct only".to_string(), d)));
             for (name, r) in rows {
                 crate::outln!(
                     "{:<20} {:>8} {:>10.2} {:>10.2} {:>10.2} {:>7.3} {:>10.2} {:>8.4}",

@@ -211,6 +211,8 @@ def illuminance(
     seed: int = 0,
     rays_per_patch: int = 4096,
     tolerance: float = 1e-3,
+    quantity: str = "planar",
+    facing: Optional[_Vec3] = None,
     with_error: bool = False,
     progress: _Progress = None,
 ) -> Union[_Floats, Tuple[_Floats, Optional[_Floats]]]:
@@ -610,6 +612,11 @@ class ReceiverReport:
     def name(self) -> str: ...
     @property
     def kind(self) -> str: ...
+    @property
+    def quantity(self) -> str:
+        """"planar", "vertical", "cylindrical" or "semi-cylindrical"."""
+    @property
+    def facing(self) -> Optional[_Vec3]: ...
     @property
     def points(self) -> _Floats: ...
     @property

@@ -13,7 +13,8 @@ use crate::arrays::points_and_normals;
 use crate::errors;
 use crate::mesh::PyMesh;
 use crate::progress;
-use lampyr::lighting::{illuminance_with_errors, IlluminanceParams, LightScene, PointSource};
+use lampyr::geometry::DVec3;
+use lampyr::lighting::{quantity_illuminance, IlluminanceParams, LightScene, PointSource, Quantity};
 use lampyr::progress::Progress;
 use lampyr::Mesh;
 
@@ -25,15 +26,19 @@ use lampyr::Mesh;
 /// view aimed at the lamp, exact where triangles are in full view), "analytic" (exact beam
 /// clipping, slow where the lamp shades itself), "hemicube", "cubic-tetrahedron" or "hemisphere". A tube that
 /// reflects or transmits first has its interreflection solved (`rays_per_patch`). `tolerance`: the
-/// relative error the focused view aims at for each point, in (0, 0.5]. With `with_error=True`
-/// the result is a pair (lx, estimated error in lx; the error is None for the sampling methods).
+/// relative error the focused view aims at for each point, in (0, 0.5]. `quantity`: "planar" (on
+/// the normal), "vertical" (on a vertical plane facing `facing`), "cylindrical" or
+/// "semi-cylindrical" (facing `facing`), as EN 12464-1 and EN 13201 define them (z is up). With
+/// `with_error=True` the result is a pair (lx, estimated error in lx; the error is None for the
+/// sampling methods).
 #[pyfunction]
 #[pyo3(signature = (
     points, normals, emitter = None, *, flux_lm = None, exitance = None, luminance = None,
     emit_objects = None, reflectance = None,
     transmittance = None, blockers = Vec::new(),
     point_sources = Vec::new(), method = "auto", resolution = 384, samples = 16384, seed = 0,
-    rays_per_patch = 4096, tolerance = 1e-3, with_error = false, progress = None
+    rays_per_patch = 4096, tolerance = 1e-3, quantity = "planar", facing = None, with_error = false,
+    progress = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn illuminance<'py>(
@@ -55,10 +60,13 @@ pub(crate) fn illuminance<'py>(
     seed: u64,
     rays_per_patch: usize,
     tolerance: f64,
+    quantity: &str,
+    facing: Option<[f64; 3]>,
     with_error: bool,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let queries = points_and_normals(py, points, normals)?;
+    let quantity = Quantity::new(quantity, facing.map(DVec3::from_array)).map_err(|m| errors::parameter(py, m))?;
     let method = method_of(py, method)?;
     check_resolution(py, resolution)?;
     check_tolerance(py, tolerance)?;
@@ -92,7 +100,7 @@ pub(crate) fn illuminance<'py>(
     let blockers: Vec<Mesh> = blockers.iter().map(|b| b.inner.clone()).collect();
     let sources: Vec<PointSource> = point_sources.iter().map(|s| s.inner.clone()).collect();
     let params = IlluminanceParams { method, resolution, samples, seed, tolerance };
-    let total = queries.len() as u64;
+    let total = (queries.len() * quantity.planes_per_point()) as u64;
     let first = lamp.as_ref().map_or("illuminance", |l| first_stage(l, "illuminance"));
     let first_total = if first == INTERREFLECTION { 0 } else { total };
     let result = progress::run(py, progress.as_ref(), first, first_total, |monitor| {
@@ -104,7 +112,7 @@ pub(crate) fn illuminance<'py>(
             }
         };
         monitor.stage("illuminance", total);
-        illuminance_with_errors(&scene, &queries, &params, monitor)
+        quantity_illuminance(&scene, &queries, &quantity, &params, monitor)
     })?;
     let values = PyArray1::from_vec(py, result.values).into_any();
     if !with_error {

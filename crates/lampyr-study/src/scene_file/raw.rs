@@ -315,6 +315,8 @@ pub(crate) struct RawReceiver {
     pub radius_m: Option<f64>,
     pub subdivisions: Option<usize>,
     pub occludes: Option<bool>,
+    pub quantity: Option<String>,
+    pub facing: Option<[f64; 3]>,
 }
 
 impl RawSurface {

@@ -6,7 +6,9 @@ use super::raw::RawReceiver;
 use super::setup::DEFAULT_RECEIVER_SUBDIVISIONS;
 use super::setup::{GridShape, ReceiverKind, ReceiverSetup};
 use super::surface::place_shape;
+use super::validate::receiver_quantity;
 use lampyr::geometry::{triangle_area, triangle_cross, DMat4, DVec3};
+use lampyr::lighting::Quantity;
 use lampyr::primitives::geodesic_sphere;
 use lampyr::{Mesh, Result};
 
@@ -96,6 +98,7 @@ pub(crate) fn grid_receiver(name: &str, shape: GridShape, occludes: bool) -> Rec
         grid: Some(shape),
         mesh: None,
         occludes,
+        quantity: Quantity::Planar,
     }
 }
 
@@ -111,7 +114,18 @@ fn triangle_points(mesh: &Mesh) -> (Vec<DVec3>, Vec<DVec3>, Vec<f64>) {
 /// A receiver measured on the front sides of `mesh`'s triangles.
 pub(crate) fn mesh_receiver(name: &str, kind: ReceiverKind, mesh: Mesh, occludes: bool) -> ReceiverSetup {
     let (points, normals, areas) = triangle_points(&mesh);
-    ReceiverSetup { name: name.to_string(), kind, points, normals, areas, grid: None, mesh: Some(mesh), occludes }
+    let quantity = Quantity::Planar;
+    ReceiverSetup {
+        name: name.to_string(),
+        kind,
+        points,
+        normals,
+        areas,
+        grid: None,
+        mesh: Some(mesh),
+        occludes,
+        quantity,
+    }
 }
 
 /// A geodesic sphere of `radius` (m) around `centre` with `subdivisions` of the icosahedron's
@@ -140,7 +154,9 @@ pub(crate) fn build_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result
             let (_, u_axis, v_axis) =
                 grid_frame(r.normal, r.u_axis).map_err(|m| cx.error(&format!("{key}.normal"), m))?;
             let [nx, ny] = grid_cells(size_m, r.cells, r.spacing_m);
-            Ok(grid_receiver(&r.name, GridShape { nx, ny, centre, u_axis, v_axis, size_m }, occludes))
+            let mut grid = grid_receiver(&r.name, GridShape { nx, ny, centre, u_axis, v_axis, size_m }, occludes);
+            grid.quantity = receiver_quantity(r, key, cx)?;
+            Ok(grid)
         }
         ReceiverKind::Mesh => {
             let (mesh, _) = place_shape(r.shape(), key, cx)?;
@@ -220,5 +236,38 @@ mod tests {
             assert!(n.dot(towards_centre) > 0.99, "{n} at {p}");
             assert!((n.length() - 1.0).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn a_grid_measures_its_quantity_and_a_bad_one_is_named() {
+        use crate::scene_file::SceneFile;
+        let source = "[[point_source]]\nname = \"p\"\nposition_m = [0, 0, 3]\nintensity_cd = 100\n";
+        let grid =
+            |extra: &str| format!("{source}[[receiver]]\nname = \"g\"\nkind = \"grid\"\nsize_m = [1, 1]\n{extra}");
+        let scene = SceneFile::parse(&grid("quantity = \"semi-cylindrical\"\nfacing = [0, 2, 5]\n"), "s.toml")
+            .unwrap()
+            .build()
+            .unwrap();
+        assert_eq!(scene.receivers[0].quantity, Quantity::SemiCylindrical { facing: DVec3::Y });
+        let error = |extra: &str| match SceneFile::parse(&grid(extra), "s.toml").and_then(|f| f.build()) {
+            Ok(_) => String::new(),
+            Err(e) => e.to_string(),
+        };
+        assert_eq!(
+            error("quantity = \"vertical\"\n"),
+            "s.toml:5: receiver[0].facing: the vertical illuminance needs a facing direction"
+        );
+        assert_eq!(
+            error("quantity = \"cylindrical\"\nfacing = [1, 0, 0]\n"),
+            "s.toml:10: receiver[0].facing: the cylindrical illuminance takes no facing direction"
+        );
+        assert!(error("quantity = \"vertical\"\nfacing = [0, 0, 1]\n")
+            .contains("receiver[0].facing: the facing direction must be finite and not vertical"));
+        assert!(error("quantity = \"horizontal\"\n").contains("receiver[0].quantity: unknown quantity \"horizontal\" (expected planar, vertical, cylindrical, semi-cylindrical)"));
+        let sphere = format!(
+            "{source}[[receiver]]\nname = \"s\"\nkind = \"sphere\"\nradius_m = 1\nquantity = \"cylindrical\"\n"
+        );
+        let e = SceneFile::parse(&sphere, "s.toml").and_then(|f| f.build()).unwrap_err().to_string();
+        assert!(e.contains("receiver[0].quantity: does not apply to a sphere receiver (only to grid)"), "{e}");
     }
 }

@@ -8,6 +8,7 @@ use serde::Deserialize;
 use lampyr::geometry::{DMat3, DVec3};
 use lampyr::lamp::Lamp;
 pub use lampyr::lighting::IlluminanceMethod;
+use lampyr::lighting::Quantity;
 use lampyr::photometry::IntensityDistribution;
 use lampyr::Mesh;
 
@@ -182,6 +183,8 @@ pub struct ReceiverSetup {
     pub mesh: Option<Mesh>,
     /// Whether the receiver also blocks light.
     pub occludes: bool,
+    /// What its points measure (grids; planar for the others).
+    pub quantity: Quantity,
 }
 
 impl ReceiverSetup {

@@ -12,6 +12,7 @@ use super::setup::{
     MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 use lampyr::lamp::MAX_SEGMENTS_AROUND;
+use lampyr::lighting::Quantity;
 use lampyr::photometry::file::{PhotometryFormat, FORMATS};
 use lampyr::Result;
 
@@ -450,11 +451,23 @@ fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Resul
     Ok(())
 }
 
+/// What a receiver's points measure (`quantity`, `facing`), checked.
+pub(crate) fn receiver_quantity(r: &RawReceiver, key: &str, cx: &Context) -> Result<Quantity> {
+    if let Some(f) = r.facing {
+        finite(cx, &format!("{key}.facing"), &f)?;
+    }
+    let name = r.quantity.as_deref().unwrap_or("planar");
+    Quantity::new(name, r.facing.map(lampyr::geometry::DVec3::from_array)).map_err(|m| {
+        let at = if m.contains("facing") { "facing" } else { "quantity" };
+        cx.error(&format!("{key}.{at}"), m)
+    })
+}
+
 fn check_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<()> {
     use ReceiverKind::*;
     not_empty(cx, &format!("{key}.name"), &r.name)?;
     let shape = r.shape();
-    let options: [(&str, bool, &[ReceiverKind]); 13] = [
+    let options: [(&str, bool, &[ReceiverKind]); 15] = [
         ("centre_m", r.centre_m.is_some(), &[Grid, Sphere]),
         ("normal", r.normal.is_some(), &[Grid]),
         ("u_axis", r.u_axis.is_some(), &[Grid]),
@@ -468,6 +481,8 @@ fn check_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<()> {
         ("flip", r.flip.is_some(), &[Mesh]),
         ("radius_m", r.radius_m.is_some(), &[Sphere]),
         ("subdivisions", r.subdivisions.is_some(), &[Sphere]),
+        ("quantity", r.quantity.is_some(), &[Grid]),
+        ("facing", r.facing.is_some(), &[Grid]),
     ];
     let kind_name = |k: ReceiverKind| match k {
         Grid => "grid",
@@ -486,6 +501,7 @@ fn check_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<()> {
     if let Some(centre) = r.centre_m {
         finite(cx, &format!("{key}.centre_m"), &centre)?;
     }
+    receiver_quantity(r, key, cx)?;
     match r.kind {
         Grid => {
             let Some(size) = r.size_m else {

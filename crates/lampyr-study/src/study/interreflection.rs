@@ -18,6 +18,7 @@
 use crate::scene_file::{RadiosityOptions, ReceiverSetup, SurfaceSetup};
 use lampyr::formfactor::{Hemicube, Weighting};
 use lampyr::geometry::DVec3;
+use lampyr::lighting::quantity;
 use lampyr::progress::Progress;
 use lampyr::radiosity::{self, Radiosity, RadiositySurface, SolveParams, SurfaceKind, System, SystemParams};
 use lampyr::{Error, Mesh, Result};
@@ -126,14 +127,17 @@ pub fn solve_scene(
     Ok(InterreflectionResult { options: options.clone(), system, solution, surface_of, part_of_lamp, meshes })
 }
 
-/// The light of the surfaces (the lamps' own surfaces left out) at each point of `receiver`, lx.
+/// The light of the surfaces (the lamps' own surfaces left out) at each point of `receiver`, lx,
+/// in the receiver's quantity.
 pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress: &dyn Progress) -> Result<Vec<f64>> {
     let system = &result.system;
     let b = &result.solution.radiosity;
     let lamp: Vec<bool> = system.patch_surfaces().iter().map(|&s| result.part_of_lamp[s as usize]).collect();
     let points: Vec<(DVec3, DVec3)> = receiver.points.iter().copied().zip(receiver.normals.iter().copied()).collect();
+    // A cylindrical or vertical quantity is gathered on its vertical planes and combined.
+    let (planes, weights) = quantity::expand(&receiver.quantity, &points);
     let resolution = result.options.receiver_resolution;
-    points
+    planes
         .par_chunks(64)
         .map_init(
             || Hemicube::new(resolution, Weighting::DeltaFormFactor),
@@ -159,7 +163,7 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress
             },
         )
         .collect::<Result<Vec<Vec<f64>>>>()
-        .map(|v| v.concat())
+        .map(|v| quantity::combine(&v.concat(), &weights))
 }
 
 /// The largest front-side illuminance of the surfaces that are not part of a lamp (the top of a

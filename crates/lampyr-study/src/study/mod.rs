@@ -19,7 +19,7 @@ use crate::scene_file::{ReceiverKind, SceneSetup};
 use lampyr::lighting::distance::{photometric_distance, PhotometricDistance};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::{interception, Interception, InterceptionParams};
-use lampyr::lighting::{illuminance_with_errors, IlluminanceParams, LightScene, PointSource, SurfaceSource};
+use lampyr::lighting::{quantity_illuminance, IlluminanceParams, LightScene, PointSource, SurfaceSource};
 use lampyr::photometry::IntensityDistribution;
 use lampyr::progress::Progress;
 use lampyr::{Error, Mesh, Result};
@@ -328,14 +328,16 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     let mut receivers = Vec::new();
     for r in &setup.receivers {
         let started = Instant::now();
-        progress.stage(&format!("illuminance on {}", r.name), r.points.len() as u64);
+        // A cylindrical quantity measures each point on its vertical planes.
+        let planes = (r.points.len() * r.quantity.planes_per_point()) as u64;
+        progress.stage(&format!("illuminance on {}", r.name), planes);
         let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
-        let e = illuminance_with_errors(&scene, &points, &params, progress)?;
+        let e = quantity_illuminance(&scene, &points, &r.quantity, &params, progress)?;
         let estimated_error = e.relative_errors();
         let mut result = receiver_result(r.name.clone(), r.kind, e.values, r.areas.clone(), total_flux)?;
         result.estimated_error = estimated_error;
         if let Some(inter) = &inter {
-            progress.stage(&format!("interreflected light on {}", r.name), r.points.len() as u64);
+            progress.stage(&format!("interreflected light on {}", r.name), planes);
             let indirect = interreflection::gather(inter, r, progress)?;
             let total: Vec<f64> = result.illuminance.iter().zip(&indirect).map(|(d, i)| d + i).collect();
             let direct = result;

@@ -21,6 +21,7 @@ use crate::scene_file::{GridShape, ReceiverSetup};
 use lampyr::geometry::DVec3;
 use lampyr::io::atomic::remove_stale_temporaries;
 use lampyr::io::{write_atomically, write_ply_with_values};
+use lampyr::lighting::Quantity;
 use lampyr::photometry::computed::{luminous_size, today, ComputedLamp};
 use lampyr::{Error, Mesh, MeshBuilder, Result};
 
@@ -119,7 +120,12 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
 
 /// The receiver's points and values as CSV.
 fn receiver_csv(r: &ReceiverResult, setup: &ReceiverSetup, u: &Units) -> String {
-    let quantity = format!("{}_{}", u.illuminance_name(), u.illuminance);
+    // `illuminance_lx`, or `cylindrical_illuminance_lx` and the like for the other quantities.
+    let prefix = match setup.quantity {
+        Quantity::Planar => String::new(),
+        q => format!("{}_", q.name().replace('-', "_")),
+    };
+    let quantity = format!("{prefix}{}_{}", u.illuminance_name(), u.illuminance);
     // With interreflection, a last column holds the direct light alone.
     let (direct_header, direct): (String, Vec<String>) = match &r.direct {
         Some(d) => (format!(",direct_{quantity}"), d.illuminance.iter().map(|e| format!(",{e}")).collect()),

@@ -217,10 +217,13 @@ pub fn report(study: &Study, files: &[String]) -> Value {
     let receivers: Vec<Value> = study
         .receivers
         .iter()
-        .map(|r| {
+        .zip(&study.setup.receivers)
+        .map(|(r, setup)| {
             let mut v = json!({
                 "name": r.name,
                 "kind": format!("{:?}", r.kind).to_lowercase(),
+                "quantity": setup.quantity.name(),
+                "facing": setup.quantity.facing().map(|f| f.to_array().map(num)),
                 "points": r.illuminance.len(),
                 "area_m2": num(r.areas.iter().sum()),
                 k("flux", u.flux): num(r.flux),

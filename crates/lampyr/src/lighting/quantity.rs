@@ -137,6 +137,14 @@ impl Quantity {
         }
     }
 
+    /// How many planes [`Quantity::planes`] gives a point.
+    pub fn planes_per_point(&self) -> usize {
+        match self {
+            Quantity::Planar | Quantity::Vertical { .. } => 1,
+            Quantity::Cylindrical | Quantity::SemiCylindrical { .. } => AZIMUTHS,
+        }
+    }
+
     /// The relative error of the quadrature over [`Quantity::planes`] (0 where there is none).
     pub fn quadrature_error(&self) -> f64 {
         match self {
