@@ -24,6 +24,7 @@
 //!
 //! Relative paths inside a scene are taken from the scene file's folder.
 
+mod array;
 mod default;
 mod generator;
 pub(crate) mod locate;
@@ -115,6 +116,8 @@ impl SceneFile {
             Some(r) => Some(room::build_room(r, cx, &mut surfaces)?),
             None => None,
         };
+        let mut point_sources: Vec<PointSourceSetup> = point_sources.collect::<Result<_>>()?;
+        array::build_arrays(&raw.luminaire_array, cx, room.as_ref(), &mut surfaces, &mut point_sources)?;
         Ok(SceneSetup {
             source: Some(PathBuf::from(&cx.path)),
             seed: raw.settings.seed,
@@ -122,7 +125,7 @@ impl SceneFile {
             room,
             radiosity: raw.radiosity.clone(),
             surfaces,
-            point_sources: point_sources.collect::<Result<_>>()?,
+            point_sources,
             receivers: receivers.collect::<Result<_>>()?,
             analysis: raw.analysis.clone(),
             output: raw.output.clone(),

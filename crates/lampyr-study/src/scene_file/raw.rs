@@ -26,6 +26,8 @@ pub(crate) struct RawScene {
     pub output: OutputOptions,
     pub room: Option<RawRoom>,
     pub radiosity: Option<RadiosityOptions>,
+    #[serde(default)]
+    pub luminaire_array: Vec<super::array::RawLuminaireArray>,
 }
 
 /// `[room]`: a box room seen from inside.

@@ -10,16 +10,26 @@ use lampyr::geometry::DVec3;
 use lampyr::photometry::{read_luminaire, IntensityDistribution};
 use lampyr::Result;
 
-/// The luminous intensity (cd) a checked point source asks for: I uniform, or the file's luminaire
-/// distribution ([`read_luminaire`]), scaled by Φ_asked / Φ_file when `flux_lm` is given.
+/// The luminous intensity (cd) a checked point source asks for: I uniform, or its file's.
 fn distribution(source: &RawPointSource, key: &str, cx: &Context) -> Result<IntensityDistribution> {
+    match &source.photometry {
+        Some(file) => read_distribution(file, source.flux_lm, key, cx),
+        None => IntensityDistribution::uniform(source.intensity_cd.unwrap_or(0.0))
+            .map_err(|e| cx.error(&format!("{key}.intensity_cd"), e.to_string())),
+    }
+}
+
+/// The luminaire distribution of the photometry file `file` ([`read_luminaire`]) of the table at
+/// `key`, scaled by Φ_asked / Φ_file when `flux_lm` is given.
+pub(crate) fn read_distribution(
+    file: &str,
+    flux_lm: Option<f64>,
+    key: &str,
+    cx: &Context,
+) -> Result<IntensityDistribution> {
     let at = |name: &str| format!("{key}.{name}");
-    let Some(file) = &source.photometry else {
-        let intensity = source.intensity_cd.unwrap_or(0.0);
-        return IntensityDistribution::uniform(intensity).map_err(|e| cx.error(&at("intensity_cd"), e.to_string()));
-    };
     let distribution = read_luminaire(&cx.resolve(file)).map_err(|e| cx.error(&at("photometry"), e.to_string()))?;
-    let Some(flux) = source.flux_lm else {
+    let Some(flux) = flux_lm else {
         return Ok(distribution);
     };
     let file_flux = distribution.total_flux();

@@ -38,9 +38,16 @@ pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
         check_receiver(receiver, &format!("receiver[{i}]"), cx)?;
     }
     unique_names(cx, "receiver", scene.receiver.iter().map(|s| s.name.as_str()))?;
+    for (i, a) in scene.luminaire_array.iter().enumerate() {
+        super::array::check_array(a, &format!("luminaire_array[{i}]"), &scene.surface, cx)?;
+    }
+    unique_names(cx, "luminaire_array", scene.luminaire_array.iter().map(|a| a.name.as_str()))?;
     check_totals(scene, cx)?;
     check_emission_kind(scene, cx)?;
-    if scene.point_source.is_empty() && scene.surface.iter().all(|s| s.emit.is_none()) {
+    if scene.point_source.is_empty()
+        && scene.luminaire_array.is_empty()
+        && scene.surface.iter().all(|s| s.emit.is_none())
+    {
         return Err(cx.file_error("nothing emits: give a surface an emit table, or add a point_source"));
     }
     check_analysis(&scene.analysis, cx)?;
