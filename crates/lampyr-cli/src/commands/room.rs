@@ -34,9 +34,18 @@ pub struct Args {
     /// Luminous flux of the lamp's tube, lm.
     #[arg(long, default_value_t = 1500.0)]
     pub flux: f64,
-    /// Height of the middle of the lamp's tube above the floor, m (default: 0.6 m below the ceiling).
+    /// Height of the middle of the lamp's tube above the floor, m (default: 0.6 m below the ceiling);
+    /// in an array, of each luminaire's centre.
     #[arg(long)]
     pub mount_height: Option<f64>,
+    /// A luminaire's photometric file (.ies, .ldt or .TM25RAY) to light the room with instead of
+    /// the spiral lamp, as point sources.
+    #[arg(long)]
+    pub luminaire: Option<PathBuf>,
+    /// Columns × rows of luminaires (`3x2`) spread evenly over the room, each in the middle of its
+    /// share of the floor: the spiral lamp, or the --luminaire.
+    #[arg(long, value_parser = parse_array)]
+    pub array: Option<(usize, usize)>,
     /// Height of the work plane, m.
     #[arg(long, default_value_t = 0.75)]
     pub work_plane: f64,
@@ -64,6 +73,50 @@ pub struct Args {
     pub print_scene: bool,
 }
 
+/// `CxR` (columns × rows), both at least 1.
+fn parse_array(text: &str) -> std::result::Result<(usize, usize), String> {
+    let (c, r) = text.split_once(['x', 'X', '×']).ok_or_else(|| format!("expected COLUMNSxROWS (3x2), got {text:?}"))?;
+    let count = |s: &str| s.trim().parse::<usize>().ok().filter(|&n| n >= 1);
+    match (count(c), count(r)) {
+        (Some(c), Some(r)) => Ok((c, r)),
+        _ => Err(format!("expected two whole numbers of at least 1, COLUMNSxROWS (3x2), got {text:?}")),
+    }
+}
+
+/// The `[[luminaire_array]]` of `args` (none without --array or --luminaire): `surface` names the
+/// repeated surface, `None` for the --luminaire file.
+fn array_toml(args: &Args, l: f64, w: f64, mount: f64) -> Result<String> {
+    let (columns, rows) = args.array.unwrap_or((1, 1));
+    let what = match &args.luminaire {
+        Some(file) => {
+            let path = std::fs::canonicalize(file).map_err(|e| anyhow::anyhow!("--luminaire {}: {e}", file.display()))?;
+            format!("photometry = {}", toml_string(&path.display().to_string()))
+        }
+        None => "surface = \"lamp\"".to_string(),
+    };
+    Ok(format!(
+        "\n[[luminaire_array]]\nname = \"luminaires\"\n{what}\ncolumns = {columns}\nrows = {rows}\n\
+         spacing_m = [{}, {}]\nmounting_height_m = {mount}\n",
+        l / columns as f64,
+        w / rows as f64
+    ))
+}
+
+/// `text` as a TOML basic string.
+fn toml_string(text: &str) -> String {
+    let mut out = String::from("\"");
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
 /// The scene file of `args`.
 pub fn scene_toml(args: &Args) -> Result<String> {
     let [l, w, h] = [args.size[0], args.size[1], args.size[2]];
@@ -83,17 +136,8 @@ pub fn scene_toml(args: &Args) -> Result<String> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.z), b.max(p.z)));
     // Turned about x by 180°, z becomes −z: the tube's middle goes to −(low + high)/2.
     let lift = mount + 0.5 * (low + high);
-    Ok(format!(
-        r#"# A {lamp} spiral lamp of {flux} lm in a {l} m x {w} m x {h} m room, the middle of its tube
-# {mount} m above the floor, with interreflection between all surfaces.
-
-[room]
-size_m = [{l}, {w}, {h}]
-ceiling_reflectance = {c}
-wall_reflectance = {wr}
-floor_reflectance = {f}
-patch_size_m = {p}
-
+    let lamp_block = format!(
+        r#"
 [[surface]]
 name = "lamp"
 generator = {{ kind = "spiral", preset = "{lamp}", segments_around = {seg} }}
@@ -103,7 +147,35 @@ emit = {{ flux_lm = {flux} }}
 [[surface.part]]
 object = "base"
 reflectance = 0.2
+"#,
+        lamp = args.lamp,
+        seg = args.segments_around,
+        flux = args.flux,
+        cx = l / 2.0,
+        cy = w / 2.0,
+    );
+    let (title, light) = match (&args.luminaire, args.array) {
+        (Some(file), array) => {
+            let (c, r) = array.unwrap_or((1, 1));
+            (format!("{c} x {r} luminaires of {}", file.display()), array_toml(args, l, w, mount)?)
+        }
+        (None, Some((c, r))) => {
+            (format!("{c} x {r} {} spiral lamps of {} lm", args.lamp, args.flux), lamp_block + &array_toml(args, l, w, mount)?)
+        }
+        (None, None) => (format!("A {} spiral lamp of {} lm", args.lamp, args.flux), lamp_block),
+    };
+    let title = title.replace('\n', " ");
+    Ok(format!(
+        r#"# {title} in a {l} m x {w} m x {h} m room, {mount} m above
+# the floor, with interreflection between all surfaces.
 
+[room]
+size_m = [{l}, {w}, {h}]
+ceiling_reflectance = {c}
+wall_reflectance = {wr}
+floor_reflectance = {f}
+patch_size_m = {p}
+{light}
 [[receiver]]
 name = "work-plane"
 kind = "grid"
@@ -122,13 +194,10 @@ resolution = {res}
 lamp_resolution = {res}
 device = "{device}"
 "#,
-        lamp = args.lamp,
-        flux = args.flux,
         c = args.ceiling,
         wr = args.walls,
         f = args.floor,
         p = args.patch_size,
-        seg = args.segments_around,
         cx = l / 2.0,
         cy = w / 2.0,
         wp = args.work_plane,
