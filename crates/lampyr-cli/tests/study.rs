@@ -274,21 +274,25 @@ ply = false
 
 #[test]
 fn the_printed_default_scene_reproduces_the_built_in_one_exactly() {
+    // The printed file is the built-in scene's text, and it builds the built-in setup to the last
+    // bit (every field, by its Debug form: f64 prints the shortest decimal that reads back the
+    // same). The study is deterministic, so the reports are the same; running both would take
+    // two default runs.
     let dir = tempfile::tempdir().unwrap();
     let toml = ok(&lampyr(&["run", "--print-default-scene"], dir.path()));
-    std::fs::write(dir.path().join("default.toml"), toml).unwrap();
-    ok(&lampyr(&["run", "--out", "built-in"], dir.path()));
-    ok(&lampyr(&["run", "default.toml", "--out", "printed"], dir.path()));
-    let report = |folder: &str| {
-        let text = std::fs::read_to_string(dir.path().join(folder).join("report.json")).unwrap();
-        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        // All but the scene's name and the timings.
-        let root = v.as_object_mut().unwrap();
-        assert!(root.remove("scene").is_some() && root.remove("timings_s").is_some());
-        v
-    };
-    let (built_in, printed) = (report("built-in"), report("printed"));
-    assert!(built_in == printed, "the reports differ:\n{built_in:#}\n{printed:#}");
+    assert_eq!(toml.trim_end(), lampyr_study::scene_file::DEFAULT_SCENE_TOML.trim_end());
+    let path = dir.path().join("default.toml");
+    std::fs::write(&path, toml).unwrap();
+    let mut printed = lampyr_study::scene_file::SceneFile::read(&path).unwrap().build().unwrap();
+    assert_eq!(printed.source.as_deref(), Some(path.as_path()));
+    printed.source = None;
+    let built_in = lampyr_study::scene_file::SceneSetup::default_scene();
+    let (a, b) = (format!("{printed:?}"), format!("{built_in:?}"));
+    if a != b {
+        let at = a.bytes().zip(b.bytes()).position(|(x, y)| x != y).unwrap_or(a.len().min(b.len()));
+        let window = |s: &str| s[at.saturating_sub(200)..(at + 200).min(s.len())].to_string();
+        panic!("the setups differ at byte {at}:\n{}\n---\n{}", window(&a), window(&b));
+    }
 }
 
 /// A PNG's width, height and RGB pixels, row by row from the top.

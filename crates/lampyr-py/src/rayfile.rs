@@ -128,7 +128,7 @@ impl PyRayFile {
         let tables: Vec<Vec<[f32; 2]>> = h.spectral_tables.clone();
         d.set_item("spectral_tables", tables)?;
         d.set_item("additional_items", h.additional_items.clone())?;
-        d.set_item("additional_text", &h.additional_text)?;
+        d.set_item("additional_text", h.additional_text.trim_end_matches('\0'))?;
         Ok(d)
     }
 

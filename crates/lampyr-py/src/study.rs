@@ -176,6 +176,9 @@ impl PyReceiverReport {
     fn grid(&self) -> Option<&GridShape> {
         self.setup().grid.as_ref()
     }
+    fn planar(&self) -> bool {
+        self.setup().quantity == lampyr::lighting::Quantity::Planar
+    }
 }
 
 #[pymethods]
@@ -245,15 +248,16 @@ impl PyReceiverReport {
     fn estimated_error(&self) -> Option<(f64, f64)> {
         self.result().direct_light_error()
     }
-    /// Flux received, Σ E A, lm.
+    /// Flux received, Σ E A, lm (None where the points measure other than their plane's
+    /// illuminance: a cylindrical or vertical quantity receives no flux of the receiver's area).
     #[getter]
-    fn flux_lm(&self) -> f64 {
-        self.result().flux
+    fn flux_lm(&self) -> Option<f64> {
+        self.planar().then_some(self.result().flux)
     }
-    /// Flux received over the flux the lamp and the point sources emit.
+    /// Flux received over the flux the lamp and the point sources emit (None as for `flux_lm`).
     #[getter]
-    fn utilisation(&self) -> f64 {
-        self.result().utilisation
+    fn utilisation(&self) -> Option<f64> {
+        self.planar().then_some(self.result().utilisation)
     }
     /// (nx, ny) cells of a grid receiver (None for others).
     #[getter]

@@ -115,9 +115,9 @@ def test_a_lamps_rays_carry_its_escaped_flux_and_its_far_field(tmp_path, cli):
     mesh_file = tmp_path / "lamp.ply"
     lamp.save(mesh_file)
     from_file = lampyr.Mesh.load(mesh_file)
-    same = lampyr.lamp_rays(from_file, rays=2000, flux_lm=1000.0, seed=4)
+    same = lampyr.lamp_rays(from_file, rays=2000, flux_lm=1000.0, reflectance=0.3, seed=4)
     out = tmp_path / "cli.TM25RAY"
-    text = cli("rayfile", mesh_file, "--flux", 1000, "--rays", 2000, "--seed", 4, "-o", out)
+    text = cli("rayfile", mesh_file, "--flux", 1000, "--reflectance", 0.3, "--rays", 2000, "--seed", 4, "-o", out)
     assert "2000 rays" in text and "% escape" in text
     assert np.array_equal(lampyr.read_rayfile(out).data, same.data)
 

@@ -59,7 +59,6 @@ fn a_black_lamps_rays_carry_its_far_field() {
     // attempts with p = its share, so its flux has σ = f √(attempts p (1 − p)).
     let f = rays.flux_per_ray;
     let attempts = rays.attempts as f64;
-    let mut worst: f64 = 0.0;
     for c in 0..4 {
         for g in 0..6 {
             let (cs, gs) = ((90.0 * c as f64, 90.0 * (c + 1) as f64), (30.0 * g as f64, 30.0 * (g + 1) as f64));
@@ -76,14 +75,12 @@ fn a_black_lamps_rays_carry_its_far_field() {
             let p = sampled / f / attempts;
             let sigma = f * (attempts * p * (1.0 - p)).sqrt();
             let allowed = QUANTILE * sigma + 3e-3 * reference + 1e-6;
-            worst = worst.max((sampled - reference).abs() / allowed);
             assert!(
                 (sampled - reference).abs() < allowed,
                 "C {cs:?} γ {gs:?}: rays {sampled} lm, far field {reference} lm (σ {sigma})"
             );
         }
     }
-    assert!(worst > 0.0);
 
     // The ray file's own far field (binned every 15°) against the lamp's at the nodes, where the
     // bins are narrow enough that the bin average is within 1 % of the node value for this lamp.

@@ -70,13 +70,18 @@ impl LampArgs {
     /// The lamp mesh, its exitance (after interreflection within it when it reflects or transmits)
     /// and the scene with `blockers`.
     pub fn scene(&self, blockers: &[Mesh]) -> Result<(Mesh, LightScene)> {
+        self.scene_with_seed(blockers, 0)
+    }
+
+    /// [`LampArgs::scene`], the interreflection's rays from the random streams of `seed`.
+    pub fn scene_with_seed(&self, blockers: &[Mesh], seed: u64) -> Result<(Mesh, LightScene)> {
         let mesh = read_mesh(&self.emitter, &self.unit)?;
         let spec = EmitterSpec {
             emission: Emission::Flux(self.flux),
             emit_objects: self.emit_objects.clone(),
             reflectance: PerTriangle::Uniform(self.reflectance),
             transmittance: PerTriangle::Uniform(self.transmittance),
-            interception: InterceptionParams::default(),
+            interception: InterceptionParams { seed, ..Default::default() },
         };
         let emitter = spec.emitter(mesh).map_err(|e| {
             // The option of this command that sets the flux is --flux.

@@ -19,7 +19,8 @@ pub struct Args {
     /// leaves the lamp with a standard error of about Φ √(p(1 − p)/N), p the share that escapes.
     #[arg(long, default_value_t = 1_000_000)]
     pub rays: usize,
-    /// Seed of the sampling: the same seed gives the same file (but for its creation time).
+    /// Seed of the sampling (the rays and the interreflection within the lamp): the same seed gives
+    /// the same file (but for its creation time).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// The light source's name in the file (default: the mesh's).
@@ -44,7 +45,8 @@ pub fn run(args: Args) -> Result<()> {
         memory as f64 / 1e6,
         file_bytes as f64 / 1e6
     );
-    let (mesh, scene) = args.lamp.scene(&[])?;
+    // The seed drives the interreflection's rays and the file's, as Python's `lamp_rays` does.
+    let (mesh, scene) = args.lamp.scene_with_seed(&[], args.seed)?;
     let bar = crate::progress::bar("rays", args.rays as u64);
     let progress = crate::progress::BarProgress(&bar);
     let rays = escaping_rays(&scene, args.rays, args.seed, &progress)?;

@@ -75,7 +75,8 @@ pub struct Args {
 
 /// `CxR` (columns × rows), both at least 1.
 fn parse_array(text: &str) -> std::result::Result<(usize, usize), String> {
-    let (c, r) = text.split_once(['x', 'X', '×']).ok_or_else(|| format!("expected COLUMNSxROWS (3x2), got {text:?}"))?;
+    let (c, r) =
+        text.split_once(['x', 'X', '×']).ok_or_else(|| format!("expected COLUMNSxROWS (3x2), got {text:?}"))?;
     let count = |s: &str| s.trim().parse::<usize>().ok().filter(|&n| n >= 1);
     match (count(c), count(r)) {
         (Some(c), Some(r)) => Ok((c, r)),
@@ -89,7 +90,8 @@ fn array_toml(args: &Args, l: f64, w: f64, mount: f64) -> Result<String> {
     let (columns, rows) = args.array.unwrap_or((1, 1));
     let what = match &args.luminaire {
         Some(file) => {
-            let path = std::fs::canonicalize(file).map_err(|e| anyhow::anyhow!("--luminaire {}: {e}", file.display()))?;
+            let path =
+                std::fs::canonicalize(file).map_err(|e| anyhow::anyhow!("--luminaire {}: {e}", file.display()))?;
             format!("photometry = {}", toml_string(&path.display().to_string()))
         }
         None => "surface = \"lamp\"".to_string(),
@@ -136,6 +138,10 @@ pub fn scene_toml(args: &Args) -> Result<String> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.z), b.max(p.z)));
     // Turned about x by 180°, z becomes −z: the tube's middle goes to −(low + high)/2.
     let lift = mount + 0.5 * (low + high);
+    // An array places each lamp by the centre of its bounding box: that of the whole lamp, base
+    // included, lies (low + high)/2 − (zl + zh)/2 above the tube's middle once turned.
+    let (zl, zh) = mesh.vertices.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.z), b.max(p.z)));
+    let box_above_tube = 0.5 * (low + high) - 0.5 * (zl + zh);
     let lamp_block = format!(
         r#"
 [[surface]]
@@ -160,7 +166,8 @@ reflectance = 0.2
             (format!("{c} x {r} luminaires of {}", file.display()), array_toml(args, l, w, mount)?)
         }
         (None, Some((c, r))) => {
-            (format!("{c} x {r} {} spiral lamps of {} lm", args.lamp, args.flux), lamp_block + &array_toml(args, l, w, mount)?)
+            let array = array_toml(args, l, w, mount + box_above_tube)?;
+            (format!("{c} x {r} {} spiral lamps of {} lm", args.lamp, args.flux), lamp_block + &array)
         }
         (None, None) => (format!("A {} spiral lamp of {} lm", args.lamp, args.flux), lamp_block),
     };

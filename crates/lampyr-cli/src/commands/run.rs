@@ -202,17 +202,24 @@ pub fn run_and_report(
                 q => format!("{} ({})", r.name, q.name()),
             };
             let rows = std::iter::once((name, r)).chain(r.direct.as_deref().map(|d| ("  direct only".to_string(), d)));
+            // Σ E A is a flux only for a plane's own illuminance.
+            let planar = setup.quantity == lampyr::lighting::Quantity::Planar;
             for (name, r) in rows {
+                let (flux, util) = if planar {
+                    (format!("{:.2}", r.flux), format!("{:.4}", r.utilisation))
+                } else {
+                    ("-".to_string(), "-".to_string())
+                };
                 crate::outln!(
-                    "{:<20} {:>8} {:>10.2} {:>10.2} {:>10.2} {:>7.3} {:>10.2} {:>8.4}",
+                    "{:<20} {:>8} {:>10.2} {:>10.2} {:>10.2} {:>7.3} {:>10} {:>8}",
                     name,
                     r.illuminance.len(),
                     r.min,
                     r.mean,
                     r.max,
                     r.uniformity,
-                    r.flux,
-                    r.utilisation
+                    flux,
+                    util
                 );
             }
         }

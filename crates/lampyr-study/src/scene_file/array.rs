@@ -11,40 +11,19 @@
 //! (s_x, s_y) = `spacing_m` and h = `mounting_height_m`: its photometric centre for a file, the
 //! centre of its bounding box for a surface, which is first turned by `rotate_deg` about that
 //! centre. A surface an array repeats is the array's luminaire and takes no part itself. With a
-//! `[room]`, every copy must lie inside it.
-
-use serde::Deserialize;
+//! `[room]`, every copy must lie inside it (on the ceiling counts as inside).
 
 use super::locate::Context;
+use super::raw::{RawLuminaireArray, RawSurface};
 use super::setup::{PointSourceSetup, RoomSetup, SurfaceSetup};
 use super::source::read_distribution;
 use super::surface::rotation;
+use super::validate::MAX_SCENE_CELLS;
 use lampyr::geometry::{DMat4, DVec3};
 use lampyr::Result;
 
 /// Most luminaires one array may hold.
 pub const MAX_ARRAY_LUMINAIRES: usize = 10_000;
-
-/// `[[luminaire_array]]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RawLuminaireArray {
-    pub name: String,
-    /// A photometric file (.ies, .ldt, .TM25RAY), each copy a point source.
-    pub photometry: Option<String>,
-    /// Rescales each copy's distribution to this flux, lm (with `photometry`).
-    pub flux_lm: Option<f64>,
-    /// The name of a `[[surface]]` that emits, each copy a lamp mesh.
-    pub surface: Option<String>,
-    pub rows: usize,
-    pub columns: usize,
-    /// Between columns (along x) and between rows (along y), m.
-    pub spacing_m: [f64; 2],
-    pub centre_m: Option<[f64; 2]>,
-    pub mounting_height_m: f64,
-    #[serde(default)]
-    pub rotate_deg: [f64; 3],
-}
 
 impl RawLuminaireArray {
     /// The centre of each copy, row after row, with its row and column.
@@ -67,12 +46,7 @@ impl RawLuminaireArray {
 }
 
 /// Checks what can be checked without reading files: the keys, counts, spacings and the surface.
-pub(crate) fn check_array(
-    a: &RawLuminaireArray,
-    key: &str,
-    surfaces: &[super::raw::RawSurface],
-    cx: &Context,
-) -> Result<()> {
+pub(crate) fn check_array(a: &RawLuminaireArray, key: &str, surfaces: &[RawSurface], cx: &Context) -> Result<()> {
     let at = |name: &str| format!("{key}.{name}");
     if a.name.trim().is_empty() {
         return Err(cx.error(&at("name"), "must not be empty"));
@@ -134,18 +108,20 @@ pub(crate) fn check_array(
             return Err(cx.error(&format!("{key}.spacing_m[{i}]"), format!("must be positive, got {s}")));
         }
     }
-    let numbers = a.centre_m.iter().flatten().chain([&a.mounting_height_m]).chain(&a.rotate_deg);
-    if let Some(v) = numbers.into_iter().find(|v| !v.is_finite()) {
-        return Err(cx.error(key, format!("centre_m, mounting_height_m and rotate_deg must be finite, got {v}")));
+    let mut numbers: Vec<(String, f64)> = vec![("mounting_height_m".into(), a.mounting_height_m)];
+    numbers.extend(a.centre_m.iter().flatten().enumerate().map(|(i, v)| (format!("centre_m[{i}]"), *v)));
+    numbers.extend(a.rotate_deg.iter().enumerate().map(|(i, v)| (format!("rotate_deg[{i}]"), *v)));
+    if let Some((name, v)) = numbers.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(cx.error(&at(name), format!("must be a finite number, got {v}")));
     }
     Ok(())
 }
 
-/// Whether `p` lies strictly inside the room, within 1e-9 m.
+/// Whether `p` lies inside the room or on its surfaces (a luminaire on the ceiling), within 1e-9 m.
 fn inside(room: &RoomSetup, p: DVec3) -> bool {
     let size = DVec3::new(room.room.length, room.room.width, room.room.height);
     let (low, high) = (room.origin, room.origin + size);
-    (0..3).all(|a| p[a] > low[a] + 1e-9 && p[a] < high[a] - 1e-9)
+    (0..3).all(|a| p[a] >= low[a] - 1e-9 && p[a] <= high[a] + 1e-9)
 }
 
 /// The copies of the arrays: point sources appended to `point_sources`; surfaces repeated in
@@ -187,6 +163,18 @@ pub(crate) fn build_arrays(
             }
         } else if let Some(name) = &a.surface {
             let template = surfaces.iter().find(|s| &s.name == name).expect("checked").clone();
+            let copies = a.rows * a.columns;
+            let triangles = copies.saturating_mul(template.mesh.len());
+            if triangles > MAX_SCENE_CELLS {
+                return Err(cx.error(
+                    &key,
+                    format!(
+                        "{copies} copies of the surface {name:?} ({} triangles each) make {triangles} triangles, \
+                         more than the {MAX_SCENE_CELLS} a scene may have: fewer copies, or a coarser lamp",
+                        template.mesh.len()
+                    ),
+                ));
+            }
             repeated.push(name.clone());
             let bounds = template.mesh.bounds();
             let centre = 0.5 * (bounds.min + bounds.max);
@@ -210,16 +198,12 @@ pub(crate) fn build_arrays(
     }
     surfaces.retain(|s| !repeated.contains(&s.name));
     // Copies are named after their array: no name may be taken twice.
-    for list in [
-        surfaces.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(),
-        point_sources.iter().map(|s| s.name.as_str()).collect(),
-    ] {
-        for (i, n) in list.iter().enumerate() {
-            if list[..i].contains(n) {
-                return Err(
-                    cx.error("luminaire_array", format!("the name {n:?} is taken twice: name the array otherwise"))
-                );
-            }
+    let surface_names = surfaces.iter().map(|s| s.name.as_str());
+    let source_names = point_sources.iter().map(|s| s.name.as_str());
+    for names in [surface_names.collect::<Vec<_>>(), source_names.collect()] {
+        let mut seen = std::collections::HashSet::new();
+        if let Some(n) = names.into_iter().find(|n| !seen.insert(*n)) {
+            return Err(cx.error("luminaire_array", format!("the name {n:?} is taken twice: name the array otherwise")));
         }
     }
     Ok(())

@@ -27,7 +27,7 @@ pub(crate) struct RawScene {
     pub room: Option<RawRoom>,
     pub radiosity: Option<RadiosityOptions>,
     #[serde(default)]
-    pub luminaire_array: Vec<super::array::RawLuminaireArray>,
+    pub luminaire_array: Vec<RawLuminaireArray>,
 }
 
 /// `[room]`: a box room seen from inside.
@@ -343,4 +343,25 @@ impl RawReceiver {
             flip: self.flip.unwrap_or(false),
         }
     }
+}
+
+/// `[[luminaire_array]]` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLuminaireArray {
+    pub name: String,
+    /// A photometric file (.ies, .ldt, .TM25RAY), each copy a point source.
+    pub photometry: Option<String>,
+    /// Rescales each copy's distribution to this flux, lm (with `photometry`).
+    pub flux_lm: Option<f64>,
+    /// The name of a `[[surface]]` that emits, each copy a lamp mesh.
+    pub surface: Option<String>,
+    pub rows: usize,
+    pub columns: usize,
+    /// Between columns (along x) and between rows (along y), m.
+    pub spacing_m: [f64; 2],
+    pub centre_m: Option<[f64; 2]>,
+    pub mounting_height_m: f64,
+    #[serde(default)]
+    pub rotate_deg: [f64; 3],
 }

@@ -580,6 +580,9 @@ fn check_emission_kind(scene: &RawScene, cx: &Context) -> Result<()> {
         let name = if source.intensity_cd.is_some() { "intensity_cd" } else { "photometry" };
         photometric.get_or_insert(format!("point_source[0].{name}"));
     }
+    if let Some(k) = scene.luminaire_array.iter().position(|a| a.photometry.is_some()) {
+        photometric.get_or_insert(format!("luminaire_array[{k}].photometry"));
+    }
     match (photometric, radiometric) {
         (Some(photometric), Some(radiometric)) => Err(cx.error(
             &radiometric,

@@ -238,6 +238,12 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                     },
                 },
             });
+            // Σ E A is a flux only for a plane's own illuminance.
+            let planar = setup.quantity == lampyr::lighting::Quantity::Planar;
+            if !planar {
+                v[k("flux", u.flux)] = Value::Null;
+                v["utilisation"] = Value::Null;
+            }
             // The direct light's estimated error (relative, over the points with light).
             v["estimated_error"] = match r.direct_light_error() {
                 Some((largest, mean)) => json!({ "of": "direct light", "largest": num(largest), "mean": num(mean) }),
@@ -250,6 +256,10 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                     "uniformity": num(d.uniformity),
                     "utilisation": num(d.utilisation),
                 });
+                if !planar {
+                    v["direct"][k("flux", u.flux)] = Value::Null;
+                    v["direct"]["utilisation"] = Value::Null;
+                }
             }
             v
         })

@@ -33,6 +33,7 @@ use super::illuminance::{illuminance_of, Illuminance, IlluminanceParams};
 use super::sources::LightScene;
 use crate::bvh::{offset_ray_origin, Ray};
 use crate::geometry::DVec3;
+use crate::photometry::point_source::intensity_towards;
 use crate::progress::Progress;
 use crate::{Error, Result};
 
@@ -163,26 +164,15 @@ fn cylindrical_quadrature_error() -> f64 {
 }
 
 /// The point sources' light at `x` (of unit normal `normal`) by the quantity's exact kernel, lx.
+/// Shadow rays start just off the point's plane (a grid on a wall does not shade itself).
 fn point_sources(scene: &LightScene, quantity: &Quantity, x: DVec3, normal: DVec3) -> f64 {
+    let origin = offset_ray_origin(x, normal);
     let mut e = 0.0;
-    // A point on a surface looks out from just above it; a point in space from itself.
-    let origin = if *quantity == Quantity::Planar { offset_ray_origin(x, normal) } else { x };
     for s in &scene.point_sources {
-        let to_source = s.position - x;
-        let d2 = to_source.length_squared();
-        if !(d2 > 0.0 && d2.is_finite()) {
+        let Some((intensity, omega, d2)) = intensity_towards(s.position, &s.distribution, s.orientation, x) else {
             continue;
-        }
-        let omega = to_source / d2.sqrt();
-        let w = quantity.kernel(normal, omega);
-        if w <= 0.0 {
-            continue;
-        }
-        let emitted = match s.orientation {
-            Some(r) => r.transpose() * -omega,
-            None => -omega,
         };
-        let value = s.distribution.intensity(emitted) * w / d2;
+        let value = intensity * quantity.kernel(normal, omega) / d2;
         if value > 0.0 && !scene.scene.bvh.any_hit(&Ray { origin, dir: s.position - origin }, 1.0 - 1e-9) {
             e += value;
         }
@@ -211,8 +201,18 @@ pub fn quantity_illuminance(
     let surfaces = illuminance_of(scene, &planes, params, false, progress)?;
     let values = combine(&surfaces.values, &weights);
     let errors = surfaces.errors.map(|errors| {
+        // The quadrature's bound is relative to the value for the cylinder, and to what the half
+        // would receive facing the light, 2/π of the largest vertical illuminance, for the half.
         let q = quantity.quadrature_error();
-        combine(&errors, &weights).iter().zip(&values).map(|(e, v)| e + q * v).collect()
+        let scale: Vec<f64> = match quantity {
+            Quantity::SemiCylindrical { .. } => surfaces
+                .values
+                .chunks(weights.len())
+                .map(|planes| 2.0 / PI * planes.iter().copied().fold(0.0, f64::max))
+                .collect(),
+            _ => values.clone(),
+        };
+        combine(&errors, &weights).iter().zip(&scale).map(|(e, s)| e + q * s).collect()
     });
     let values = values.iter().zip(points).map(|(v, &(x, n))| v + point_sources(scene, quantity, x, n)).collect();
     Ok(Illuminance { values, errors })
@@ -270,6 +270,29 @@ mod tests {
                 let got = quantity_illuminance(&scene, &[(x, DVec3::Z)], &q, &params, &Silent).unwrap().values[0];
                 assert!((got - want).abs() <= 1e-12 * want, "{} at {x}: {got} against {want}", q.name());
             }
+        }
+    }
+
+    #[test]
+    fn a_grid_on_a_wall_does_not_shade_itself() {
+        // A wall in the plane x = 0 facing +x, points on it facing +x, a 1000 cd source at (2, 0.3, 2).
+        let mut wall = crate::primitives::rectangle(4.0, 4.0, 3, 3).unwrap();
+        wall.transform(glam::DMat4::from_rotation_y(std::f64::consts::FRAC_PI_2));
+        let source = PointSource {
+            name: "p".into(),
+            position: DVec3::new(2.0, 0.3, 2.0),
+            distribution: IntensityDistribution::uniform(1000.0).unwrap(),
+            orientation: None,
+        };
+        let scene = LightScene::new(&[], &[&wall], vec![source]).unwrap();
+        let facing = DVec3::X;
+        let params = IlluminanceParams::default();
+        for p in [DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, -0.7, 0.4), DVec3::new(0.0, 0.5, 1.5)] {
+            let d = DVec3::new(2.0, 0.3, 2.0) - p;
+            let want = 1000.0 * d.x / d.length() / d.length_squared();
+            let q = Quantity::Vertical { facing };
+            let got = quantity_illuminance(&scene, &[(p, facing)], &q, &params, &Silent).unwrap().values[0];
+            assert!((got - want).abs() <= 1e-12 * want, "{p}: {got} against {want}");
         }
     }
 

@@ -4,10 +4,11 @@
 //! Each attempt picks a source triangle with probability A_t B_t / Σ A B (B the exitance after the
 //! interreflection, so the light the tube reflects and transmits is in it), a point uniform on it
 //! and a direction from the cosine-weighted hemisphere over its front (a Lambertian emitter), and
-//! traces the ray against the lamp's own triangles; a ray that meets none escapes. Every escaping
-//! ray carries the same flux, Σ A B / attempts, so that the rays' total, Σ A B · escaped /
-//! attempts, estimates the escaped flux Φ_esc without bias, with the binomial standard error
-//! Σ A B √(p (1 − p) / attempts), p = escaped / attempts.
+//! traces the ray against the lamp's own triangles; a ray that meets none escapes. The sampling
+//! stops at the n-th escaping ray, after N attempts, so N is negative-binomial and
+//! p = (n − 1)/(N − 1) estimates the share that escapes without bias. Every ray carries the same
+//! flux, Σ A B · p / n, so that the rays' total Σ A B · p estimates the escaped flux Φ_esc, with
+//! the standard error Σ A B √(p (1 − p) / N).
 //!
 //! Attempts come in blocks of [`BLOCK`], each with its own random stream keyed by the seed and
 //! the block's index, and the rays are kept in block order up to the one that makes the count: the
@@ -26,8 +27,9 @@ use crate::{Error, Result};
 
 /// Attempts of one block.
 pub const BLOCK: usize = 4096;
-/// Most rays one sample may hold (about 2.4 GB of rays in memory, a 1.4 GB ray file).
-pub const MAX_RAYS: usize = 50_000_000;
+/// Most rays one sample may hold (1.7 GB in memory with their ray file, a 560 MB file): the
+/// largest vendor files hold 20 million.
+pub const MAX_RAYS: usize = 20_000_000;
 /// The sampling stops with an error when fewer than this share of the attempts escape.
 pub const MIN_ESCAPE: f64 = 1e-4;
 
@@ -38,7 +40,7 @@ pub struct EscapingRays {
     pub origins: Vec<DVec3>,
     /// Unit directions.
     pub directions: Vec<DVec3>,
-    /// The flux of each ray, lm: Σ A B / attempts.
+    /// The flux of each ray, lm: Σ A B · p / n, p = (n − 1)/(N − 1).
     pub flux_per_ray: f64,
     /// Rays traced, escaping or not.
     pub attempts: u64,
@@ -54,13 +56,14 @@ impl EscapingRays {
 
     /// The standard error of [`EscapingRays::total_flux`], lm.
     pub fn standard_error(&self) -> f64 {
-        let p = self.origins.len() as f64 / self.attempts.max(1) as f64;
+        let p = escape_share(self.origins.len(), self.attempts);
         self.leaving_flux * (p * (1.0 - p) / self.attempts.max(1) as f64).sqrt()
     }
 
-    /// Bytes `rays` rays take in memory, with their ray file.
+    /// Bytes `rays` rays take in memory with their ray file: start and direction (48 bytes), the
+    /// file's 28 and the flux of each (8).
     pub fn memory_bytes(rays: usize) -> u64 {
-        rays as u64 * (2 * std::mem::size_of::<DVec3>() as u64 + 28)
+        rays as u64 * (2 * std::mem::size_of::<DVec3>() as u64 + 28 + 8)
     }
 
     /// These rays as a photometric TM-25 ray file (start points in mm, luminous flux per ray),
@@ -205,7 +208,19 @@ pub fn escaping_rays(scene: &LightScene, rays: usize, seed: u64, progress: &dyn 
             )));
         }
     }
-    Ok(EscapingRays { origins, directions, flux_per_ray: leaving / attempts as f64, attempts, leaving_flux: leaving })
+    let n = origins.len();
+    let flux_per_ray = leaving * escape_share(n, attempts) / n as f64;
+    Ok(EscapingRays { origins, directions, flux_per_ray, attempts, leaving_flux: leaving })
+}
+
+/// The unbiased share of escaping rays when sampling stopped at the `n`-th of `attempts`:
+/// (n − 1)/(N − 1), and 1 when every attempt escaped.
+fn escape_share(n: usize, attempts: u64) -> f64 {
+    if n as u64 >= attempts {
+        1.0
+    } else {
+        (n as f64 - 1.0) / (attempts as f64 - 1.0)
+    }
 }
 
 #[cfg(test)]

@@ -23,23 +23,34 @@ pub fn illuminance_from_point_source(
     receiver: DVec3,
     receiver_normal: DVec3,
 ) -> f64 {
+    let normal = receiver_normal.normalize_or_zero();
+    match intensity_towards(position, distribution, orientation, receiver) {
+        Some((intensity, omega, d2)) if normal != DVec3::ZERO => intensity * omega.dot(normal).max(0.0) / d2,
+        _ => 0.0,
+    }
+}
+
+/// What a point source at `position` sends to `receiver`: the intensity I(R⁻¹ d̂) towards it (cd),
+/// the unit direction ω from the receiver to the source and the distance squared d² (m²); `None`
+/// at the source itself or at a distance that is not finite.
+pub fn intensity_towards(
+    position: DVec3,
+    distribution: &IntensityDistribution,
+    orientation: Option<DMat3>,
+    receiver: DVec3,
+) -> Option<(f64, DVec3, f64)> {
     let offset = receiver - position;
     let distance_squared = offset.length_squared();
-    let normal = receiver_normal.normalize_or_zero();
-    if distance_squared == 0.0 || !distance_squared.is_finite() || normal == DVec3::ZERO {
-        return 0.0;
+    if distance_squared == 0.0 || !distance_squared.is_finite() {
+        return None;
     }
     let towards = offset / distance_squared.sqrt();
-    let cos_incidence = -towards.dot(normal);
-    if cos_incidence <= 0.0 {
-        return 0.0;
-    }
     // The emission direction in the photometric frame: R is a rotation, so R⁻¹ = Rᵀ.
     let local = match orientation {
         Some(rotation) => rotation.transpose() * towards,
         None => towards,
     };
-    distribution.intensity(local) * cos_incidence / distance_squared
+    Some((distribution.intensity(local), -towards, distance_squared))
 }
 
 #[cfg(test)]

@@ -14,9 +14,13 @@
 //! | | 4.7.6 additional text | UTF-32, of the size the header gives |
 //! | | 4.8 ray data | per ray, 4 bytes an item: x y z (mm), kx ky kz, then the items the flags announce, in the order of [`STANDARD_ITEMS`], then the additional items |
 //!
-//! The reader checks every field against the standard's rules and the file's length against the
-//! rays the header announces before it allocates anything for them, so a bad or truncated file
-//! costs no more memory than its size; every error names the file, the byte offset and the field.
+//! The reader checks the fields the standard constrains (the file type, the version, the flags and
+//! their rules, the counts, the spectral tables, the text's encoding, every ray's start,
+//! direction and fluxes) and the file's length against the rays the header announces before it
+//! allocates anything for them, so a bad or truncated file costs about twice its size in memory
+//! at most (its bytes and its rays); every error names the file, the byte offset and the field.
+//! A file read and written back gives the same bytes, but for text after the first NUL of a
+//! description field or an item name (which the standard pads with NULs).
 
 use std::f64::consts::PI;
 use std::io::Write;
@@ -125,7 +129,7 @@ pub struct RayFileHeader {
     pub luminous_flux: f32,
     /// 4.7.1.5: total radiant flux, W (NaN: unknown).
     pub radiant_flux: f32,
-    /// 4.7.1.7: creation date and time, ISO 8601, at most 28 ASCII characters.
+    /// 4.7.1.7: creation date and time, ISO 8601, at most 28 ISO 8859-1 characters.
     pub created: String,
     /// 4.7.1.8: ray start position.
     pub start_position: i32,
@@ -144,7 +148,7 @@ pub struct RayFileHeader {
     pub spectral_tables: Vec<Vec<[f32; 2]>>,
     /// 4.7.5: the additional items' names.
     pub additional_items: Vec<String>,
-    /// 4.7.6.
+    /// 4.7.6, whole: the NULs that pad it included.
     pub additional_text: String,
 }
 
@@ -323,8 +327,8 @@ impl RaySet {
     /// What the writer cannot write, said.
     fn check_for_writing(&self) -> std::result::Result<(), String> {
         let h = &self.header;
-        if h.created.len() > DATE_BYTES || !h.created.is_ascii() {
-            return Err(format!("4.7.1.7: the creation date {:?} must be at most 28 ASCII characters", h.created));
+        if h.created.chars().count() > DATE_BYTES || h.created.chars().any(|c| c as u32 > 0xFF || c == '\0') {
+            return Err(format!("4.7.1.7: the creation date {:?} must be at most 28 ISO 8859-1 characters", h.created));
         }
         for (field, text) in DESCRIPTION_FIELDS.iter().zip(&h.description) {
             if text.chars().count() > DESCRIPTION_CHARS || text.contains('\0') {
@@ -361,8 +365,9 @@ impl RaySet {
         i32s(w, &[h.version, h.creation_method])?;
         f32s(w, &[h.luminous_flux, h.radiant_flux])?;
         w.write_all(&(self.len() as u64).to_le_bytes())?;
-        w.write_all(h.created.as_bytes())?;
-        w.write_all(&[0; DATE_BYTES][h.created.len()..])?;
+        let date: Vec<u8> = h.created.chars().map(|c| c as u8).collect();
+        w.write_all(&date)?;
+        w.write_all(&[0; DATE_BYTES][date.len()..])?;
         i32s(w, &[h.start_position, h.spectral_data])?;
         f32s(w, &[h.single_wavelength, h.min_wavelength, h.max_wavelength])?;
         let text_bytes = 4 * h.additional_text.chars().count();
@@ -533,14 +538,14 @@ impl<'a> Reader<'a> {
         }
     }
 
-    /// `chars` UTF-32 code points, up to the first NUL.
-    fn utf32(&mut self, chars: usize, field: &str) -> Result<String> {
+    /// `chars` UTF-32 code points, up to the first NUL (`whole`: all of them, NULs included).
+    fn utf32(&mut self, chars: usize, field: &str, whole: bool) -> Result<String> {
         let at = self.at;
         let bytes = self.take(4 * chars, field)?;
         let mut text = String::new();
         for (k, word) in bytes.chunks_exact(4).enumerate() {
             let code = u32::from_le_bytes(word.try_into().expect("4 bytes"));
-            if code == 0 {
+            if code == 0 && !whole {
                 break;
             }
             let c = char::from_u32(code).ok_or_else(|| {
@@ -660,7 +665,7 @@ impl<'a> Reader<'a> {
         rule(!known.tristimulus || known.luminous_flux, "the tristimulus flag needs the luminous flux flag")?;
         let mut description: [String; 9] = Default::default();
         for (text, field) in description.iter_mut().zip(DESCRIPTION_FIELDS) {
-            *text = self.utf32(DESCRIPTION_CHARS, &format!("4.7.3 {field}"))?;
+            *text = self.utf32(DESCRIPTION_CHARS, &format!("4.7.3 {field}"), false)?;
         }
         // Counts are checked against the bytes left before anything is allocated for them.
         let left = |r: &Self| r.bytes.len() - r.at;
@@ -715,9 +720,10 @@ impl<'a> Reader<'a> {
             ));
         }
         let additional_items = (0..additional)
-            .map(|k| self.utf32(ITEM_NAME_CHARS, &format!("4.7.5 name of additional item {}", k + 1)))
+            .map(|k| self.utf32(ITEM_NAME_CHARS, &format!("4.7.5 name of additional item {}", k + 1), false))
             .collect::<Result<Vec<_>>>()?;
-        let additional_text = self.utf32(text_bytes / 4, "4.7.6 additional text")?;
+        // The text block is kept whole: writers pad it with NULs to 32 bytes, and it is written back so.
+        let additional_text = self.utf32(text_bytes / 4, "4.7.6 additional text", true)?;
 
         let header = RayFileHeader {
             version,
