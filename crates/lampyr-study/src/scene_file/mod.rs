@@ -84,6 +84,9 @@ impl SceneFile {
         let cx = Context::new(text, path.as_ref());
         let raw: RawScene = toml::from_str(text).map_err(|e| cx.toml_error(text, &e))?;
         validate::validate(&raw, &cx)?;
+        for (i, a) in raw.luminaire_array.iter().enumerate() {
+            array::check_array(a, &format!("luminaire_array[{i}]"), &raw.surface, &cx)?;
+        }
         Ok(SceneFile { cx, raw })
     }
 

@@ -6,7 +6,6 @@ use super::raw::RawReceiver;
 use super::setup::DEFAULT_RECEIVER_SUBDIVISIONS;
 use super::setup::{GridShape, ReceiverKind, ReceiverSetup};
 use super::surface::place_shape;
-use super::validate::receiver_quantity;
 use lampyr::geometry::{triangle_area, triangle_cross, DMat4, DVec3};
 use lampyr::lighting::Quantity;
 use lampyr::primitives::geodesic_sphere;
@@ -142,6 +141,20 @@ pub(crate) fn sphere_receiver(
     mesh.transform(DMat4::from_translation(centre));
     mesh.name = name.to_string();
     Ok(mesh_receiver(name, ReceiverKind::Sphere, mesh, occludes))
+}
+
+/// What a receiver's points measure (`quantity`, `facing`), checked.
+pub(crate) fn receiver_quantity(r: &RawReceiver, key: &str, cx: &Context) -> Result<Quantity> {
+    if let Some(f) = r.facing {
+        if let Some(i) = f.iter().position(|v| !v.is_finite()) {
+            return Err(cx.error(&format!("{key}.facing[{i}]"), format!("must be a finite number, got {}", f[i])));
+        }
+    }
+    let name = r.quantity.as_deref().unwrap_or("planar");
+    Quantity::new(name, r.facing.map(lampyr::geometry::DVec3::from_array)).map_err(|m| {
+        let at = if m.contains("facing") { "facing" } else { "quantity" };
+        cx.error(&format!("{key}.{at}"), m)
+    })
 }
 
 /// Builds a checked receiver.

@@ -6,13 +6,12 @@
 
 use super::locate::Context;
 use super::raw::{GeneratorKind, RawGenerator, RawPointSource, RawReceiver, RawScene, RawSurface, RawTransform, Shape};
-use super::receiver::{grid_cells, grid_frame, MAX_RECEIVER_POINTS};
+use super::receiver::{grid_cells, grid_frame, receiver_quantity, MAX_RECEIVER_POINTS};
 use super::setup::{
     AnalysisOptions, ReceiverKind, DEFAULT_RECEIVER_SUBDIVISIONS, DEFAULT_SEGMENTS, DEFAULT_SUBDIVISIONS,
     MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 use lampyr::lamp::MAX_SEGMENTS_AROUND;
-use lampyr::lighting::Quantity;
 use lampyr::photometry::file::{PhotometryFormat, FORMATS};
 use lampyr::Result;
 
@@ -38,9 +37,6 @@ pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
         check_receiver(receiver, &format!("receiver[{i}]"), cx)?;
     }
     unique_names(cx, "receiver", scene.receiver.iter().map(|s| s.name.as_str()))?;
-    for (i, a) in scene.luminaire_array.iter().enumerate() {
-        super::array::check_array(a, &format!("luminaire_array[{i}]"), &scene.surface, cx)?;
-    }
     unique_names(cx, "luminaire_array", scene.luminaire_array.iter().map(|a| a.name.as_str()))?;
     check_totals(scene, cx)?;
     check_emission_kind(scene, cx)?;
@@ -456,18 +452,6 @@ fn check_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Resul
         positive(cx, &format!("{key}.flux_lm"), flux)?;
     }
     Ok(())
-}
-
-/// What a receiver's points measure (`quantity`, `facing`), checked.
-pub(crate) fn receiver_quantity(r: &RawReceiver, key: &str, cx: &Context) -> Result<Quantity> {
-    if let Some(f) = r.facing {
-        finite(cx, &format!("{key}.facing"), &f)?;
-    }
-    let name = r.quantity.as_deref().unwrap_or("planar");
-    Quantity::new(name, r.facing.map(lampyr::geometry::DVec3::from_array)).map_err(|m| {
-        let at = if m.contains("facing") { "facing" } else { "quantity" };
-        cx.error(&format!("{key}.{at}"), m)
-    })
 }
 
 fn check_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<()> {
