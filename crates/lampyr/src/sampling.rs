@@ -60,6 +60,16 @@ pub fn invert_cosine_hemisphere(d: DVec3) -> [f64; 2] {
     invert_concentric_disk([d.x, d.y])
 }
 
+/// A uniform point on the triangle (a, b, c) from `u` in \[0, 1\]²: the square folded onto the
+/// triangle along its diagonal (u + v > 1 maps to (1 − u, 1 − v)).
+pub fn sample_triangle([a, b, c]: [DVec3; 3], u: [f64; 2]) -> DVec3 {
+    let [mut u, mut v] = u;
+    if u + v > 1.0 {
+        (u, v) = (1.0 - u, 1.0 - v);
+    }
+    a + (b - a) * u + (c - a) * v
+}
+
 /// The shape (columns, rows) of a stratification grid of `n` cells, as square as divides `n`:
 /// columns is the largest divisor of `n` not above √n (so 4096 gives 64 × 64, 1000 gives 25 × 40,
 /// a prime p gives 1 × p).

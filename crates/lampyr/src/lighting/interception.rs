@@ -26,7 +26,7 @@ use crate::bvh::{offset_ray_origin, Bvh, Ray};
 use crate::geometry::{orthonormal_basis, DVec3};
 use crate::progress::Progress;
 use crate::rng::{hash_words, Pcg32};
-use crate::sampling::{sample_cosine_hemisphere, stratified_grid_shape};
+use crate::sampling::{sample_cosine_hemisphere, sample_triangle, stratified_grid_shape};
 use crate::{Error, Result};
 
 /// Parameters of the interception analysis.
@@ -273,12 +273,7 @@ fn patch_rays(
         let pick = ((r as f64 + rng.next_f64()) / k as f64) * area;
         let i = cumulative.partition_point(|&c| c < pick).min(tris.len() - 1);
         let t = tris[i] as usize;
-        let [a, b, c] = triangles[t];
-        let (mut u, mut v) = (rng.next_f64(), rng.next_f64());
-        if u + v > 1.0 {
-            (u, v) = (1.0 - u, 1.0 - v);
-        }
-        let x = a + (b - a) * u + (c - a) * v;
+        let x = sample_triangle(triangles[t], [rng.next_f64(), rng.next_f64()]);
         let n = g.normals[t];
         if n == DVec3::ZERO {
             continue;
@@ -379,12 +374,7 @@ mod tests {
         }
         let mut rng = Pcg32::from_key(99);
         let point_on = |t: usize, rng: &mut Pcg32| {
-            let [a, b, c] = triangles[t];
-            let (mut u, mut v) = (rng.next_f64(), rng.next_f64());
-            if u + v > 1.0 {
-                (u, v) = (1.0 - u, 1.0 - v);
-            }
-            a + (b - a) * u + (c - a) * v
+            crate::sampling::sample_triangle(triangles[t], [rng.next_f64(), rng.next_f64()])
         };
         let mut escaped = 0;
         for _ in 0..photons {

@@ -22,7 +22,7 @@ use crate::geometry::{orthonormal_basis, DVec3};
 use crate::photometry::tm25::{now_iso8601, LuminousRays, RaySet};
 use crate::progress::Progress;
 use crate::rng::{hash_words, Pcg32};
-use crate::sampling::sample_cosine_hemisphere;
+use crate::sampling::{sample_cosine_hemisphere, sample_triangle};
 use crate::{Error, Result};
 
 /// Attempts of one block.
@@ -150,12 +150,7 @@ pub fn escaping_rays(scene: &LightScene, rays: usize, seed: u64, progress: &dyn 
             let pick = rng.next_f64() * leaving;
             let t = cumulative.partition_point(|&c| c <= pick).min(weights.len() - 1);
             // A zero-weight triangle cannot be picked: partition_point passes over it.
-            let [a, b, c] = triangles[t];
-            let (mut u, mut v) = (rng.next_f64(), rng.next_f64());
-            if u + v > 1.0 {
-                (u, v) = (1.0 - u, 1.0 - v);
-            }
-            let x = a + (b - a) * u + (c - a) * v;
+            let x = sample_triangle(triangles[t], [rng.next_f64(), rng.next_f64()]);
             let n = g.normals[t];
             let local = sample_cosine_hemisphere([rng.next_f64(), rng.next_f64()]);
             let (t1, t2) = orthonormal_basis(n);
