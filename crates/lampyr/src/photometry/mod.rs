@@ -6,7 +6,7 @@
 //! - [`ies`]: IES LM-63-2019 writer; reader of LM-63-2019, -2002, -1995 and -1991 files.
 //! - [`eulumdat`]: EULUMDAT (.ldt) writer and reader.
 //! - [`point_source`]: E = I cos θ / d² from a point source with a distribution.
-//! - [`file`]: a luminaire's distribution from a file of any of these formats.
+//! - [`file`](mod@file): a luminaire's distribution from a file of any of these formats.
 //! - [`tm25`]: IES TM-25 ray files, read and written, and the far field of their rays.
 //! - [`computed`]: the IES and EULUMDAT files of a lamp lampyr computed, alike from every command.
 //!
