@@ -23,6 +23,7 @@ pub mod device;
 pub mod error;
 pub mod formfactor;
 pub mod geometry;
+pub mod glare;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod io;
