@@ -47,6 +47,9 @@ enum Command {
     /// transmittance included), as an IES TM-25 ray file for optical design programs.
     #[command(allow_negative_numbers = true)]
     Rayfile(commands::rayfile::Args),
+    /// A luminaire's UGR table (CIE 190: 19 standard rooms, five sets of reflectances, seen
+    /// crosswise and endwise) from its IES or EULUMDAT file.
+    Ugr(commands::ugr::Args),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     #[command(allow_negative_numbers = true)]
     ViewFactor(commands::view_factor::Args),
@@ -83,6 +86,7 @@ fn main() -> ExitCode {
         Command::Illuminance(args) => commands::emitter::run_illuminance(args),
         Command::Photometry(args) => commands::emitter::run_photometry(args),
         Command::Rayfile(args) => commands::rayfile::run(args),
+        Command::Ugr(args) => commands::ugr::run(args),
         Command::ViewFactor(args) => commands::view_factor::run(args),
         Command::ViewFactorMatrix(args) => commands::matrix::run(args),
         Command::Validate(args) => commands::validate::run(args),

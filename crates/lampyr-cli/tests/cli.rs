@@ -249,13 +249,16 @@ fn every_command_that_writes_checks_its_output_before_any_work() {
     let (lamp, cube, under) = (square.to_str().unwrap(), cube.to_str().unwrap(), file.join("out"));
     let under = under.to_str().unwrap();
     let (ies, csv, obj) = (format!("{under}.ies"), format!("{under}.csv"), format!("{under}.obj"));
-    let commands: [Vec<&str>; 5] = [
+    let ldt = ugr_sample(11);
+    let ldt = ldt.to_str().unwrap();
+    let commands: [Vec<&str>; 6] = [
         // The default scene computes for many seconds before it writes.
         vec!["run", "-o", under],
         vec!["room", "-o", under],
         vec!["photometry", lamp, "--flux", "100", "-o", &ies],
         vec!["view-factor-matrix", cube, "-o", &csv],
         vec!["lamp", "spiral", "--preset", "23W", "-o", &obj],
+        vec!["ugr", ldt, "-o", &csv],
     ];
     for args in commands {
         let start = std::time::Instant::now();
@@ -404,4 +407,44 @@ fn the_readme_shows_the_real_error_and_git_ignores_the_default_outputs() {
     for folder in ["lampyr-out/", "lampyr-room/"] {
         assert!(ignored.lines().any(|l| l == folder), ".gitignore lacks {folder}");
     }
+}
+
+fn ugr_sample(n: usize) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../lampyr/tests/data/ugr/sample_{n:02}.ldt"))
+}
+
+#[test]
+fn ugr_prints_a_luminaires_table_and_writes_it_as_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("table.csv");
+    let file = ugr_sample(11);
+    let out = lampyr(&["ugr", file.to_str().unwrap(), "-o", csv.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("UGR table of sample_11 (CIE 190; 650 lm from each luminaire"), "{text}");
+    // Relux prints 13.2 and 14.8 too for the 4H × 8H room at 70/50/20, crosswise and endwise.
+    let row = text.lines().find(|l| l.starts_with("4H × 8H")).expect("the 4H × 8H row");
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells[3], "13.2", "{row}");
+    assert_eq!(cells[8], "14.8", "{row}");
+    let written = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(written.lines().count(), 20);
+    assert!(written.lines().nth(11).unwrap().starts_with("4,8,13.19,"), "{written}");
+    // The same numbers as JSON.
+    let v = json(&lampyr(&["ugr", file.to_str().unwrap(), "--json"]));
+    assert_eq!(v["rooms"].as_array().unwrap().len(), 19);
+    let cell = v["rooms"][10]["ugr"][0].as_f64().unwrap();
+    assert!((cell - 13.2).abs() < 0.05, "{cell}");
+    assert_eq!(v["columns"][5], "endwise 70/50/20");
+    // A file without a luminous area, a spacing that fits no room: errors that say so.
+    let point = dir.path().join("point.ies");
+    std::fs::write(&point, "IESNA:LM-63-2002\nTILT=NONE\n1 1000 1 3 1 1 2 0 0 0\n1 1 100\n0 45 90\n0\n100 100 50\n")
+        .unwrap();
+    let out = lampyr(&["ugr", point.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("point.ies") && err.contains("luminous opening") && err.contains("is a point"), "{err}");
+    let out = lampyr(&["ugr", file.to_str().unwrap(), "--spacing-to-height", "0.3"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("spacing-to-height ratio 0.3 must divide every standard room"), "{err}");
 }

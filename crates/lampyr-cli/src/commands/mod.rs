@@ -8,6 +8,7 @@ pub mod rayfile;
 pub mod room;
 pub mod run;
 pub mod sweep;
+pub mod ugr;
 pub mod validate;
 pub mod view_factor;
 

@@ -7,19 +7,22 @@
 //! - [`ugr`]: UGR = 8 log₁₀[(0.25 / L_b) Σ L² ω / p²] and each luminaire's term.
 //! - [`standard_room`]: CIE 190's rooms, arrays and background luminance.
 //! - [`table`]: the UGR table of a luminaire.
+//! - [`mod@file`]: a luminaire's photometry and luminous area from its IES or EULUMDAT file.
 //!
 //! Units: luminance cd/m², solid angle sr, intensity cd, lengths m.
 
+pub mod file;
 pub mod luminous;
 pub mod position;
 pub mod standard_room;
 pub mod table;
 pub mod ugr;
 
+pub use file::{read_glare_luminaire, GlareFile};
 pub use luminous::LuminousShape;
 pub use position::ViewFrame;
 pub use standard_room::{
     FirstLanding, Reflectances, RoomSize, StandardRoom, Viewing, STANDARD_REFLECTANCES, STANDARD_ROOMS,
 };
-pub use table::{ugr_table, UgrTable, STANDARD_SPACING_TO_HEIGHT};
+pub use table::{reflectance_label, ugr_table, UgrTable, STANDARD_SPACING_TO_HEIGHT};
 pub use ugr::{unified_glare_rating, GlareLuminaire, GlareTerm};

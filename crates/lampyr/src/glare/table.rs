@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use super::luminous::LuminousShape;
 use super::position::ViewFrame;
-use super::standard_room::{StandardRoom, Viewing, STANDARD_REFLECTANCES, STANDARD_ROOMS};
+use super::standard_room::{Reflectances, StandardRoom, Viewing, STANDARD_REFLECTANCES, STANDARD_ROOMS};
 use super::ugr::{unified_glare_rating, GlareLuminaire};
 use crate::geometry::DVec3;
 use crate::photometry::IntensityDistribution;
@@ -80,4 +80,80 @@ pub fn ugr_table(
         row
     });
     Ok(UgrTable { spacing_to_height, rows: rows.collect() })
+}
+
+impl UgrTable {
+    /// The column headings: "crosswise 70/50/20" … "endwise 30/30/20" (reflectances as
+    /// ceiling/walls/floor in per cent).
+    pub fn column_names() -> Vec<String> {
+        let mut names = Vec::with_capacity(10);
+        for viewing in ["crosswise", "endwise"] {
+            for r in STANDARD_REFLECTANCES {
+                names.push(format!("{viewing} {}", reflectance_label(r)));
+            }
+        }
+        names
+    }
+
+    /// The table as CSV: a heading line, then one line a room (its X and Y in H, then the ten
+    /// ratings to 0.01; empty where no luminaire is seen).
+    pub fn to_csv(&self) -> String {
+        let mut out = format!("x_over_h,y_over_h,{}\n", Self::column_names().join(","));
+        for (size, row) in STANDARD_ROOMS.iter().zip(&self.rows) {
+            out.push_str(&format!("{},{}", size.across, size.along));
+            for v in row {
+                match v {
+                    Some(v) => out.push_str(&format!(",{v:.2}")),
+                    None => out.push(','),
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// "70/50/20": ceiling, walls and floor reflectances in per cent.
+pub fn reflectance_label(r: Reflectances) -> String {
+    let pct = |x: f64| (100.0 * x).round() as i64;
+    format!("{}/{}/{}", pct(r.ceiling), pct(r.walls), pct(r.floor))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::glare::LuminousShape;
+
+    #[test]
+    fn a_table_has_its_rooms_and_columns_and_refuses_what_it_cannot_rate() {
+        let d = IntensityDistribution::from_fn(crate::photometry::Symmetry::Rotational, 90.0, 5.0, |_, g| {
+            if g < 90.0 {
+                1000.0 * g.to_radians().cos()
+            } else {
+                0.0
+            }
+        })
+        .unwrap();
+        let shape = LuminousShape::Rectangle { length: 0.6, width: 0.6, sides: [0.0; 4] };
+        let t = ugr_table(&d, shape, 1.0).unwrap();
+        assert_eq!(t.rows.len(), 19);
+        // A rotationally symmetric luminaire with a square opening rates the same both ways.
+        for row in &t.rows {
+            for k in 0..5 {
+                assert!((row[k].unwrap() - row[5 + k].unwrap()).abs() < 1e-9, "{row:?}");
+            }
+            // Darker walls and ceiling: a darker background, more glare.
+            assert!(row[1] > row[0] && row[4] > row[3], "{row:?}");
+        }
+        let csv = t.to_csv();
+        let lines: Vec<_> = csv.lines().collect();
+        assert_eq!(lines.len(), 20);
+        assert_eq!(lines[0].split(',').nth(2), Some("crosswise 70/50/20"));
+        assert_eq!(lines[0].split(',').nth(11), Some("endwise 30/30/20"));
+        assert!(lines[19].starts_with("12,8,"), "{}", lines[19]);
+        let e = ugr_table(&d, shape, 0.4).unwrap_err().to_string();
+        assert!(e.contains("spacing-to-height ratio 0.4"), "{e}");
+        let up = d.scaled(0.0);
+        assert!(ugr_table(&up, shape, 0.25).unwrap_err().to_string().contains("no light downwards"));
+    }
 }
