@@ -7,10 +7,12 @@
 //! - [`ugr`]: UGR = 8 log₁₀[(0.25 / L_b) Σ L² ω / p²] and each luminaire's term.
 //! - [`standard_room`]: CIE 190's rooms, arrays and background luminance.
 //! - [`table`]: the UGR table of a luminaire.
+//! - [`background`]: the background luminance in a box room by CIE 190's flux transfer.
 //! - [`mod@file`]: a luminaire's photometry and luminous area from its IES or EULUMDAT file.
 //!
 //! Units: luminance cd/m², solid angle sr, intensity cd, lengths m.
 
+pub mod background;
 pub mod file;
 pub mod luminous;
 pub mod position;
@@ -18,6 +20,7 @@ pub mod standard_room;
 pub mod table;
 pub mod ugr;
 
+pub use background::{room_background_luminance, RoomLuminaire};
 pub use file::{read_glare_luminaire, GlareFile};
 pub use luminous::LuminousShape;
 pub use position::ViewFrame;

@@ -185,28 +185,9 @@ impl StandardRoom {
         total
     }
 
-    /// The transfer factors (T_FW, T_WW − 1, T_CW): the flux that reaches the walls after one
-    /// reflection or more, per lumen first landing on the floor, the walls or the ceiling.
+    /// The transfer factors of the room ([`transfer_factors`]).
     pub fn transfer_factors(&self, rho: Reflectances) -> [f64; 3] {
-        let h = EYE_TO_LUMINAIRES;
-        let (floor_area, wall_area) = (self.width * self.length, self.wall_area());
-        let f_fc = Geometry::ParallelRectangles { a: self.width, b: self.length, c: h }.closed_form();
-        let f_fw = 1.0 - f_fc;
-        let f_wf = floor_area * f_fw / wall_area;
-        let f_ww = 1.0 - 2.0 * f_wf;
-        // Surfaces floor, walls, ceiling; F[i][j] the form factor from i to j.
-        let f = [[0.0, f_fw, f_fc], [f_wf, f_ww, f_wf], [f_fc, f_fw, 0.0]];
-        let r = [rho.floor, rho.walls, rho.ceiling];
-        // The flux arriving on each surface, Φ_j = Φ0_j + Σ_i ρ_i F_ij Φ_i: (I − Mᵀ) Φ = Φ0 with
-        // M_ij = ρ_i F_ij. Each array below is a column of I − Mᵀ, that is a row of I − M.
-        let a = DMat3::from_cols_array_2d(&[
-            [1.0 - r[0] * f[0][0], -r[0] * f[0][1], -r[0] * f[0][2]],
-            [-r[1] * f[1][0], 1.0 - r[1] * f[1][1], -r[1] * f[1][2]],
-            [-r[2] * f[2][0], -r[2] * f[2][1], 1.0 - r[2] * f[2][2]],
-        ]);
-        let inverse = a.inverse();
-        let on_walls = |first: DVec3| (inverse * first).y;
-        [on_walls(DVec3::X), on_walls(DVec3::Y) - 1.0, on_walls(DVec3::Z)]
+        transfer_factors(self.width, self.length, EYE_TO_LUMINAIRES, rho)
     }
 
     /// Where the array's light lands first, lm: the floor, the walls and the ceiling.
@@ -224,6 +205,32 @@ impl StandardRoom {
         let e_wid = (first.floor * t_fw + first.walls * t_ww + first.ceiling * t_cw) / self.wall_area();
         e_wid / PI
     }
+}
+
+/// The transfer factors (T_FW, T_WW − 1, T_CW) of a room `width` × `length` whose walls rise
+/// `height` from the floor cavity (the reference plane) to the ceiling cavity (the luminaires'
+/// plane): the flux that reaches the walls after one reflection or more, per lumen first landing
+/// on the floor, the walls or the ceiling. Each surface is one, of uniform radiosity, as CIE 190
+/// takes them.
+pub fn transfer_factors(width: f64, length: f64, height: f64, rho: Reflectances) -> [f64; 3] {
+    let (floor_area, wall_area) = (width * length, 2.0 * height * (width + length));
+    let f_fc = Geometry::ParallelRectangles { a: width, b: length, c: height }.closed_form();
+    let f_fw = 1.0 - f_fc;
+    let f_wf = floor_area * f_fw / wall_area;
+    let f_ww = 1.0 - 2.0 * f_wf;
+    // Surfaces floor, walls, ceiling; F[i][j] the form factor from i to j.
+    let f = [[0.0, f_fw, f_fc], [f_wf, f_ww, f_wf], [f_fc, f_fw, 0.0]];
+    let r = [rho.floor, rho.walls, rho.ceiling];
+    // The flux arriving on each surface, Φ_j = Φ0_j + Σ_i ρ_i F_ij Φ_i: (I − Mᵀ) Φ = Φ0 with
+    // M_ij = ρ_i F_ij. Each array below is a column of I − Mᵀ, that is a row of I − M.
+    let a = DMat3::from_cols_array_2d(&[
+        [1.0 - r[0] * f[0][0], -r[0] * f[0][1], -r[0] * f[0][2]],
+        [-r[1] * f[1][0], 1.0 - r[1] * f[1][1], -r[1] * f[1][2]],
+        [-r[2] * f[2][0], -r[2] * f[2][1], 1.0 - r[2] * f[2][2]],
+    ]);
+    let inverse = a.inverse();
+    let on_walls = |first: DVec3| (inverse * first).y;
+    [on_walls(DVec3::X), on_walls(DVec3::Y) - 1.0, on_walls(DVec3::Z)]
 }
 
 /// The flux an array of luminaires sends straight to a room's floor, walls and ceiling, lm.
