@@ -443,7 +443,7 @@ fn ugr_prints_a_luminaires_table_and_writes_it_as_csv() {
     let out = lampyr(&["ugr", point.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("point.ies") && err.contains("luminous opening") && err.contains("is a point"), "{err}");
+    assert!(err.contains("point.ies: gives no luminous area") && err.contains("luminous opening"), "{err}");
     let out = lampyr(&["ugr", file.to_str().unwrap(), "--spacing-to-height", "0.3"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("spacing-to-height ratio 0.3 must divide every standard room"), "{err}");

@@ -22,14 +22,14 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if !(args.spacing_to_height > 0.0) {
+    if args.spacing_to_height.is_nan() || args.spacing_to_height <= 0.0 {
         bail!("--spacing-to-height must be above 0, got {}", args.spacing_to_height);
     }
     if let Some(out) = &args.output {
         super::check_output_file(out)?;
     }
-    let luminaire = read_glare_luminaire(&args.file)?;
-    let table = ugr_table(&luminaire.distribution, luminaire.shape, args.spacing_to_height)?;
+    let (luminaire, shape) = read_glare_luminaire(&args.file)?;
+    let table = ugr_table(&luminaire.distribution, shape, args.spacing_to_height)?;
     if let Some(out) = &args.output {
         write_atomically(out, table.to_csv().as_bytes())?;
     }

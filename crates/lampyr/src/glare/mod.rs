@@ -7,6 +7,7 @@
 //! - [`ugr`]: UGR = 8 log₁₀[(0.25 / L_b) Σ L² ω / p²] and each luminaire's term.
 //! - [`standard_room`]: CIE 190's rooms, arrays and background luminance.
 //! - [`table`]: the UGR table of a luminaire.
+//! - [`observer`]: each luminaire's term for an observer in a scene, lamp meshes included.
 //! - [`background`]: the background luminance in a box room by CIE 190's flux transfer.
 //! - [`mod@file`]: a luminaire's photometry and luminous area from its IES or EULUMDAT file.
 //!
@@ -15,14 +16,16 @@
 pub mod background;
 pub mod file;
 pub mod luminous;
+pub mod observer;
 pub mod position;
 pub mod standard_room;
 pub mod table;
 pub mod ugr;
 
 pub use background::{room_background_luminance, RoomLuminaire};
-pub use file::{read_glare_luminaire, GlareFile};
+pub use file::{read_glare_luminaire, read_luminaire_with_area, GlareFile, NO_LUMINOUS_AREA};
 pub use luminous::LuminousShape;
+pub use observer::{lamp_terms, point_source_terms, Observer};
 pub use position::ViewFrame;
 pub use standard_room::{
     FirstLanding, Reflectances, RoomSize, StandardRoom, Viewing, STANDARD_REFLECTANCES, STANDARD_ROOMS,
