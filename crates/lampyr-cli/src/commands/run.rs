@@ -224,6 +224,17 @@ pub fn run_and_report(
             }
         }
     }
+    for o in &study.observers {
+        let ugr = o.ugr.map_or("no luminaire in view".to_string(), |u| format!("UGR {u:.1}"));
+        let most = o.seen.first().map_or(String::new(), |s| format!(", most from {}", s.name));
+        crate::outln!(
+            "observer {:<11} {ugr} (background {:.1} cd/m², {}; {} luminaires seen{most})",
+            o.setup.name,
+            o.background_luminance,
+            o.background_source.name(),
+            o.seen.len()
+        );
+    }
     let seconds: f64 = study.timings.iter().map(|t| t.1).sum();
     crate::outln!("{} files in {} ({seconds:.1} s): {}", files.len(), out.display(), files.join(", "));
     Ok(())

@@ -149,7 +149,7 @@ pub(crate) fn build_arrays(
         let key = format!("luminaire_array[{k}]");
         let turn = rotation(a.rotate_deg);
         if let Some(file) = &a.photometry {
-            let distribution = read_distribution(file, a.flux_lm, &key, cx)?;
+            let (distribution, luminous_area) = read_distribution(file, a.flux_lm, &key, cx)?;
             for (r, c, p) in a.positions(room) {
                 if let Some(room) = room.filter(|room| !inside(room, p)) {
                     return Err(outside(&key, r, c, p, room, "stands at"));
@@ -159,6 +159,7 @@ pub(crate) fn build_arrays(
                     position: p,
                     distribution: distribution.clone(),
                     rotation: turn,
+                    luminous_area,
                 });
             }
         } else if let Some(name) = &a.surface {

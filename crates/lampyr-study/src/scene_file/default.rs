@@ -87,6 +87,7 @@ impl SceneSetup {
             surfaces: vec![surface],
             point_sources: Vec::new(),
             receivers: vec![grid_receiver("work-plane", grid, false)],
+            observers: Vec::new(),
             analysis: AnalysisOptions { c_step_deg: 15.0, ..AnalysisOptions::default() },
             output: OutputOptions::default(),
         }

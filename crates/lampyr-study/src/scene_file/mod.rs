@@ -28,6 +28,7 @@ mod array;
 mod default;
 mod generator;
 pub(crate) mod locate;
+mod observer;
 mod raw;
 mod receiver;
 mod room;
@@ -43,8 +44,9 @@ pub use default::DEFAULT_SCENE_TOML;
 pub(crate) use receiver::grid_frame;
 pub use receiver::{grid_spacing_m, MAX_RECEIVER_POINTS};
 pub use setup::{
-    AnalysisOptions, Emission, GridShape, IlluminanceMethod, OutputOptions, PointSourceSetup, RadiosityOptions,
-    ReceiverKind, ReceiverSetup, RoomSetup, SceneSetup, SurfaceSetup, MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
+    AnalysisOptions, Emission, GridShape, IlluminanceMethod, ObserverSetup, OutputOptions, PointSourceSetup,
+    RadiosityOptions, ReceiverKind, ReceiverSetup, RoomSetup, SceneSetup, SurfaceSetup, MAX_RAYS_PER_PATCH,
+    MAX_RESOLUTION,
 };
 pub use validate::{MAX_GENERATED_CELLS, MAX_SCENE_CELLS, MAX_SCENE_POINTS};
 
@@ -87,6 +89,9 @@ impl SceneFile {
         for (i, a) in raw.luminaire_array.iter().enumerate() {
             array::check_array(a, &format!("luminaire_array[{i}]"), &raw.surface, &cx)?;
         }
+        for (i, o) in raw.observer.iter().enumerate() {
+            observer::check_observer(o, &format!("observer[{i}]"), &raw, &cx)?;
+        }
         Ok(SceneFile { cx, raw })
     }
 
@@ -121,6 +126,8 @@ impl SceneFile {
         };
         let mut point_sources: Vec<PointSourceSetup> = point_sources.collect::<Result<_>>()?;
         array::build_arrays(&raw.luminaire_array, cx, room.as_ref(), &mut surfaces, &mut point_sources)?;
+        let observers =
+            observer::build_observers(&raw.observer, cx, radiometric, room.as_ref(), &surfaces, &point_sources)?;
         Ok(SceneSetup {
             source: Some(PathBuf::from(&cx.path)),
             seed: raw.settings.seed,
@@ -130,6 +137,7 @@ impl SceneFile {
             surfaces,
             point_sources,
             receivers: receivers.collect::<Result<_>>()?,
+            observers,
             analysis: raw.analysis.clone(),
             output: raw.output.clone(),
         })

@@ -28,6 +28,18 @@ pub(crate) struct RawScene {
     pub radiosity: Option<RadiosityOptions>,
     #[serde(default)]
     pub luminaire_array: Vec<RawLuminaireArray>,
+    #[serde(default)]
+    pub observer: Vec<RawObserver>,
+}
+
+/// `[[observer]]`: an eye whose discomfort glare (UGR) is rated.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawObserver {
+    pub name: String,
+    pub position_m: [f64; 3],
+    pub line_of_sight: [f64; 3],
+    pub background_luminance_cd_m2: Option<f64>,
 }
 
 /// `[room]`: a box room seen from inside.

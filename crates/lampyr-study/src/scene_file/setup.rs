@@ -26,6 +26,7 @@ pub struct SceneSetup {
     pub surfaces: Vec<SurfaceSetup>,
     pub point_sources: Vec<PointSourceSetup>,
     pub receivers: Vec<ReceiverSetup>,
+    pub observers: Vec<ObserverSetup>,
     pub analysis: AnalysisOptions,
     pub output: OutputOptions,
     /// The box room whose surfaces ("ceiling", "walls", "floor") close the surfaces, if any.
@@ -151,6 +152,21 @@ pub struct PointSourceSetup {
     pub distribution: IntensityDistribution,
     /// Rotation R taking the photometric frame into the world: R = R_z R_y R_x of `rotate_deg`.
     pub rotation: DMat3,
+    /// The luminous area its photometry file gives (none for a uniform source or a ray file).
+    pub luminous_area: Option<lampyr::glare::LuminousShape>,
+}
+
+/// `[[observer]]` as built: an eye whose discomfort glare is rated (UGR, CIE 117).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObserverSetup {
+    pub name: String,
+    /// The eye, m.
+    pub eye: DVec3,
+    /// The line of sight and the vertical of the view.
+    pub view: lampyr::glare::ViewFrame,
+    /// The background luminance the scene states, cd/m²; else it comes from the radiosity solve
+    /// or the room.
+    pub background_luminance: Option<f64>,
 }
 
 /// What kind of receiver.

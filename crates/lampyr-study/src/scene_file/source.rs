@@ -7,45 +7,56 @@ use super::raw::RawPointSource;
 use super::setup::PointSourceSetup;
 use super::surface::rotation;
 use lampyr::geometry::DVec3;
-use lampyr::photometry::{read_luminaire, IntensityDistribution};
+use lampyr::glare::{read_luminaire_with_area, LuminousShape};
+use lampyr::photometry::IntensityDistribution;
 use lampyr::Result;
 
-/// The luminous intensity (cd) a checked point source asks for: I uniform, or its file's.
-fn distribution(source: &RawPointSource, key: &str, cx: &Context) -> Result<IntensityDistribution> {
+/// The luminous intensity (cd) a checked point source asks for, I uniform or its file's, with the
+/// luminous area its file gives.
+fn distribution(
+    source: &RawPointSource,
+    key: &str,
+    cx: &Context,
+) -> Result<(IntensityDistribution, Option<LuminousShape>)> {
     match &source.photometry {
         Some(file) => read_distribution(file, source.flux_lm, key, cx),
         None => IntensityDistribution::uniform(source.intensity_cd.unwrap_or(0.0))
+            .map(|d| (d, None))
             .map_err(|e| cx.error(&format!("{key}.intensity_cd"), e.to_string())),
     }
 }
 
-/// The luminaire distribution of the photometry file `file` ([`read_luminaire`]) of the table at
-/// `key`, scaled by Φ_asked / Φ_file when `flux_lm` is given.
+/// The luminaire distribution of the photometry file `file` ([`lampyr::photometry::read_luminaire`])
+/// of the table at `key`, scaled by Φ_asked / Φ_file when `flux_lm` is given, with the luminous
+/// area the file gives.
 pub(crate) fn read_distribution(
     file: &str,
     flux_lm: Option<f64>,
     key: &str,
     cx: &Context,
-) -> Result<IntensityDistribution> {
+) -> Result<(IntensityDistribution, Option<LuminousShape>)> {
     let at = |name: &str| format!("{key}.{name}");
-    let distribution = read_luminaire(&cx.resolve(file)).map_err(|e| cx.error(&at("photometry"), e.to_string()))?;
+    let read = read_luminaire_with_area(&cx.resolve(file)).map_err(|e| cx.error(&at("photometry"), e.to_string()))?;
+    let (distribution, shape) = (read.distribution, read.shape);
     let Some(flux) = flux_lm else {
-        return Ok(distribution);
+        return Ok((distribution, shape));
     };
     let file_flux = distribution.total_flux();
     if !(file_flux > 0.0 && file_flux.is_finite()) {
         return Err(cx.error(&at("flux_lm"), format!("cannot rescale {file:?}: its distribution gives {file_flux} lm")));
     }
-    Ok(distribution.scaled(flux / file_flux))
+    Ok((distribution.scaled(flux / file_flux), shape))
 }
 
 /// Builds a checked point source.
 pub(crate) fn build_point_source(source: &RawPointSource, key: &str, cx: &Context) -> Result<PointSourceSetup> {
+    let (distribution, luminous_area) = distribution(source, key, cx)?;
     Ok(PointSourceSetup {
         name: source.name.clone(),
         position: DVec3::from_array(source.position_m),
-        distribution: distribution(source, key, cx)?,
+        distribution,
         rotation: rotation(source.rotate_deg),
+        luminous_area,
     })
 }
 

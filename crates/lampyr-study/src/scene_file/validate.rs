@@ -38,6 +38,7 @@ pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
     }
     unique_names(cx, "receiver", scene.receiver.iter().map(|s| s.name.as_str()))?;
     unique_names(cx, "luminaire_array", scene.luminaire_array.iter().map(|a| a.name.as_str()))?;
+    unique_names(cx, "observer", scene.observer.iter().map(|o| o.name.as_str()))?;
     check_totals(scene, cx)?;
     check_emission_kind(scene, cx)?;
     if scene.point_source.is_empty()

@@ -130,12 +130,22 @@ pub fn solve_scene(
 /// The light of the surfaces (the lamps' own surfaces left out) at each point of `receiver`, lx,
 /// in the receiver's quantity.
 pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress: &dyn Progress) -> Result<Vec<f64>> {
-    let system = &result.system;
-    let b = &result.solution.radiosity;
-    let lamp: Vec<bool> = system.patch_surfaces().iter().map(|&s| result.part_of_lamp[s as usize]).collect();
     let points: Vec<(DVec3, DVec3)> = receiver.points.iter().copied().zip(receiver.normals.iter().copied()).collect();
     // A cylindrical or vertical quantity is gathered on its vertical planes and combined.
     let (planes, weights) = quantity::expand(&receiver.quantity, &points);
+    gather_planar(result, &planes, progress).map(|v| quantity::combine(&v, &weights))
+}
+
+/// The light of the surfaces (the lamps' own surfaces left out) on the plane of each
+/// `(point, unit normal)`, lx.
+pub fn gather_planar(
+    result: &InterreflectionResult,
+    planes: &[(DVec3, DVec3)],
+    progress: &dyn Progress,
+) -> Result<Vec<f64>> {
+    let system = &result.system;
+    let b = &result.solution.radiosity;
+    let lamp: Vec<bool> = system.patch_surfaces().iter().map(|&s| result.part_of_lamp[s as usize]).collect();
     let resolution = result.options.receiver_resolution;
     planes
         .par_chunks(64)
@@ -163,7 +173,7 @@ pub fn gather(result: &InterreflectionResult, receiver: &ReceiverSetup, progress
             },
         )
         .collect::<Result<Vec<Vec<f64>>>>()
-        .map(|v| quantity::combine(&v.concat(), &weights))
+        .map(|v| v.concat())
 }
 
 /// The largest front-side illuminance of the surfaces that are not part of a lamp (the top of a

@@ -6,6 +6,7 @@
 //! (tube reflectance and transmittance), and the point sources. Interreflection between the lamp and
 //! the other surfaces is not part of this study; every other surface only blocks.
 
+pub mod glare;
 pub mod grid_view;
 pub mod interreflection;
 pub mod names;
@@ -106,6 +107,8 @@ pub struct Study {
     pub intensity: Option<IntensityResult>,
     pub distance: Option<PhotometricDistance>,
     pub receivers: Vec<ReceiverResult>,
+    /// The observers' glare ratings.
+    pub observers: Vec<glare::ObserverResult>,
     /// Flux of the point sources, ∮ I dω, lm.
     pub point_source_flux: f64,
     /// Seconds each stage took.
@@ -347,6 +350,18 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         receivers.push(result);
         timings.push((format!("illuminance_{}", r.name), started.elapsed().as_secs_f64()));
     }
+    // Glare at the observers.
+    let started = Instant::now();
+    let mut lamps = Vec::new();
+    let mut first = 0;
+    for (s, _) in setup.surfaces.iter().zip(&is_source).filter(|(_, &src)| src) {
+        lamps.push((s.name.clone(), first..first + s.mesh.len()));
+        first += s.mesh.len();
+    }
+    let observers = glare::rate_observers(&setup, &mut scene, &lamps, inter.as_ref(), &params, progress)?;
+    if !observers.is_empty() {
+        timings.push(("glare".to_string(), started.elapsed().as_secs_f64()));
+    }
     if progress.cancelled() {
         return Err(Error::Cancelled);
     }
@@ -359,6 +374,7 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         intensity,
         distance,
         receivers,
+        observers,
         point_source_flux,
         timings,
         interreflection: inter,

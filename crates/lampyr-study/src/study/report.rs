@@ -266,6 +266,40 @@ pub fn report(study: &Study, files: &[String]) -> Value {
         .collect();
     root.insert("receivers".into(), Value::Array(receivers));
 
+    // Glare at the observers.
+    if !study.observers.is_empty() {
+        let observers: Vec<Value> = study
+            .observers
+            .iter()
+            .map(|o| {
+                let total: f64 = o.seen.iter().map(|s| s.term.weight()).sum();
+                let seen: Vec<Value> = o
+                    .seen
+                    .iter()
+                    .map(|s| {
+                        json!({
+                            "name": s.name,
+                            "luminance_cd_m2": num(s.term.luminance),
+                            "solid_angle_sr": num(s.term.solid_angle),
+                            "position_index": num(s.term.position_index),
+                            "share": num(s.term.weight() / total),
+                        })
+                    })
+                    .collect();
+                json!({
+                    "name": o.setup.name,
+                    "position_m": o.setup.eye.to_array().map(num),
+                    "line_of_sight": o.setup.view.sight.to_array().map(num),
+                    "ugr": o.ugr.map_or(Value::Null, num),
+                    "background_luminance_cd_m2": num(o.background_luminance),
+                    "background_from": o.background_source.name(),
+                    "luminaires_seen": seen,
+                })
+            })
+            .collect();
+        root.insert("observers".into(), Value::Array(observers));
+    }
+
     // Interreflection and the energy balance.
     if let Some(inter) = &study.interreflection {
         let r = &inter.solution;

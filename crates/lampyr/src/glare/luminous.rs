@@ -61,6 +61,24 @@ impl LuminousShape {
         }
     }
 
+    /// The radius of the smallest sphere about the photometric centre that holds the shape, m
+    /// (the centre taken at the middle of the shape).
+    pub fn radius(&self) -> f64 {
+        match *self {
+            LuminousShape::Rectangle { length, width, sides } => {
+                let h = sides.iter().copied().fold(0.0, f64::max);
+                0.5 * (length * length + width * width + h * h).sqrt()
+            }
+            LuminousShape::Ellipse { length, width, height } => {
+                0.5 * (length.max(width).powi(2) + height * height).sqrt()
+            }
+            LuminousShape::Ellipsoid { length, width, height } => 0.5 * length.max(width).max(height),
+            LuminousShape::HorizontalCylinder { diameter, length, .. } => {
+                0.5 * (length * length + diameter * diameter).sqrt()
+            }
+        }
+    }
+
     /// The shape of an IES file's luminous opening (LM-63-2019, Table 1), or `None` for a point
     /// (all zero). Shapes the table does not list are refused, naming `path`.
     pub fn from_ies(opening: &LuminousOpening, path: &Path) -> Result<Option<Self>> {
@@ -154,6 +172,8 @@ mod tests {
         assert!(close(h.projected_area(direction(0.0, 90.0)), PI * 0.0025));
         assert!(close(h.projected_area(direction(90.0, 90.0)), 0.12));
         assert!(close(h.projected_area(DVec3::NEG_Z), 0.12));
+        assert!(close(b.radius(), 0.5 * 1.26f64.sqrt()));
+        assert!(close(sphere.radius(), 0.1));
     }
 
     #[test]
