@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod errors;
 mod formfactor;
+mod glare;
 mod lamp;
 mod lighting;
 mod mesh;
@@ -35,6 +36,7 @@ fn _lampyr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     mesh::register(m)?;
     formfactor::register(m)?;
+    glare::register(m)?;
     lamp::register(m)?;
     lighting::register(m)?;
     photometry::register(m)?;

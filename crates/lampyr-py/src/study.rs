@@ -445,6 +445,16 @@ impl PyReport {
     fn files(&self) -> Vec<String> {
         self.files.clone()
     }
+    /// The observers' glare ratings (`[[observer]]`), as in report.json: a list of dicts with
+    /// name, position_m, line_of_sight, ugr (None where no luminaire is seen),
+    /// background_luminance_cd_m2, background_from ("given", "radiosity" or "room flux transfer
+    /// (CIE 190)") and luminaires_seen (each one's name, luminance_cd_m2, solid_angle_sr,
+    /// position_index and share of the sum, the largest first); empty without observers.
+    #[getter]
+    fn observers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let section = report(&self.study, &self.files).get("observers").cloned().unwrap_or(serde_json::json!([]));
+        py.import("json")?.call_method1("loads", (section.to_string(),))
+    }
     /// The report as `lampyr run` writes it into report.json, as a dict.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text = report(&self.study, &self.files).to_string();

@@ -12,6 +12,7 @@
 - Photometric files: ``IesFile`` (LM-63), ``LdtFile`` (EULUMDAT), ``read_photometry``,
   ``write_photometry``, ``IntensityDistribution``; IES TM-25 ray files: ``lamp_rays`` (the rays
   that leave a lamp), ``read_rayfile``, ``write_rayfile`` → ``RayFile`` (numpy arrays).
+- Glare: ``ugr_table`` (a luminaire's UGR table, CIE 190); observers' UGR in ``Report.observers``.
 - Scenes and the main job: ``load_scene``, ``parse_scene``, ``default_scene``, ``run`` → ``Report``.
 - Design studies: ``sweep`` (a study file's variants) and ``batch`` (many scene files), on every
   core or on a Dask cluster (``client=``, ``pip install 'lampyr[dask]'``) → ``SweepResult``.
@@ -69,6 +70,7 @@ from ._lampyr import (
     rectangle,
     run,
     self_interception,
+    ugr_table,
     validate,
     view_factor,
     view_factor_matrix,
@@ -143,6 +145,7 @@ __all__ = [
     "straight_tube",
     "sweep",
     "u_tube_lamp",
+    "ugr_table",
     "validate",
     "view_factor",
     "view_factor_matrix",

@@ -461,6 +461,13 @@ def write_photometry(
 ) -> None: ...
 def ies_required_keywords() -> list[str]: ...
 
+# Glare -------------------------------------------------------------------------------------------
+
+def ugr_table(path: _Path, spacing_to_height: float = 0.25) -> dict:
+    """A luminaire's UGR table (CIE 190) from its .ies or .ldt file: ``values`` (19, 10) ndarray
+    (NaN where no luminaire is seen), ``rooms``, ``columns``, ``flux_lm``, ``spacing_to_height``,
+    ``luminaire``."""
+
 # Ray files (IES TM-25) ---------------------------------------------------------------------------
 
 _Floats32 = npt.NDArray[np.float32]
@@ -689,6 +696,9 @@ class Report:
     @property
     def radiosity(self) -> Optional[dict]:
         """With interreflection: the solver, residual, iterations, convergence, memory and timings."""
+    @property
+    def observers(self) -> list[dict]:
+        """The observers' UGR, background luminance and the luminaires each sees (report.json's)."""
     def patch_radiosity(self) -> Optional[Tuple[list[str], _Floats, _Floats]]:
         """With interreflection: (surface name, B lm/m², area m²) of every patch's front side."""
     def write(self, folder: _Path) -> list[str]: ...
