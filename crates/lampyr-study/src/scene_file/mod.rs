@@ -178,8 +178,8 @@ mod tests {
         blocks
     }
 
-    /// The files the examples of `docs/scene.md` refer to: a 1200 mm × 600 mm desk top and a
-    /// uniform 100 cd IES file.
+    /// The files the examples of `docs/scene.md` refer to: a 1200 mm × 600 mm desk top, a
+    /// uniform 100 cd IES file and a 600 mm square panel's.
     fn write_fixtures(dir: &Path) {
         let desk = "o top\nv -600 -300 0\nv 600 -300 0\nv 600 300 0\nv -600 300 0\nf 1 2 3 4\n";
         std::fs::write(dir.join("desk.obj"), desk).unwrap();
@@ -188,6 +188,8 @@ mod tests {
             ies.set_keyword(keyword, "lampyr test");
         }
         ies.write(dir.join("downlight.ies")).unwrap();
+        ies.opening = lampyr::photometry::ies::LuminousOpening::rectangle(0.6, 0.6);
+        ies.write(dir.join("panel.ies")).unwrap();
     }
 
     #[test]
