@@ -206,3 +206,35 @@ fn the_gpu_gives_the_cpus_room_and_without_an_adapter_the_cpu_takes_over_with_a_
     }
     assert!(f(&g["energy"]["balance_relative_error"]).abs() < 1e-6);
 }
+
+#[test]
+fn an_observer_in_a_room_is_rated_for_glare_against_the_rooms_interreflected_light() {
+    let dir = tempfile::tempdir().unwrap();
+    let panel = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lampyr/tests/data/ugr/sample_11.ldt");
+    let panel = panel.to_str().unwrap();
+    let mut args = vec!["room", "--size", "4", "4", "2.8", "--resolution", "32", "--patch-size", "0.5"];
+    args.extend(["--luminaire", panel, "--array", "2x2", "--mount-height", "2.8"]);
+    args.extend(["--observer", "2", "0.3", "1.2", "-o", "out"]);
+    let v = report(&args, dir.path());
+    let o = &v["observers"][0];
+    assert_eq!(o["name"], "observer");
+    assert_eq!(o["background_from"], "radiosity");
+    assert_eq!(o["line_of_sight"], serde_json::json!([0.0, 1.0, 0.0]));
+    // The near row (y = 1 m) stands 1.6 m above the eye only 0.7 m ahead: H/R 2.3, beyond CIE 117's
+    // field (1.9), so only the far row counts, and the rating is one a lit office can have.
+    let seen: Vec<&str> =
+        o["luminaires_seen"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(seen.len(), 2, "{o}");
+    assert!(seen.iter().all(|n| n.starts_with("luminaires[1,")), "{seen:?}");
+    let ugr = f(&o["ugr"]);
+    assert!(ugr > 5.0 && ugr < 30.0, "{ugr}");
+    let out = lampyr(&args, dir.path());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(&format!("observer observer    UGR {ugr:.1} (background")), "{text}");
+    // The scene file it wrote says the same.
+    let scene = std::fs::read_to_string(dir.path().join("out/room.toml")).unwrap();
+    assert!(
+        scene.contains("[[observer]]\nname = \"observer\"\nposition_m = [2, 0.3, 1.2]\nline_of_sight = [0, 1, 0]"),
+        "{scene}"
+    );
+}

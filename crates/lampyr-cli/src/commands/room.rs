@@ -35,7 +35,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1500.0)]
     pub flux: f64,
     /// Height of the middle of the lamp's tube above the floor, m (default: 0.6 m below the ceiling);
-    /// in an array, of each luminaire's centre.
+    /// in an array, of each luminaire's centre. A --luminaire may sit on the ceiling.
     #[arg(long)]
     pub mount_height: Option<f64>,
     /// A luminaire's photometric file (.ies, .ldt or .TM25RAY) to light the room with instead of
@@ -46,6 +46,12 @@ pub struct Args {
     /// share of the floor: the spiral lamp, or the --luminaire.
     #[arg(long, value_parser = parse_array)]
     pub array: Option<(usize, usize)>,
+    /// An observer whose discomfort glare (UGR, docs/glare.md) is rated: the eye's x, y and z, m.
+    #[arg(long, num_args = 3, value_names = ["X", "Y", "Z"])]
+    pub observer: Option<Vec<f64>>,
+    /// The observer's line of sight (not vertical).
+    #[arg(long, num_args = 3, value_names = ["DX", "DY", "DZ"], default_values_t = [0.0, 1.0, 0.0])]
+    pub sight: Vec<f64>,
     /// Height of the work plane, m.
     #[arg(long, default_value_t = 0.75)]
     pub work_plane: f64,
@@ -123,8 +129,10 @@ fn toml_string(text: &str) -> String {
 pub fn scene_toml(args: &Args) -> Result<String> {
     let [l, w, h] = [args.size[0], args.size[1], args.size[2]];
     let mount = args.mount_height.unwrap_or(h - 0.6);
+    // A photometric luminaire may sit on the ceiling (recessed); a lamp hangs below it.
+    let on_ceiling = args.luminaire.is_some() && mount == h;
     anyhow::ensure!(
-        mount > 0.0 && mount < h,
+        mount > 0.0 && (mount < h || on_ceiling),
         "--mount-height {mount} m must lie between the floor and the ceiling ({h} m)"
     );
     // Hang the lamp base-up with the middle of its tube at the mount height.
@@ -172,6 +180,13 @@ reflectance = 0.2
         (None, None) => (format!("A {} spiral lamp of {} lm", args.lamp, args.flux), lamp_block),
     };
     let title = title.replace('\n', " ");
+    let observer = match &args.observer {
+        Some(eye) => format!(
+            "\n[[observer]]\nname = \"observer\"\nposition_m = [{}, {}, {}]\nline_of_sight = [{}, {}, {}]\n",
+            eye[0], eye[1], eye[2], args.sight[0], args.sight[1], args.sight[2]
+        ),
+        None => String::new(),
+    };
     Ok(format!(
         r#"# {title} in a {l} m x {w} m x {h} m room, {mount} m above
 # the floor, with interreflection between all surfaces.
@@ -189,7 +204,7 @@ kind = "grid"
 centre_m = [{cx}, {cy}, {wp}]
 normal = [0, 0, 1]
 size_m = [{l}, {w}]
-
+{observer}
 [analysis]
 intensity = false
 maintenance_factor = {mf}
