@@ -49,6 +49,7 @@ enum Command {
     Rayfile(commands::rayfile::Args),
     /// A luminaire's UGR table (CIE 190: 19 standard rooms, five sets of reflectances, seen
     /// crosswise and endwise) from its IES or EULUMDAT file.
+    #[command(allow_negative_numbers = true)]
     Ugr(commands::ugr::Args),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     #[command(allow_negative_numbers = true)]

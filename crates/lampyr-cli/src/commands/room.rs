@@ -237,6 +237,16 @@ pub fn run(args: Args) -> Result<()> {
         anyhow::ensure!((0.0..=1.0).contains(&value), "{option} is a reflectance between 0 and 1, got {value}");
     }
     anyhow::ensure!(args.flux.is_finite() && args.flux > 0.0, "--flux must be positive, got {} lm", args.flux);
+    match &args.observer {
+        Some(eye) => {
+            for (option, v) in [("--observer", eye), ("--sight", &args.sight)] {
+                anyhow::ensure!(v.iter().all(|x| x.is_finite()), "{option} takes three finite numbers, got {v:?}");
+            }
+        }
+        None => {
+            anyhow::ensure!(args.sight == [0.0, 1.0, 0.0], "--sight is the line of sight of an --observer: give one")
+        }
+    }
     let text = scene_toml(&args)?;
     if args.print_scene {
         crate::outln!("{}", text.trim_end());

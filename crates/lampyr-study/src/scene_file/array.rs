@@ -159,7 +159,7 @@ pub(crate) fn build_arrays(
                     position: p,
                     distribution: distribution.clone(),
                     rotation: turn,
-                    luminous_area,
+                    luminous_area: luminous_area.clone(),
                 });
             }
         } else if let Some(name) = &a.surface {

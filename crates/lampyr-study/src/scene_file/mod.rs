@@ -126,8 +126,7 @@ impl SceneFile {
         };
         let mut point_sources: Vec<PointSourceSetup> = point_sources.collect::<Result<_>>()?;
         array::build_arrays(&raw.luminaire_array, cx, room.as_ref(), &mut surfaces, &mut point_sources)?;
-        let observers =
-            observer::build_observers(&raw.observer, cx, radiometric, room.as_ref(), &surfaces, &point_sources)?;
+        let observers = observer::build_observers(raw, cx, radiometric, room.as_ref(), &surfaces, &point_sources)?;
         Ok(SceneSetup {
             source: Some(PathBuf::from(&cx.path)),
             seed: raw.settings.seed,

@@ -59,54 +59,63 @@ pub(crate) fn check_observer(o: &RawObserver, key: &str, scene: &RawScene, cx: &
     Ok(())
 }
 
+/// The key a point source was given at: its `[[point_source]]`, or the array it is a copy of.
+fn source_key(raw: &RawScene, index: usize, source: &PointSourceSetup) -> String {
+    if let Some(p) = raw.point_source.get(index) {
+        let what = if p.photometry.is_some() { "photometry" } else { "intensity_cd" };
+        return format!("point_source[{index}].{what}");
+    }
+    let array = raw.luminaire_array.iter().position(|a| source.name.starts_with(&format!("{}[", a.name)));
+    array.map_or_else(|| "observer".to_string(), |k| format!("luminaire_array[{k}].photometry"))
+}
+
 /// Builds the observers once the luminaires are known: every point source must give a luminous
-/// area, and no eye may be inside a luminaire or outside the room.
+/// area, and no eye may be inside a luminaire (its luminous shape, or a lamp mesh's bounding
+/// box) or outside the room (on its surfaces counts as inside).
 pub(crate) fn build_observers(
-    raw: &[RawObserver],
+    raw: &RawScene,
     cx: &Context,
     radiometric: bool,
     room: Option<&RoomSetup>,
     surfaces: &[SurfaceSetup],
     point_sources: &[PointSourceSetup],
 ) -> Result<Vec<ObserverSetup>> {
-    if raw.is_empty() {
+    if raw.observer.is_empty() {
         return Ok(Vec::new());
     }
     if radiometric {
         return Err(cx.error("observer", "UGR is photometric, and this scene emits radiant flux (W)"));
     }
-    if let Some(p) = point_sources.iter().find(|p| p.luminous_area.is_none()) {
+    if let Some((k, p, why)) =
+        point_sources.iter().enumerate().find_map(|(k, p)| p.luminous_area.as_ref().err().map(|why| (k, p, why)))
+    {
         return Err(cx.error(
-            "observer",
-            format!("the point source {:?} {NO_LUMINOUS_AREA}; a uniform intensity_cd has none", p.name),
+            &source_key(raw, k, p),
+            format!("the point source {:?} cannot be rated for glare: {why}, and {NO_LUMINOUS_AREA}", p.name),
         ));
     }
-    let mut out = Vec::with_capacity(raw.len());
-    for (i, o) in raw.iter().enumerate() {
-        let key = format!("observer[{i}]");
+    let mut out = Vec::with_capacity(raw.observer.len());
+    for (i, o) in raw.observer.iter().enumerate() {
+        let key = format!("observer[{i}].position_m");
         let eye = DVec3::from_array(o.position_m);
         for p in point_sources {
-            let r = p.luminous_area.map_or(0.0, |s| s.radius());
-            if eye.distance(p.position) <= r {
-                return Err(cx.error(
-                    &format!("{key}.position_m"),
-                    format!("the eye is inside the luminaire {:?} (within {r:.3} m of its centre)", p.name),
-                ));
+            let Ok(shape) = &p.luminous_area else { continue };
+            if shape.contains(p.rotation.transpose() * (eye - p.position)) {
+                return Err(cx.error(&key, format!("the eye is inside the luminaire {:?} (its luminous area)", p.name)));
             }
         }
         for s in surfaces.iter().filter(|s| s.emission.is_some()) {
             let b = s.mesh.bounds();
             if (0..3).all(|a| eye[a] >= b.min[a] && eye[a] <= b.max[a]) {
-                return Err(cx.error(
-                    &format!("{key}.position_m"),
-                    format!("the eye is inside the lamp {:?} (within its bounding box)", s.name),
-                ));
+                return Err(
+                    cx.error(&key, format!("the eye is inside the lamp {:?} (within its bounding box)", s.name))
+                );
             }
         }
         if let Some(room) = room {
             let high = room.origin + DVec3::new(room.room.length, room.room.width, room.room.height);
-            if (0..3).any(|a| eye[a] <= room.origin[a] || eye[a] >= high[a]) {
-                return Err(cx.error(&format!("{key}.position_m"), "the eye is outside the room"));
+            if (0..3).any(|a| eye[a] < room.origin[a] - 1e-9 || eye[a] > high[a] + 1e-9) {
+                return Err(cx.error(&key, "the eye is outside the room"));
             }
         }
         out.push(ObserverSetup {

@@ -152,8 +152,9 @@ pub struct PointSourceSetup {
     pub distribution: IntensityDistribution,
     /// Rotation R taking the photometric frame into the world: R = R_z R_y R_x of `rotate_deg`.
     pub rotation: DMat3,
-    /// The luminous area its photometry file gives (none for a uniform source or a ray file).
-    pub luminous_area: Option<lampyr::glare::LuminousShape>,
+    /// The luminous area its photometry file gives, or why there is none (a uniform source, a ray
+    /// file, an IES opening of no shape); only glare needs it.
+    pub luminous_area: std::result::Result<lampyr::glare::LuminousShape, String>,
 }
 
 /// `[[observer]]` as built: an eye whose discomfort glare is rated (UGR, CIE 117).

@@ -11,17 +11,16 @@ use lampyr::glare::{read_luminaire_with_area, LuminousShape};
 use lampyr::photometry::IntensityDistribution;
 use lampyr::Result;
 
+/// A point source's luminous area, or why it has none (for glare's messages).
+pub(crate) type LuminousArea = std::result::Result<LuminousShape, String>;
+
 /// The luminous intensity (cd) a checked point source asks for, I uniform or its file's, with the
 /// luminous area its file gives.
-fn distribution(
-    source: &RawPointSource,
-    key: &str,
-    cx: &Context,
-) -> Result<(IntensityDistribution, Option<LuminousShape>)> {
+fn distribution(source: &RawPointSource, key: &str, cx: &Context) -> Result<(IntensityDistribution, LuminousArea)> {
     match &source.photometry {
         Some(file) => read_distribution(file, source.flux_lm, key, cx),
         None => IntensityDistribution::uniform(source.intensity_cd.unwrap_or(0.0))
-            .map(|d| (d, None))
+            .map(|d| (d, Err("a uniform intensity_cd gives no luminous area".to_string())))
             .map_err(|e| cx.error(&format!("{key}.intensity_cd"), e.to_string())),
     }
 }
@@ -34,7 +33,7 @@ pub(crate) fn read_distribution(
     flux_lm: Option<f64>,
     key: &str,
     cx: &Context,
-) -> Result<(IntensityDistribution, Option<LuminousShape>)> {
+) -> Result<(IntensityDistribution, LuminousArea)> {
     let at = |name: &str| format!("{key}.{name}");
     let read = read_luminaire_with_area(&cx.resolve(file)).map_err(|e| cx.error(&at("photometry"), e.to_string()))?;
     let (distribution, shape) = (read.distribution, read.shape);

@@ -13,7 +13,7 @@ use lampyr::glare::{
     Observer, Reflectances, RoomLuminaire,
 };
 use lampyr::lighting::{IlluminanceParams, LightScene};
-use lampyr::progress::Progress;
+use lampyr::progress::{Progress, Silent};
 use lampyr::{Error, Result};
 
 /// Where an observer's background luminance came from.
@@ -75,10 +75,11 @@ pub fn rate_observers(
     let shapes: Vec<LuminousShape> = setup
         .point_sources
         .iter()
-        .map(|p| p.luminous_area.ok_or_else(|| Error::InvalidParameter(format!("{:?} has no luminous area", p.name))))
+        .map(|p| p.luminous_area.clone().map_err(|why| Error::InvalidParameter(format!("{:?}: {why}", p.name))))
         .collect::<Result<_>>()?;
     let ranges: Vec<Range<usize>> = lamps.iter().map(|(_, r)| r.clone()).collect();
     let mut out = Vec::with_capacity(setup.observers.len());
+    let mut background_cache: Vec<(f64, f64)> = Vec::new();
     for o in &setup.observers {
         if progress.cancelled() {
             return Err(Error::Cancelled);
@@ -92,7 +93,24 @@ pub fn rate_observers(
             .filter_map(|(name, term)| term.map(|term| SeenLuminaire { name, term }))
             .collect();
         seen.sort_by(|a, b| b.term.weight().total_cmp(&a.term.weight()));
-        let (background_luminance, background_source) = background(setup, o, interreflection, progress)?;
+        let (background_luminance, background_source) = match background_cache.iter().find(|(z, _)| *z == o.eye.z) {
+            // The room's flux transfer depends on the eye's height only.
+            Some((_, b)) if o.background_luminance.is_none() && interreflection.is_none() => {
+                (*b, BackgroundSource::RoomFluxTransfer)
+            }
+            _ => background(setup, o, interreflection)?,
+        };
+        if background_source == BackgroundSource::RoomFluxTransfer {
+            background_cache.push((o.eye.z, background_luminance));
+        }
+        if !(background_luminance.is_finite() && background_luminance > 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "observer {:?}: the background luminance is {background_luminance} cd/m² (by the {}): UGR needs a \
+                 lit background (walls and ceiling that reflect, and not all of them perfectly)",
+                o.name,
+                background_source.name()
+            )));
+        }
         let ugr = unified_glare_rating(background_luminance, seen.iter().map(|s| s.term));
         out.push(ObserverResult { setup: o.clone(), ugr, background_luminance, background_source, seen });
         progress.advance(1);
@@ -104,13 +122,13 @@ fn background(
     setup: &SceneSetup,
     o: &ObserverSetup,
     interreflection: Option<&InterreflectionResult>,
-    progress: &dyn Progress,
 ) -> Result<(f64, BackgroundSource)> {
     if let Some(b) = o.background_luminance {
         return Ok((b, BackgroundSource::Given));
     }
     if let Some(inter) = interreflection {
-        let e = interreflection::gather_planar(inter, &[(o.eye, o.view.sight)], progress)?[0];
+        // One point: the stage's progress counts observers.
+        let e = interreflection::gather_planar(inter, &[(o.eye, o.view.sight)], &Silent)?[0];
         return Ok((e / std::f64::consts::PI, BackgroundSource::Radiosity));
     }
     let Some(room) = &setup.room else {

@@ -53,14 +53,16 @@ pub fn flux_below(l: &RoomLuminaire<'_>) -> f64 {
 
 /// The flux a luminaire sends straight onto the horizontal rectangle [`low`, `high`] (x and y)
 /// at height `z` below it, lm: ∫ I cos θ / d² dA over the rectangle, by 8 × 8-point
-/// Gauss–Legendre on cells no larger than a quarter of the height above it.
+/// Gauss–Legendre on cells no larger than a quarter of the height above it, and at most 128
+/// along each side (a luminaire just above the plane: cells wider than that, where its light
+/// falls off within a cell and the integral is rougher).
 pub fn flux_onto_floor(l: &RoomLuminaire<'_>, low: [f64; 2], high: [f64; 2], z: f64) -> f64 {
     let h = l.position.z - z;
     if h.is_nan() || h <= 0.0 {
         return 0.0;
     }
     let to_photometric = l.rotation.transpose();
-    let cells = |a: f64, b: f64| (((b - a) / (0.25 * h)).ceil() as usize).clamp(1, 4096);
+    let cells = |a: f64, b: f64| (((b - a) / (0.25 * h)).ceil() as usize).clamp(1, 128);
     let (nx, ny) = (cells(low[0], high[0]), cells(low[1], high[1]));
     let (dx, dy) = ((high[0] - low[0]) / nx as f64, (high[1] - low[1]) / ny as f64);
     let mut total = 0.0;

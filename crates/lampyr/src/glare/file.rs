@@ -12,9 +12,9 @@ use crate::{Error, Result};
 pub struct GlareFile {
     /// Luminous intensity, cd, as [`read_luminaire`] reads it.
     pub distribution: IntensityDistribution,
-    /// The luminous area the file gives; `None` where it gives none (an IES opening of
-    /// 0 × 0 × 0, a EULUMDAT area of 0 mm, a ray file).
-    pub shape: Option<LuminousShape>,
+    /// The luminous area the file gives, or why it gives none lampyr can use (an IES opening of
+    /// 0 × 0 × 0 or of a shape LM-63 does not list, a EULUMDAT area of 0 mm, a ray file).
+    pub shape: std::result::Result<LuminousShape, String>,
     /// The luminaire's name as the file gives it (may be empty).
     pub name: String,
 }
@@ -26,7 +26,7 @@ pub fn read_luminaire_with_area(path: &Path) -> Result<GlareFile> {
             let file = IesFile::read(path)?;
             let name = file.keyword("LUMINAIRE").or_else(|| file.keyword("LUMCAT")).unwrap_or_default().to_string();
             Ok(GlareFile {
-                shape: LuminousShape::from_ies(&file.opening, path)?,
+                shape: LuminousShape::from_ies(&file.opening),
                 distribution: file.luminaire_distribution(),
                 name,
             })
@@ -34,25 +34,34 @@ pub fn read_luminaire_with_area(path: &Path) -> Result<GlareFile> {
         Some(PhotometryFormat::Eulumdat) => {
             let file = LdtFile::read(path)?;
             Ok(GlareFile {
-                shape: LuminousShape::from_eulumdat(&file.luminous_area),
+                shape: LuminousShape::from_eulumdat(&file.luminous_area)
+                    .ok_or_else(|| "its luminous area (line 16) is 0 mm long".to_string()),
                 distribution: file.luminous_intensity()?,
                 name: file.luminaire_name.clone(),
             })
         }
-        _ => Ok(GlareFile { distribution: read_luminaire(path)?, shape: None, name: String::new() }),
+        _ => Ok(GlareFile {
+            distribution: read_luminaire(path)?,
+            shape: Err("a ray file gives no luminous area".to_string()),
+            name: String::new(),
+        }),
     }
 }
 
-/// Why a luminaire without a luminous area cannot be rated, for messages.
+/// What a luminaire without a luminous area lacks, after the reason, for messages.
 pub const NO_LUMINOUS_AREA: &str =
-    "gives no luminous area, and UGR needs the area its luminance I / A_p comes from (an .ies file's \
-     luminous opening, a .ldt file's luminous area)";
+    "UGR needs the luminous area its luminance I / A_p comes from (an .ies file's luminous opening, a \
+     .ldt file's luminous area)";
 
 /// Reads an IES or EULUMDAT file as a glare source, its luminous area required.
 pub fn read_glare_luminaire(path: &Path) -> Result<(GlareFile, LuminousShape)> {
     let file = read_luminaire_with_area(path)?;
-    match file.shape {
-        Some(shape) => Ok((file, shape)),
-        None => Err(Error::Photometry { path: path.to_path_buf(), location: None, message: NO_LUMINOUS_AREA.into() }),
+    match file.shape.clone() {
+        Ok(shape) => Ok((file, shape)),
+        Err(why) => Err(Error::Photometry {
+            path: path.to_path_buf(),
+            location: None,
+            message: format!("{why}: {NO_LUMINOUS_AREA}"),
+        }),
     }
 }

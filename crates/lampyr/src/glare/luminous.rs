@@ -8,12 +8,13 @@
 //! [`LuminousShape::from_eulumdat`]).
 
 use std::f64::consts::PI;
-use std::path::Path;
 
 use crate::geometry::DVec3;
 use crate::photometry::eulumdat::LuminousArea;
 use crate::photometry::ies::LuminousOpening;
-use crate::{Error, Result};
+
+/// cos 85°: the least share of its area a flat opening shows (see [`LuminousShape::projected_area`]).
+pub const EDGE_ON: f64 = 0.087_155_742_747_658_17;
 
 /// A luminaire's luminous area.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,17 +27,29 @@ pub enum LuminousShape {
     Ellipse { length: f64, width: f64, height: f64 },
     /// An ellipsoid (a sphere when its three diameters are equal), luminous all over.
     Ellipsoid { length: f64, width: f64, height: f64 },
-    /// A cylinder lying along C0–C180 (`along_c0`) or C90–C270, of `diameter` and `length` m,
-    /// luminous all over.
-    HorizontalCylinder { diameter: f64, length: f64, along_c0: bool },
+    /// A cylinder lying along C0–C180 (`along_c0`) or C90–C270, `length` m long, its (elliptic)
+    /// section `breadth` m across horizontally and `height` m vertically, luminous all over.
+    HorizontalCylinder { length: f64, breadth: f64, height: f64, along_c0: bool },
+    /// A flat vertical ellipse facing C0 and C180 (a circle when `width` = `height`), luminous on
+    /// both faces.
+    VerticalEllipse { width: f64, height: f64 },
 }
 
 impl LuminousShape {
     /// The area the shape shows in the unit direction `towards` (photometric frame, from the
     /// luminaire towards the observer), m².
+    ///
+    /// A flat shape (an opening with no luminous sides) is taken to show, from either side, at
+    /// least what it shows 5° from edge on, A cos 85°: a file that gives intensity at γ = 90° from
+    /// a flat opening would otherwise have an infinite luminance there.
     pub fn projected_area(&self, towards: DVec3) -> f64 {
         let d = towards.normalize_or_zero();
-        let down = (-d.z).max(0.0);
+        let flat = match *self {
+            LuminousShape::Rectangle { sides, .. } => sides.iter().all(|&h| h <= 0.0),
+            LuminousShape::Ellipse { height, .. } => height <= 0.0,
+            _ => false,
+        };
+        let down = if flat { d.z.abs().max(EDGE_ON) } else { (-d.z).max(0.0) };
         match *self {
             LuminousShape::Rectangle { length, width, sides } => {
                 length * width * down
@@ -54,10 +67,14 @@ impl LuminousShape {
                         + (length * width * d.z).powi(2))
                     .sqrt()
             }
-            LuminousShape::HorizontalCylinder { diameter, length, along_c0 } => {
-                let axial = if along_c0 { d.x } else { d.y }.abs();
-                length * diameter * (1.0 - axial * axial).max(0.0).sqrt() + PI / 4.0 * diameter * diameter * axial
+            LuminousShape::HorizontalCylinder { length, breadth, height, along_c0 } => {
+                let (axial, across) = if along_c0 { (d.x, d.y) } else { (d.y, d.x) };
+                // The side shows its length times the section's breadth across the view; the ends
+                // their ellipse.
+                length * ((breadth * d.z).powi(2) + (height * across).powi(2)).sqrt()
+                    + PI / 4.0 * breadth * height * axial.abs()
             }
+            LuminousShape::VerticalEllipse { width, height } => PI / 4.0 * width * height * d.x.abs(),
         }
     }
 
@@ -73,41 +90,75 @@ impl LuminousShape {
                 0.5 * (length.max(width).powi(2) + height * height).sqrt()
             }
             LuminousShape::Ellipsoid { length, width, height } => 0.5 * length.max(width).max(height),
-            LuminousShape::HorizontalCylinder { diameter, length, .. } => {
-                0.5 * (length * length + diameter * diameter).sqrt()
+            LuminousShape::HorizontalCylinder { length, breadth, height, .. } => {
+                0.5 * (length * length + breadth.max(height).powi(2)).sqrt()
+            }
+            LuminousShape::VerticalEllipse { width, height } => 0.5 * width.max(height),
+        }
+    }
+
+    /// Whether `local` (m, in the photometric frame about the photometric centre) lies inside or
+    /// on the shape: the opening at z = 0 with its luminous sides rising above it, or the solid
+    /// about the centre; within 1e-9 m.
+    pub fn contains(&self, local: DVec3) -> bool {
+        let e = 1e-9;
+        let within = |v: f64, half: f64| v.abs() <= 0.5 * half + e;
+        let inside_ellipse = |u: f64, a: f64, v: f64, b: f64| {
+            let (a, b) = (0.5 * a + e, 0.5 * b + e);
+            (u / a).powi(2) + (v / b).powi(2) <= 1.0
+        };
+        match *self {
+            LuminousShape::Rectangle { length, width, sides } => {
+                let h = sides.iter().copied().fold(0.0, f64::max);
+                within(local.x, length) && within(local.y, width) && local.z >= -e && local.z <= h + e
+            }
+            LuminousShape::Ellipse { length, width, height } => {
+                inside_ellipse(local.x, length, local.y, width) && local.z >= -e && local.z <= height + e
+            }
+            LuminousShape::Ellipsoid { length, width, height } => {
+                let (a, b, c) = (0.5 * length + e, 0.5 * width + e, 0.5 * height + e);
+                (local.x / a).powi(2) + (local.y / b).powi(2) + (local.z / c).powi(2) <= 1.0
+            }
+            LuminousShape::HorizontalCylinder { length, breadth, height, along_c0 } => {
+                let (axial, across) = if along_c0 { (local.x, local.y) } else { (local.y, local.x) };
+                within(axial, length) && inside_ellipse(across, breadth, local.z, height)
+            }
+            LuminousShape::VerticalEllipse { width, height } => {
+                local.x.abs() <= e && inside_ellipse(local.y, width, local.z, height)
             }
         }
     }
 
-    /// The shape of an IES file's luminous opening (LM-63-2019, Table 1), or `None` for a point
-    /// (all zero). Shapes the table does not list are refused, naming `path`.
-    pub fn from_ies(opening: &LuminousOpening, path: &Path) -> Result<Option<Self>> {
+    /// The shape of an IES file's luminous opening (LM-63-2019, Table 1, with rectangles of one
+    /// side 0 taken as vertical rectangles), or why there is none: a point (all zero), or signs the
+    /// table does not give a shape for. Only a glare computation needs a shape; the reason is for
+    /// its message.
+    pub fn from_ies(opening: &LuminousOpening) -> std::result::Result<Self, String> {
         let LuminousOpening { width: w, length: l, height: h } = *opening;
-        let shape = match (w.partial_cmp(&0.0), l.partial_cmp(&0.0), h.partial_cmp(&0.0)) {
-            (Some(std::cmp::Ordering::Equal), Some(std::cmp::Ordering::Equal), Some(std::cmp::Ordering::Equal)) => {
-                return Ok(None)
-            }
-            _ if w > 0.0 && l > 0.0 && h >= 0.0 => LuminousShape::Rectangle { length: l, width: w, sides: [h; 4] },
-            _ if w < 0.0 && l < 0.0 && h >= 0.0 => LuminousShape::Ellipse { length: -l, width: -w, height: h },
-            _ if w < 0.0 && l < 0.0 && h < 0.0 => LuminousShape::Ellipsoid { length: -l, width: -w, height: -h },
-            _ if w < 0.0 && l > 0.0 && h < 0.0 && w == h => {
-                LuminousShape::HorizontalCylinder { diameter: -w, length: l, along_c0: true }
-            }
-            _ if w > 0.0 && l < 0.0 && h < 0.0 && l == h => {
-                LuminousShape::HorizontalCylinder { diameter: -l, length: w, along_c0: false }
-            }
-            _ => {
-                return Err(Error::Photometry {
-                    path: path.to_path_buf(),
-                    location: Some("the luminous opening (width, length, height)".into()),
-                    message: format!(
-                        "{w} m, {l} m, {h} m is none of the shapes LM-63-2019 Table 1 lists (a rectangle, \
-                         a circle or ellipse, a vertical cylinder, a sphere or ellipsoid, a horizontal cylinder)"
-                    ),
-                })
-            }
+        if !(w.is_finite() && l.is_finite() && h.is_finite()) {
+            return Err(format!("its luminous opening {w} × {l} × {h} m is not a size"));
+        }
+        let shape = if w == 0.0 && l == 0.0 && h == 0.0 {
+            return Err("its luminous opening is 0 × 0 × 0 m, a point".to_string());
+        } else if w >= 0.0 && l >= 0.0 && h >= 0.0 {
+            LuminousShape::Rectangle { length: l, width: w, sides: [h; 4] }
+        } else if w < 0.0 && l < 0.0 && h >= 0.0 {
+            LuminousShape::Ellipse { length: -l, width: -w, height: h }
+        } else if w < 0.0 && l < 0.0 && h < 0.0 {
+            LuminousShape::Ellipsoid { length: -l, width: -w, height: -h }
+        } else if w < 0.0 && l > 0.0 && h < 0.0 {
+            LuminousShape::HorizontalCylinder { length: l, breadth: -w, height: -h, along_c0: true }
+        } else if w > 0.0 && l < 0.0 && h < 0.0 {
+            LuminousShape::HorizontalCylinder { length: w, breadth: -l, height: -h, along_c0: false }
+        } else if w < 0.0 && l == 0.0 && h < 0.0 {
+            LuminousShape::VerticalEllipse { width: -w, height: -h }
+        } else {
+            return Err(format!(
+                "its luminous opening (width {w} m, length {l} m, height {h} m) is none of the shapes of \
+                 LM-63-2019 Table 1"
+            ));
         };
-        Ok(Some(shape))
+        Ok(shape)
     }
 
     /// The shape of a EULUMDAT file's luminous area (mm, converted to m): a rectangle with its
@@ -143,7 +194,12 @@ mod tests {
         let a = r.projected_area(direction(71.565, 57.688));
         assert!((a - 0.1689).abs() < 5e-5, "{a}");
         assert!(close(r.projected_area(DVec3::NEG_Z), 0.316));
-        assert_eq!(r.projected_area(DVec3::Z), 0.0);
+        // Edge on, what it shows 5° from edge on; from above (where a file sends light up through
+        // it), the same as from below.
+        assert!(close(r.projected_area(DVec3::X), 0.316 * EDGE_ON));
+        assert!(close(r.projected_area(DVec3::new(0.0, 1.0, -0.01)), 0.316 * EDGE_ON));
+        assert!(close(r.projected_area(DVec3::Z), 0.316));
+        assert!((EDGE_ON - 85f64.to_radians().cos()).abs() < 1e-16);
         let disc = LuminousShape::Ellipse { length: 0.2, width: 0.2, height: 0.0 };
         assert!(close(disc.projected_area(direction(0.0, 60.0)), PI * 0.01 * 0.5));
     }
@@ -168,33 +224,56 @@ mod tests {
             assert!(close(sphere.projected_area(direction(c, g)), PI * 0.01));
         }
         // A cylinder lying along C0: end on, its disc; from across, length × diameter.
-        let h = LuminousShape::HorizontalCylinder { diameter: 0.1, length: 1.2, along_c0: true };
+        let h = LuminousShape::HorizontalCylinder { length: 1.2, breadth: 0.1, height: 0.1, along_c0: true };
         assert!(close(h.projected_area(direction(0.0, 90.0)), PI * 0.0025));
         assert!(close(h.projected_area(direction(90.0, 90.0)), 0.12));
         assert!(close(h.projected_area(DVec3::NEG_Z), 0.12));
+        for (c, g) in [(90.0, 30.0), (270.0, 120.0), (45.0, 60.0)] {
+            // From any side of its axis the same band: length × diameter, plus its ends' share.
+            let d = direction(c, g);
+            let expected = 0.12 * (1.0 - d.x * d.x).sqrt() + PI * 0.0025 * d.x.abs();
+            assert!(close(h.projected_area(d), expected), "{c} {g}");
+        }
+        // A vertical disc facing C0 shows nothing edge on.
+        let v = LuminousShape::VerticalEllipse { width: 0.2, height: 0.2 };
+        assert!(close(v.projected_area(direction(0.0, 90.0)), PI * 0.01));
+        assert!(close(v.projected_area(direction(180.0, 90.0)), PI * 0.01));
+        assert!(v.projected_area(direction(90.0, 90.0)).abs() < 1e-15);
         assert!(close(b.radius(), 0.5 * 1.26f64.sqrt()));
+        // Inside: the box over the opening, the solids about the centre.
+        assert!(b.contains(DVec3::new(0.49, -0.2, 0.05)) && !b.contains(DVec3::new(0.49, -0.2, -0.05)));
+        assert!(!b.contains(DVec3::new(0.6, 0.0, 0.05)));
+        assert!(sphere.contains(DVec3::new(0.0, 0.07, -0.07)) && !sphere.contains(DVec3::new(0.08, 0.07, 0.0)));
+        assert!(h.contains(DVec3::new(0.59, 0.0, 0.04)) && !h.contains(DVec3::new(0.0, 0.04, 0.04)));
         assert!(close(sphere.radius(), 0.1));
     }
 
     #[test]
     fn files_give_their_shapes_and_odd_openings_are_refused() {
-        let p = Path::new("x.ies");
-        assert_eq!(LuminousShape::from_ies(&LuminousOpening::POINT, p).unwrap(), None);
+        assert!(LuminousShape::from_ies(&LuminousOpening::POINT).unwrap_err().contains("a point"));
         assert_eq!(
-            LuminousShape::from_ies(&LuminousOpening::rectangle(0.3, 1.2), p).unwrap(),
-            Some(LuminousShape::Rectangle { length: 1.2, width: 0.3, sides: [0.0; 4] })
+            LuminousShape::from_ies(&LuminousOpening::rectangle(0.3, 1.2)),
+            Ok(LuminousShape::Rectangle { length: 1.2, width: 0.3, sides: [0.0; 4] })
         );
         assert_eq!(
-            LuminousShape::from_ies(&LuminousOpening::vertical_cylinder(0.1, 0.2), p).unwrap(),
-            Some(LuminousShape::Ellipse { length: 0.1, width: 0.1, height: 0.2 })
+            LuminousShape::from_ies(&LuminousOpening::vertical_cylinder(0.1, 0.2)),
+            Ok(LuminousShape::Ellipse { length: 0.1, width: 0.1, height: 0.2 })
         );
         assert_eq!(
-            LuminousShape::from_ies(&LuminousOpening::sphere(0.1), p).unwrap(),
-            Some(LuminousShape::Ellipsoid { length: 0.1, width: 0.1, height: 0.1 })
+            LuminousShape::from_ies(&LuminousOpening::sphere(0.1)),
+            Ok(LuminousShape::Ellipsoid { length: 0.1, width: 0.1, height: 0.1 })
         );
+        // A flat emitter standing up (as lampyr writes one: no width) is a vertical rectangle.
+        let upright = LuminousOpening { width: 0.0, length: 0.6, height: 0.4 };
+        assert_eq!(
+            LuminousShape::from_ies(&upright),
+            Ok(LuminousShape::Rectangle { length: 0.6, width: 0.0, sides: [0.4; 4] })
+        );
+        let disc = LuminousOpening { width: -0.2, length: 0.0, height: -0.2 };
+        assert_eq!(LuminousShape::from_ies(&disc), Ok(LuminousShape::VerticalEllipse { width: 0.2, height: 0.2 }));
         let odd = LuminousOpening { width: 0.3, length: -0.2, height: 0.0 };
-        let e = LuminousShape::from_ies(&odd, p).unwrap_err().to_string();
-        assert!(e.contains("x.ies") && e.contains("luminous opening") && e.contains("LM-63-2019 Table 1"), "{e}");
+        let e = LuminousShape::from_ies(&odd).unwrap_err();
+        assert!(e.contains("luminous opening") && e.contains("LM-63-2019 Table 1"), "{e}");
         let ldt = LuminousArea { length: 1000.0, width: 316.0, heights: [0.0; 4] };
         assert_eq!(
             LuminousShape::from_eulumdat(&ldt),

@@ -8,7 +8,9 @@
 //! it is behind the observer (R ≤ 0).
 //!
 //! Below the line of sight, where the table says nothing, p is the Luckiesh–Guth formula of the
-//! IES Lighting Handbook with the angle τ set to 90°, as Iwata and Osterhaus proposed (CIE 2010):
+//! IES Lighting Handbook with the angle τ set to 90°, as Iwata and Osterhaus proposed (CIE 2010),
+//! within the same lateral field T/R ≤ 3 (the two meet at the line of sight's level with a step:
+//! at T/R = 3 the table gives 4.22, the formula 4.67):
 //! ln p = (35.2 − 0.31889 τ − 1.22 e^(−2τ/9)) 10⁻³ σ + (21 + 0.26667 τ − 0.002963 τ²) 10⁻⁵ σ²,
 //! σ the angle (degrees) between the line of sight and the direction to the source.
 //!
@@ -128,6 +130,10 @@ impl ViewFrame {
         if h >= 0.0 {
             return table_position_index(h / r, t / r);
         }
+        // The table's lateral field, T/R ≤ 3, holds below the line of sight too.
+        if (t / r).abs() > 3.0 + 1e-9 {
+            return None;
+        }
         let sigma = direction.angle_between(self.sight).to_degrees();
         Some(luckiesh_guth(90.0, sigma))
     }
@@ -158,9 +164,9 @@ mod tests {
 
     #[test]
     fn the_table_agrees_with_the_luckiesh_guth_formula_it_was_drawn_from() {
-        // An independent check of every cell's transcription: the table and the formula differ
-        // by a few per cent (the table was smoothed from the observations); a misread digit
-        // would stand out by far more.
+        // A check of every cell's transcription against the formula: they differ by up to 12 %
+        // (the table was smoothed from the observations), so this catches a misread leading
+        // digit; the smoothness test below catches smaller slips.
         let mut worst: f64 = 0.0;
         for (i, row) in TABLE.iter().enumerate() {
             for (j, &p) in row.iter().enumerate() {
@@ -181,6 +187,34 @@ mod tests {
     }
 
     #[test]
+    fn every_inner_cell_lies_near_the_mean_of_its_four_neighbours() {
+        // The table is smooth: within 4 % of its neighbours' mean everywhere (3.9 % the most). The
+        // published 7.50 at T/R 2.7, H/R 0.6 is 5.7 % off, as a misread digit would be.
+        let check = |table: &[[f64; 20]; 31]| {
+            let mut worst: (f64, usize, usize) = (0.0, 0, 0);
+            for i in 1..table.len() - 1 {
+                for j in 1..table[0].len() - 1 {
+                    let n = [table[i - 1][j], table[i + 1][j], table[i][j - 1], table[i][j + 1]];
+                    if table[i][j].is_nan() || n.iter().any(|v| v.is_nan()) {
+                        continue;
+                    }
+                    let off = (table[i][j] - n.iter().sum::<f64>() / 4.0).abs() / table[i][j];
+                    if off > worst.0 {
+                        worst = (off, i, j);
+                    }
+                }
+            }
+            worst
+        };
+        let (off, i, j) = check(&TABLE);
+        assert!(off < 0.04, "T/R {:.1}, H/R {:.1}: {off}", i as f64 * STEP, j as f64 * STEP);
+        let mut printed = TABLE;
+        printed[27][6] = 7.50;
+        assert_eq!(check(&printed).1, 27);
+        assert!(check(&printed).0 > 0.05);
+    }
+
+    #[test]
     fn a_view_frame_places_sources_about_the_line_of_sight() {
         let f = ViewFrame::new(DVec3::new(0.0, 2.0, 0.0)).unwrap();
         assert_eq!(f.up, DVec3::Z);
@@ -197,6 +231,7 @@ mod tests {
         let above = f.position_index(DVec3::new(0.0, 1.0, 0.5)).unwrap();
         assert!(below > 1.0 && below < above, "{below} {above}");
         assert!(f.position_index(DVec3::new(0.0, 1.0, -0.2)).unwrap() < below);
+        assert_eq!(f.position_index(DVec3::new(3.1, 1.0, -0.2)), None);
         // A tilted line of sight: up stays in the vertical plane through it.
         let tilted = ViewFrame::new(DVec3::new(0.0, 1.0, -1.0)).unwrap();
         assert!((tilted.up - DVec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-12);

@@ -11,7 +11,8 @@
 //!   floor for every luminaire of the array (CIE 190 takes it from zonal multipliers);
 //! - the transfer factors T, from the exact form factors of the room's three surfaces
 //!   (Howell's C-11 for floor to ceiling, the rest by reciprocity and closure) and the solution of
-//!   their interreflection. They reproduce CIE 190's Table 5 to its three decimals.
+//!   their interreflection. They reproduce all 285 values of CIE 190's Table 5 within 0.0013,
+//!   281 of them to the three decimals printed (the tests check seven).
 
 use std::f64::consts::PI;
 

@@ -23,6 +23,10 @@ use crate::{Error, Result};
 /// The spacing-to-height ratio of catalogue tables (CIE 190).
 pub const STANDARD_SPACING_TO_HEIGHT: f64 = 0.25;
 
+/// The least spacing-to-height ratio a table is computed at: 1/16, up to 192 × 128 luminaires
+/// in the largest room.
+pub const MIN_SPACING_TO_HEIGHT: f64 = 0.0625;
+
 /// A UGR table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UgrTable {
@@ -46,6 +50,11 @@ pub fn ugr_table(
              that light the room below them)"
                 .into(),
         ));
+    }
+    if spacing_to_height.is_nan() || spacing_to_height < MIN_SPACING_TO_HEIGHT {
+        return Err(Error::InvalidParameter(format!(
+            "spacing-to-height ratio {spacing_to_height} must be at least {MIN_SPACING_TO_HEIGHT} (CIE 190 uses 0.25)"
+        )));
     }
     let view = ViewFrame::new(DVec3::Y).expect("a horizontal line of sight");
     let rooms = STANDARD_ROOMS

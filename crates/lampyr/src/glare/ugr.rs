@@ -107,10 +107,21 @@ mod tests {
         assert!((t.luminance - 1000.0 / (0.25 * cos)).abs() < 1e-9);
         assert!((t.solid_angle - 0.25 * cos / 8.0).abs() < 1e-15);
         assert_eq!(t.position_index, 7.0);
-        // Behind the observer, or seen from above its luminous face: nothing.
+        // Behind the observer: nothing.
         assert_eq!(lum.term(DVec3::new(0.0, 4.0, 0.0), &view), None);
+        // A downlight dark above its horizon is dark seen from above, and turned upside down (an
+        // uplight) it is dark towards the eye below.
+        let down = IntensityDistribution::from_fn(crate::photometry::Symmetry::Rotational, 0.0, 5.0, |_, g| {
+            if g <= 90.0 {
+                1000.0
+            } else {
+                0.0
+            }
+        })
+        .unwrap();
+        let lum = GlareLuminaire { distribution: &down, ..lum };
+        assert!(lum.term(DVec3::ZERO, &view).is_some());
         assert_eq!(lum.term(DVec3::new(0.0, 0.0, 3.0), &ViewFrame::new(DVec3::new(0.0, 1.0, -0.1)).unwrap()), None);
-        // Turned upside down (an uplight), its face looks away from the eye below.
         let up = GlareLuminaire { orientation: Some(DMat3::from_rotation_x(std::f64::consts::PI)), ..lum };
         assert_eq!(up.term(DVec3::ZERO, &view), None);
     }
