@@ -237,4 +237,9 @@ fn an_observer_in_a_room_is_rated_for_glare_against_the_rooms_interreflected_lig
         scene.contains("[[observer]]\nname = \"observer\"\nposition_m = [2, 0.3, 1.2]\nline_of_sight = [0, 1, 0]"),
         "{scene}"
     );
+    // A line of sight needs an observer, and an observer numbers.
+    let out = lampyr(&["room", "--sight", "1", "0", "0", "--print-scene"], dir.path());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--sight is the line of sight of an --observer"));
+    let out = lampyr(&["room", "--observer", "1", "NaN", "1", "--print-scene"], dir.path());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--observer takes three finite numbers"));
 }
