@@ -443,7 +443,10 @@ fn ugr_prints_a_luminaires_table_and_writes_it_as_csv() {
     let out = lampyr(&["ugr", point.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("point.ies: gives no luminous area") && err.contains("luminous opening"), "{err}");
+    assert!(
+        err.contains("point.ies: its luminous opening is 0 × 0 × 0 m, a point: UGR needs the luminous area"),
+        "{err}"
+    );
     let out = lampyr(&["ugr", file.to_str().unwrap(), "--spacing-to-height", "0.3"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("spacing-to-height ratio 0.3 must divide every standard room"), "{err}");

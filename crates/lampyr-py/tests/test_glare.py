@@ -45,7 +45,7 @@ def test_python_and_the_command_line_give_the_same_table(cli):
 def test_files_that_cannot_be_rated_are_refused(tmp_path):
     point = tmp_path / "point.ies"
     point.write_text("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1 3 1 1 2 0 0 0\n1 1 100\n0 45 90\n0\n100 100 50\n")
-    with pytest.raises(lampyr.PhotometryError, match="point.ies: gives no luminous area"):
+    with pytest.raises(lampyr.PhotometryError, match="point.ies: its luminous opening is 0 × 0 × 0 m, a point: UGR needs"):
         lampyr.ugr_table(point)
     with pytest.raises(lampyr.ParameterError, match="spacing_to_height must be above 0"):
         lampyr.ugr_table(DATA / "sample_03.ldt", spacing_to_height=0)
