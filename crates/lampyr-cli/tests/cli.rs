@@ -430,6 +430,12 @@ fn ugr_prints_a_luminaires_table_and_writes_it_as_csv() {
     let written = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(written.lines().count(), 20);
     assert!(written.lines().nth(11).unwrap().starts_with("4,8,13.19,"), "{written}");
+    assert!(!text.contains("the file declares"), "{text}");
+    // A file whose intensities integrate to 0.7 % more than the flux it declares says so.
+    let out = lampyr(&["ugr", ugr_sample(1).to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("12417 lm from each luminaire"), "{text}");
+    assert!(text.contains("the file declares 12334 lm, lamps × LORL"), "{text}");
     // The same numbers as JSON.
     let v = json(&lampyr(&["ugr", file.to_str().unwrap(), "--json"]));
     assert_eq!(v["rooms"].as_array().unwrap().len(), 19);

@@ -17,10 +17,13 @@ use lampyr::glare::{read_glare_luminaire, ugr_table as table_of, UgrTable, STAND
 /// `rooms` [(X/H, Y/H)] (X across the line of sight); `columns`; `flux_lm` (the luminaire's);
 /// `spacing_to_height`; `luminaire` (the file's name for it).
 #[pyfunction]
-#[pyo3(signature = (path, spacing_to_height = lampyr::glare::STANDARD_SPACING_TO_HEIGHT))]
+#[pyo3(signature = (path, spacing_to_height = 0.25))]
 pub fn ugr_table<'py>(py: Python<'py>, path: PathBuf, spacing_to_height: f64) -> PyResult<Bound<'py, PyDict>> {
-    if spacing_to_height.is_nan() || spacing_to_height <= 0.0 {
-        return Err(errors::parameter(py, format!("spacing_to_height must be above 0, got {spacing_to_height}")));
+    if !(spacing_to_height.is_finite() && spacing_to_height > 0.0) {
+        return Err(errors::parameter(
+            py,
+            format!("spacing_to_height must be a positive number, got {spacing_to_height:?}"),
+        ));
     }
     let (file, table) = errors::detached(py, move || {
         let (file, shape) = read_glare_luminaire(&path)?;

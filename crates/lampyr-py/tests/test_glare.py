@@ -47,7 +47,7 @@ def test_files_that_cannot_be_rated_are_refused(tmp_path):
     point.write_text("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1 3 1 1 2 0 0 0\n1 1 100\n0 45 90\n0\n100 100 50\n")
     with pytest.raises(lampyr.PhotometryError, match="point.ies: its luminous opening is 0 × 0 × 0 m, a point: UGR needs"):
         lampyr.ugr_table(point)
-    with pytest.raises(lampyr.ParameterError, match="spacing_to_height must be above 0"):
+    with pytest.raises(lampyr.ParameterError, match="spacing_to_height must be a positive number"):
         lampyr.ugr_table(DATA / "sample_03.ldt", spacing_to_height=0)
     with pytest.raises(lampyr.ParameterError, match="spacing-to-height ratio 0.3"):
         lampyr.ugr_table(DATA / "sample_03.ldt", spacing_to_height=0.3)
@@ -75,6 +75,7 @@ def test_an_observers_rating_is_the_sum_of_the_terms_it_reports(tmp_path):
         ugr = 8 * math.log10(0.25 / o["background_luminance_cd_m2"] * total)
         assert abs(ugr - o["ugr"]) < 1e-9
         assert abs(sum(s["share"] for s in seen) - 1) < 1e-12
+        assert o["ugr_within_cie_117_scale"] == (10 <= o["ugr"] <= 30)
         # No luminaire sits nearer the line of sight than on it.
         assert all(s["position_index"] >= 1 for s in seen)
     assert report.to_dict()["observers"] == report.observers

@@ -181,10 +181,15 @@ fn what_cannot_be_rated_is_told_by_key() {
         |at: &str, sight: &str| format!("[[observer]]\nname = \"o\"\nposition_m = {at}\nline_of_sight = {sight}\n");
     let cases = [
         (format!("{panel}{}", observer("[2, 0.5, 1.2]", "[0, 1, 0]")), "observer[0]: has no background luminance: give background_luminance_cd_m2, or add [radiosity]"),
-        (format!("{room}{panel}{}", observer("[2, 0.5, 1.2]", "[0, 0, -1]")), "observer[0].line_of_sight: [0.0, 0.0, -1.0] is zero or vertical"),
+        (format!("{room}{panel}{}", observer("[2, 0.5, 1.2]", "[0, 0, -1]")), "observer[0].line_of_sight: [0.0, 0.0, -1.0] is zero or tilted more than 45° from the horizontal"),
         // A downlight whose luminous area is a cylinder 75 mm across and 83 mm high: the eye in it.
         (format!("{room}{down}{}", observer("[2, 2.01, 2.84]", "[0, 1, 0]")), "observer[0].position_m: the eye is inside the luminaire \"d\""),
         (format!("{room}{panel}{}", observer("[2, 5, 1.2]", "[0, 1, 0]")), "observer[0].position_m: the eye is outside the room"),
+        (format!("{room}{panel}{}", observer("[2, 1, 2.8]", "[0, 1, 0]")), "observer[0].position_m: the eye must be above the room's floor and below its ceiling"),
+        (
+            format!("{room}[[point_source]]\nname = \"low\"\nposition_m = [2, 3, 1.0]\nphotometry = \"panel.ldt\"\n{}", observer("[2, 1, 1.2]", "[0, 1, 0]")),
+            "observer[0].position_m: the luminaire \"low\" is not above the eye, and the room's flux transfer (CIE 190) takes every luminaire above it",
+        ),
         (
             format!("{room}[[point_source]]\nname = \"bare\"\nposition_m = [1, 1, 2.5]\nintensity_cd = 100\n{}", observer("[2, 0.5, 1.2]", "[0, 1, 0]")),
             "point_source[0].intensity_cd: the point source \"bare\" cannot be rated for glare: a uniform intensity_cd gives no luminous area",

@@ -225,14 +225,21 @@ pub fn run_and_report(
         }
     }
     for o in &study.observers {
-        let ugr = o.ugr.map_or("no luminaire in view".to_string(), |u| format!("UGR {u:.1}"));
+        // CIE 117's scale runs from 10 (no discomfort) to 30 (intolerable).
+        let ugr = match o.ugr {
+            None => "no luminaire in view".to_string(),
+            Some(u) if u < 10.0 => format!("UGR below 10 ({u:.1}; CIE 117's scale is 10 to 30)"),
+            Some(u) if u > 30.0 => format!("UGR above 30 ({u:.1}; CIE 117's scale is 10 to 30)"),
+            Some(u) => format!("UGR {u:.1}"),
+        };
         let most = o.seen.first().map_or(String::new(), |s| format!(", most from {}", s.name));
+        let n = o.seen.len();
         crate::outln!(
-            "observer {:<11} {ugr} (background {:.1} cd/m², {}; {} luminaires seen{most})",
+            "observer {:<11} {ugr} (background {:.1} cd/m², {}; {n} luminaire{} seen{most})",
             o.setup.name,
             o.background_luminance,
             o.background_source.name(),
-            o.seen.len()
+            if n == 1 { "" } else { "s" }
         );
     }
     let seconds: f64 = study.timings.iter().map(|t| t.1).sum();

@@ -22,8 +22,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if args.spacing_to_height.is_nan() || args.spacing_to_height <= 0.0 {
-        bail!("--spacing-to-height must be above 0, got {}", args.spacing_to_height);
+    if !(args.spacing_to_height.is_finite() && args.spacing_to_height > 0.0) {
+        bail!("--spacing-to-height must be a positive number, got {:?}", args.spacing_to_height);
     }
     if let Some(out) = &args.output {
         super::check_output_file(out)?;
@@ -53,9 +53,14 @@ pub fn run(args: Args) -> Result<()> {
     }
     let name = if luminaire.name.trim().is_empty() { args.file.display().to_string() } else { luminaire.name.clone() };
     crate::outln!(
-        "UGR table of {name} (CIE 190; {flux:.0} lm from each luminaire; every {} H, H = 2 m above the eye)",
+        "UGR table of {name} (CIE 190; {flux:.0} lm from each luminaire; luminaires every {} H, H = 2 m above the eye)",
         table.spacing_to_height
     );
+    if let Some(declared) = luminaire.declared_flux.filter(|d| (d - flux).abs() > 0.005 * flux) {
+        crate::outln!(
+            "(the flux is the file's intensities integrated; the file declares {declared:.0} lm, lamps × LORL)"
+        );
+    }
     let reflectance = |pick: fn(&lampyr::glare::Reflectances) -> f64| {
         let cells: Vec<String> = STANDARD_REFLECTANCES.iter().map(|r| format!("{:>5.1}", pick(r))).collect();
         cells.join(" ")

@@ -25,9 +25,10 @@ pub(crate) fn check_observer(o: &RawObserver, key: &str, scene: &RawScene, cx: &
         return Err(cx.error(
             &at("line_of_sight"),
             format!(
-                "{:?} is zero or vertical: the position index measures a luminaire's place against the \
-                 vertical plane through the line of sight",
-                o.line_of_sight
+                "{:?} is zero or tilted more than {}° from the horizontal: the position index was drawn for \
+                 a line of sight near the horizontal",
+                o.line_of_sight,
+                lampyr::glare::position::MAX_TILT_DEG
             ),
         ));
     }
@@ -114,8 +115,23 @@ pub(crate) fn build_observers(
         }
         if let Some(room) = room {
             let high = room.origin + DVec3::new(room.room.length, room.room.width, room.room.height);
-            if (0..3).any(|a| eye[a] < room.origin[a] - 1e-9 || eye[a] > high[a] + 1e-9) {
+            if (0..2).any(|a| eye[a] < room.origin[a] - 1e-9 || eye[a] > high[a] + 1e-9) {
                 return Err(cx.error(&key, "the eye is outside the room"));
+            }
+            if eye.z <= room.origin.z || eye.z >= high.z {
+                return Err(cx.error(&key, "the eye must be above the room's floor and below its ceiling"));
+            }
+            // The room's flux transfer takes the luminaires' plane above the eye's.
+            let by_transfer = o.background_luminance_cd_m2.is_none() && raw.radiosity.is_none();
+            if let Some(p) = point_sources.iter().find(|p| by_transfer && p.position.z <= eye.z) {
+                return Err(cx.error(
+                    &key,
+                    format!(
+                        "the luminaire {:?} is not above the eye, and the room's flux transfer (CIE 190) takes \
+                         every luminaire above it: add [radiosity] or give background_luminance_cd_m2",
+                        p.name
+                    ),
+                ));
             }
         }
         out.push(ObserverSetup {

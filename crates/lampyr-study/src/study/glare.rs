@@ -98,15 +98,22 @@ pub fn rate_observers(
             Some((_, b)) if o.background_luminance.is_none() && interreflection.is_none() => {
                 (*b, BackgroundSource::RoomFluxTransfer)
             }
-            _ => background(setup, o, interreflection)?,
+            _ => {
+                let found = background(setup, o, interreflection)?;
+                if found.1 == BackgroundSource::RoomFluxTransfer {
+                    background_cache.push((o.eye.z, found.0));
+                }
+                found
+            }
         };
-        if background_source == BackgroundSource::RoomFluxTransfer {
-            background_cache.push((o.eye.z, background_luminance));
-        }
         if !(background_luminance.is_finite() && background_luminance > 0.0) {
+            let why = if background_luminance.is_finite() {
+                "UGR needs a lit background: walls and ceiling that reflect"
+            } else {
+                "the interreflection has no end where every surface reflects all it receives"
+            };
             return Err(Error::InvalidParameter(format!(
-                "observer {:?}: the background luminance is {background_luminance} cd/m² (by the {}): UGR needs a \
-                 lit background (walls and ceiling that reflect, and not all of them perfectly)",
+                "observer {:?}: the background luminance is {background_luminance} cd/m² (by the {}): {why}",
                 o.name,
                 background_source.name()
             )));

@@ -291,6 +291,8 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                     "position_m": o.setup.eye.to_array().map(num),
                     "line_of_sight": o.setup.view.sight.to_array().map(num),
                     "ugr": o.ugr.map_or(Value::Null, num),
+                    // CIE 117's scale runs from 10 to 30.
+                    "ugr_within_cie_117_scale": o.ugr.map(|u| (10.0..=30.0).contains(&u)),
                     "background_luminance_cd_m2": num(o.background_luminance),
                     "background_from": o.background_source.name(),
                     "luminaires_seen": seen,

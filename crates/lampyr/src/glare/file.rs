@@ -17,6 +17,9 @@ pub struct GlareFile {
     pub shape: std::result::Result<LuminousShape, String>,
     /// The luminaire's name as the file gives it (may be empty).
     pub name: String,
+    /// The luminaire's flux the file declares, lm, where it declares one: a EULUMDAT file's lamp
+    /// flux × LORL (the distribution's own integral may differ from it).
+    pub declared_flux: Option<f64>,
 }
 
 /// Reads a photometric file ([`read_luminaire`]'s formats) with the luminous area it gives.
@@ -29,6 +32,7 @@ pub fn read_luminaire_with_area(path: &Path) -> Result<GlareFile> {
                 shape: LuminousShape::from_ies(&file.opening),
                 distribution: file.luminaire_distribution(),
                 name,
+                declared_flux: None,
             })
         }
         Some(PhotometryFormat::Eulumdat) => {
@@ -38,12 +42,14 @@ pub fn read_luminaire_with_area(path: &Path) -> Result<GlareFile> {
                     .ok_or_else(|| "its luminous area (line 16) is 0 mm long".to_string()),
                 distribution: file.luminous_intensity()?,
                 name: file.luminaire_name.clone(),
+                declared_flux: file.lamp_sets.first().map(|s| s.total_flux * file.light_output_ratio / 100.0),
             })
         }
         _ => Ok(GlareFile {
             distribution: read_luminaire(path)?,
             shape: Err("a ray file gives no luminous area".to_string()),
             name: String::new(),
+            declared_flux: None,
         }),
     }
 }

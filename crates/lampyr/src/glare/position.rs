@@ -96,7 +96,11 @@ pub fn luckiesh_guth(tau_deg: f64, sigma_deg: f64) -> f64 {
     (linear + quadratic).exp()
 }
 
-/// An observer's line of sight and the vertical of its view, in which a source's place is told.
+/// How far a line of sight may tilt from the horizontal, degrees.
+pub const MAX_TILT_DEG: f64 = 45.0;
+
+/// An observer's line of sight and the vertical of its view, in which a source's place is told:
+/// R along the line of sight, T across it, H in the vertical plane through it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViewFrame {
     /// Unit line of sight.
@@ -109,11 +113,12 @@ pub struct ViewFrame {
 
 impl ViewFrame {
     /// The frame of a line of sight `sight` (any length), with the world's +z as up; `None` for a
-    /// line of sight that is zero, not finite or vertical (within 1e-9), where up is undefined.
+    /// line of sight that is zero, not finite or more than [`MAX_TILT_DEG`] from the horizontal
+    /// (the position index was drawn for a line of sight near it).
     pub fn new(sight: DVec3) -> Option<Self> {
         let sight = sight.normalize_or_zero();
         let up = DVec3::Z - sight * sight.z;
-        if sight == DVec3::ZERO || !sight.is_finite() || up.length() < 1e-9 {
+        if sight == DVec3::ZERO || !sight.is_finite() || sight.z.abs() > MAX_TILT_DEG.to_radians().sin() + 1e-12 {
             return None;
         }
         let up = up.normalize();
@@ -236,6 +241,8 @@ mod tests {
         let tilted = ViewFrame::new(DVec3::new(0.0, 1.0, -1.0)).unwrap();
         assert!((tilted.up - DVec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-12);
         assert_eq!(ViewFrame::new(DVec3::Z), None);
+        assert_eq!(ViewFrame::new(DVec3::new(0.0, 1e-9, 1.0)), None);
+        assert_eq!(ViewFrame::new(DVec3::new(0.0, 1.0, -1.01)), None);
         assert_eq!(ViewFrame::new(DVec3::ZERO), None);
     }
 }

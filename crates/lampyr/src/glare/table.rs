@@ -53,7 +53,7 @@ pub fn ugr_table(
     }
     if spacing_to_height.is_nan() || spacing_to_height < MIN_SPACING_TO_HEIGHT {
         return Err(Error::InvalidParameter(format!(
-            "spacing-to-height ratio {spacing_to_height} must be at least {MIN_SPACING_TO_HEIGHT} (CIE 190 uses 0.25)"
+            "spacing-to-height ratio {spacing_to_height:?} must be at least {MIN_SPACING_TO_HEIGHT} (CIE 190 uses 0.25)"
         )));
     }
     let view = ViewFrame::new(DVec3::Y).expect("a horizontal line of sight");
@@ -62,7 +62,7 @@ pub fn ugr_table(
         .map(|&size| {
             StandardRoom::new(size, spacing_to_height).ok_or_else(|| {
                 Error::InvalidParameter(format!(
-                    "spacing-to-height ratio {spacing_to_height} must divide every standard room ({} × {} H among \
+                    "spacing-to-height ratio {spacing_to_height:?} must divide every standard room ({} × {} H among \
                      them) into whole cells (0.25, 0.5 or 1, say)",
                     size.across, size.along
                 ))
