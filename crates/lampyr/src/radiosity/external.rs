@@ -16,11 +16,18 @@ pub struct ExternalLight {
     pub flux: f64,
 }
 
+/// Largest solid angle (sr) of a part of a triangle whose intensity and visibility are taken at
+/// its centroid; larger parts are halved again, up to [`MAX_PART_DEPTH`] times.
+pub const MAX_PART_SOLID_ANGLE: f64 = 3e-4;
+/// Most halvings of a triangle's parts beyond the first.
+pub const MAX_PART_DEPTH: u32 = 6;
+
 /// The irradiance of every element from point sources, and their flux. The flux a triangle gets
-/// from a source is ∫ I(ω) V(ω) dω over the solid angle it fills: its four halved-edge parts each
-/// with its exact solid angle (van Oosterom & Strackee 1983), the intensity I and the visibility V
-/// (a shadow ray) at its centroid. An isotropic source in full view is exact; the side of the
-/// triangle that faces the source receives.
+/// from a source is ∫ I(ω) V(ω) dω over the solid angle it fills: its four halved-edge parts, each
+/// halved again while it fills more than [`MAX_PART_SOLID_ANGLE`] (a wall beside a luminaire),
+/// each with its exact solid angle (van Oosterom & Strackee 1983), the intensity I and the
+/// visibility V (a shadow ray) at its centroid. An isotropic source in full view is exact; the
+/// side of the triangle that faces the source receives.
 pub fn point_source_light(system: &System, sources: &[crate::lighting::PointSource]) -> ExternalLight {
     use crate::bvh::{offset_ray_origin, Ray};
     let n = system.element_count();
@@ -44,7 +51,19 @@ pub fn point_source_light(system: &System, sources: &[crate::lighting::PointSour
                     continue;
                 }
                 let (side, n) = if facing > 0.0 { (0, normal) } else { (1, -normal) };
-                for part in &parts {
+                // Parts that fill much of the source's sphere (a wall beside a luminaire) are split
+                // further, so that I and V at a centroid stand for the part.
+                let mut stack: Vec<([DVec3; 3], u32)> = parts.iter().map(|&p| (p, 0)).collect();
+                while let Some((part, depth)) = stack.pop() {
+                    let omega = solid_angle(part.map(|p| p - s.position));
+                    if omega > MAX_PART_SOLID_ANGLE && depth < MAX_PART_DEPTH {
+                        let [a, b, c] = part;
+                        let (ab, bc, ca) = ((a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0);
+                        for q in [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]] {
+                            stack.push((q, depth + 1));
+                        }
+                        continue;
+                    }
                     let x = (part[0] + part[1] + part[2]) / 3.0;
                     let towards = (x - s.position).normalize_or_zero();
                     let local = match s.orientation {
@@ -59,7 +78,7 @@ pub fn point_source_light(system: &System, sources: &[crate::lighting::PointSour
                     if scene.bvh.any_hit(&Ray { origin, dir: s.position - origin }, 1.0 - 1e-9) {
                         continue;
                     }
-                    sides[side] += intensity * solid_angle(part.map(|p| p - s.position));
+                    sides[side] += intensity * omega;
                 }
             }
             sides

@@ -288,6 +288,40 @@ fn a_point_source_in_a_sphere_lights_it_as_an_integrating_sphere() {
     }
 }
 
+#[test]
+fn a_luminaire_on_a_black_rooms_ceiling_lands_all_its_flux() {
+    // A downlight on the ceiling of a closed black box, its intensity tabulated as files give it
+    // (15° C planes, 5° γ steps, kinked where the table's bilinear steps meet): every lumen lands
+    // once. Its light was taken at each part's centroid; parts that filled more than 3e-4 sr are
+    // halved again (2.3e-4 of the flux too much was measured before on such a room).
+    let mut mesh = primitives::box_mesh(DVec3::new(4.8, 6.0, 2.8), [19, 24, 11], Facing::Inward).unwrap();
+    mesh.transform(DMat4::from_translation(DVec3::new(2.4, 3.0, 1.4)));
+    let system =
+        build_system(&[opaque("room", mesh, 0.0, 0.0)], &SystemParams { resolution: 16, ..Default::default() })
+            .unwrap();
+    let d =
+        crate::photometry::IntensityDistribution::from_fn(crate::photometry::Symmetry::Quadrant, 15.0, 5.0, |c, g| {
+            if g < 90.0 {
+                800.0 * g.to_radians().cos().powf(3.0) * (1.0 + 0.3 * (2.0 * c.to_radians()).cos()) + 40.0
+            } else {
+                0.0
+            }
+        })
+        .unwrap();
+    let sources: Vec<_> = [(0.8, 1.0), (2.4, 3.0), (4.0, 5.0)]
+        .iter()
+        .map(|&(x, y)| crate::lighting::PointSource {
+            name: "panel".into(),
+            position: DVec3::new(x, y, 2.8),
+            distribution: d.clone(),
+            orientation: None,
+        })
+        .collect();
+    let light = point_source_light(&system, &sources);
+    let landed: f64 = (0..system.element_count()).map(|e| light.irradiance[e] * system.patch_area[e / 2]).sum();
+    assert!((landed / light.flux - 1.0).abs() < 2e-5, "{landed} of {}", light.flux);
+}
+
 /// Records the observer's notes.
 #[derive(Default)]
 struct Notes(std::sync::Mutex<Vec<String>>);
