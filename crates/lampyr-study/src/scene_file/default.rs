@@ -88,6 +88,7 @@ impl SceneSetup {
             point_sources: Vec::new(),
             receivers: vec![grid_receiver("work-plane", grid, false)],
             observers: Vec::new(),
+            ray_sources: Vec::new(),
             analysis: AnalysisOptions { c_step_deg: 15.0, ..AnalysisOptions::default() },
             output: OutputOptions::default(),
         }

@@ -30,6 +30,7 @@ mod generator;
 pub(crate) mod locate;
 mod observer;
 mod raw;
+mod ray_source;
 mod receiver;
 mod room;
 mod setup;
@@ -92,6 +93,9 @@ impl SceneFile {
         for (i, o) in raw.observer.iter().enumerate() {
             observer::check_observer(o, &format!("observer[{i}]"), &raw, &cx)?;
         }
+        for (i, r) in raw.ray_source.iter().enumerate() {
+            ray_source::check_ray_source(r, &format!("ray_source[{i}]"), &raw, &cx)?;
+        }
         Ok(SceneFile { cx, raw })
     }
 
@@ -127,6 +131,15 @@ impl SceneFile {
         let mut point_sources: Vec<PointSourceSetup> = point_sources.collect::<Result<_>>()?;
         array::build_arrays(&raw.luminaire_array, cx, room.as_ref(), &mut surfaces, &mut point_sources)?;
         let observers = observer::build_observers(raw, cx, radiometric, room.as_ref(), &surfaces, &point_sources)?;
+        let receivers: Vec<ReceiverSetup> = receivers.collect::<Result<_>>()?;
+        let quantities: Vec<_> = receivers.iter().map(|r| r.quantity).collect();
+        ray_source::check_receivers(raw, &quantities, cx)?;
+        let ray_sources = raw
+            .ray_source
+            .iter()
+            .enumerate()
+            .map(|(i, r)| ray_source::build_ray_source(r, &format!("ray_source[{i}]"), cx))
+            .collect::<Result<_>>()?;
         Ok(SceneSetup {
             source: Some(PathBuf::from(&cx.path)),
             seed: raw.settings.seed,
@@ -135,8 +148,9 @@ impl SceneFile {
             radiosity: raw.radiosity.clone(),
             surfaces,
             point_sources,
-            receivers: receivers.collect::<Result<_>>()?,
+            receivers,
             observers,
+            ray_sources,
             analysis: raw.analysis.clone(),
             output: raw.output.clone(),
         })
@@ -178,7 +192,7 @@ mod tests {
     }
 
     /// The files the examples of `docs/scene.md` refer to: a 1200 mm × 600 mm desk top, a
-    /// uniform 100 cd IES file and a 600 mm square panel's.
+    /// uniform 100 cd IES file, a 600 mm square panel's and an LED's ray file.
     fn write_fixtures(dir: &Path) {
         let desk = "o top\nv -600 -300 0\nv 600 -300 0\nv 600 300 0\nv -600 300 0\nf 1 2 3 4\n";
         std::fs::write(dir.join("desk.obj"), desk).unwrap();
@@ -189,6 +203,12 @@ mod tests {
         ies.write(dir.join("downlight.ies")).unwrap();
         ies.opening = lampyr::photometry::ies::LuminousOpening::rectangle(0.6, 0.6);
         ies.write(dir.join("panel.ies")).unwrap();
+        // An LED's rays, along +z.
+        let (origins, directions, flux) =
+            (vec![DVec3::ZERO; 3], vec![DVec3::Z, DVec3::new(0.0, 0.6, 0.8), DVec3::X], vec![0.1; 3]);
+        let rays = lampyr::photometry::tm25::LuminousRays { origins: &origins, directions: &directions, flux: &flux };
+        let set = lampyr::photometry::tm25::RaySet::luminous(rays, Default::default(), String::new()).unwrap();
+        set.write(dir.join("led.TM25RAY")).unwrap();
     }
 
     #[test]
@@ -201,7 +221,7 @@ mod tests {
             let path = dir.path().join(format!("example-{i}.toml"));
             std::fs::write(&path, block).unwrap();
             let scene = SceneFile::read(&path).and_then(|s| s.build()).unwrap_or_else(|e| panic!("example {i}: {e}"));
-            assert!(!scene.surfaces.is_empty() || !scene.point_sources.is_empty());
+            assert!(!scene.surfaces.is_empty() || !scene.point_sources.is_empty() || !scene.ray_sources.is_empty());
             assert!(!scene.receivers.is_empty(), "example {i}");
             assert_eq!(scene.source.as_deref(), Some(path.as_path()));
         }

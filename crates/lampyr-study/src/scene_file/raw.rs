@@ -30,6 +30,21 @@ pub(crate) struct RawScene {
     pub luminaire_array: Vec<RawLuminaireArray>,
     #[serde(default)]
     pub observer: Vec<RawObserver>,
+    #[serde(default)]
+    pub ray_source: Vec<RawRaySource>,
+}
+
+/// `[[ray_source]]`: an IES TM-25 ray file as a light source.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRaySource {
+    pub name: String,
+    pub file: String,
+    #[serde(default)]
+    pub position_m: [f64; 3],
+    #[serde(default)]
+    pub rotate_deg: [f64; 3],
+    pub flux_lm: Option<f64>,
 }
 
 /// `[[observer]]`: an eye whose discomfort glare (UGR) is rated.

@@ -27,6 +27,7 @@ pub struct SceneSetup {
     pub point_sources: Vec<PointSourceSetup>,
     pub receivers: Vec<ReceiverSetup>,
     pub observers: Vec<ObserverSetup>,
+    pub ray_sources: Vec<RaySourceSetup>,
     pub analysis: AnalysisOptions,
     pub output: OutputOptions,
     /// The box room whose surfaces ("ceiling", "walls", "floor") close the surfaces, if any.
@@ -155,6 +156,15 @@ pub struct PointSourceSetup {
     /// The luminous area its photometry file gives, or why there is none (a uniform source, a ray
     /// file, an IES opening of no shape); only glare needs it.
     pub luminous_area: std::result::Result<lampyr::glare::LuminousShape, String>,
+}
+
+/// `[[ray_source]]` as built: the file's rays placed in the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RaySourceSetup {
+    pub name: String,
+    /// The ray file, as resolved.
+    pub file: std::path::PathBuf,
+    pub rays: lampyr::lighting::ray_source::PlacedRays,
 }
 
 /// `[[observer]]` as built: an eye whose discomfort glare is rated (UGR, CIE 117).

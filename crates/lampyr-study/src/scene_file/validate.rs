@@ -39,10 +39,12 @@ pub(crate) fn validate(scene: &RawScene, cx: &Context) -> Result<()> {
     unique_names(cx, "receiver", scene.receiver.iter().map(|s| s.name.as_str()))?;
     unique_names(cx, "luminaire_array", scene.luminaire_array.iter().map(|a| a.name.as_str()))?;
     unique_names(cx, "observer", scene.observer.iter().map(|o| o.name.as_str()))?;
+    unique_names(cx, "ray_source", scene.ray_source.iter().map(|r| r.name.as_str()))?;
     check_totals(scene, cx)?;
     check_emission_kind(scene, cx)?;
     if scene.point_source.is_empty()
         && scene.luminaire_array.is_empty()
+        && scene.ray_source.is_empty()
         && scene.surface.iter().all(|s| s.emit.is_none())
     {
         return Err(cx.file_error("nothing emits: give a surface an emit table, or add a point_source"));
@@ -567,6 +569,9 @@ fn check_emission_kind(scene: &RawScene, cx: &Context) -> Result<()> {
     }
     if let Some(k) = scene.luminaire_array.iter().position(|a| a.photometry.is_some()) {
         photometric.get_or_insert(format!("luminaire_array[{k}].photometry"));
+    }
+    if !scene.ray_source.is_empty() {
+        photometric.get_or_insert("ray_source[0].file".to_string());
     }
     match (photometric, radiometric) {
         (Some(photometric), Some(radiometric)) => Err(cx.error(

@@ -95,11 +95,13 @@ pub fn radiosity_surfaces(
     Ok((out, from))
 }
 
-/// Builds and solves the radiosity system of the scene, the point sources' light included.
+/// Builds and solves the radiosity system of the scene, the point sources' and the ray sources'
+/// light included.
 pub fn solve_scene(
     surfaces: &[SurfaceSetup],
     exitance: &[Vec<f64>],
     point_sources: &[lampyr::lighting::PointSource],
+    rays: &[&lampyr::lighting::ray_source::PlacedRays],
     options: &RadiosityOptions,
     progress: &dyn Progress,
 ) -> Result<InterreflectionResult> {
@@ -117,10 +119,18 @@ pub fn solve_scene(
         memory_limit: (options.memory_limit_gib * (1u64 << 30) as f64) as u64,
         device: options.device,
     };
-    let external = (!point_sources.is_empty()).then(|| {
+    let mut external = (!point_sources.is_empty()).then(|| {
         progress.stage("point sources on the patches", 0);
         radiosity::point_source_light(&system, point_sources)
     });
+    for r in rays {
+        progress.stage("rays on the patches", 0);
+        let light = radiosity::ray_light(&system, r);
+        external = Some(match external {
+            Some(e) => e.plus(&light),
+            None => light,
+        });
+    }
     let solution = radiosity::solve_with(&system, &params, external.as_ref(), progress)?;
     let part_of_lamp = surface_of.iter().map(|&k| surfaces[k].emission.is_some()).collect();
     let meshes = rsurfaces.into_iter().map(|s| s.mesh).collect();

@@ -16,10 +16,11 @@ pub mod report;
 
 use std::time::Instant;
 
-use crate::scene_file::{ReceiverKind, SceneSetup};
+use crate::scene_file::{ReceiverKind, ReceiverSetup, SceneSetup};
 use lampyr::lighting::distance::{photometric_distance, PhotometricDistance};
 use lampyr::lighting::intensity::intensity_distribution;
 use lampyr::lighting::interception::{interception, Interception, InterceptionParams};
+use lampyr::lighting::ray_source::{GridCells, PlacedRays};
 use lampyr::lighting::{quantity_illuminance, IlluminanceParams, LightScene, PointSource, SurfaceSource};
 use lampyr::photometry::IntensityDistribution;
 use lampyr::progress::Progress;
@@ -223,6 +224,9 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         .collect();
     let point_source_flux: f64 = setup.point_sources.iter().map(|p| p.distribution.total_flux()).sum();
     let mut scene = LightScene::new(&sources, &blockers, point_sources)?;
+    // How far each ray of the ray sources goes before the scene stops it.
+    let ray_flux: f64 = setup.ray_sources.iter().map(|r| r.rays.total_flux()).sum();
+    let free_paths: Vec<Vec<f64>> = setup.ray_sources.iter().map(|r| r.rays.free_paths(&scene.scene.bvh)).collect();
     timings.push(("scene".to_string(), started.elapsed().as_secs_f64()));
 
     // The lamp: self-interception and interreflection within it.
@@ -321,13 +325,20 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     if let Some(options) = &setup.radiosity {
         let started = Instant::now();
         // The emitters' own exitance (before the lamp's interreflection: the solve does that).
-        inter =
-            Some(interreflection::solve_scene(&setup.surfaces, &exitances, &scene.point_sources, options, progress)?);
+        let rays: Vec<&PlacedRays> = setup.ray_sources.iter().map(|r| &r.rays).collect();
+        inter = Some(interreflection::solve_scene(
+            &setup.surfaces,
+            &exitances,
+            &scene.point_sources,
+            &rays,
+            options,
+            progress,
+        )?);
         timings.push(("radiosity".to_string(), started.elapsed().as_secs_f64()));
     }
 
     // Receivers.
-    let total_flux = lamp.as_ref().map_or(0.0, |l| l.flux) + point_source_flux;
+    let total_flux = lamp.as_ref().map_or(0.0, |l| l.flux) + point_source_flux + ray_flux;
     let mut receivers = Vec::new();
     for r in &setup.receivers {
         let started = Instant::now();
@@ -335,7 +346,10 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         let planes = (r.points.len() * r.quantity.planes_per_point()) as u64;
         progress.stage(&format!("illuminance on {}", r.name), planes);
         let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
-        let e = quantity_illuminance(&scene, &points, &r.quantity, &params, progress)?;
+        let mut e = quantity_illuminance(&scene, &points, &r.quantity, &params, progress)?;
+        for (source, free) in setup.ray_sources.iter().zip(&free_paths) {
+            add_rays(&mut e, r, &source.rays, free);
+        }
         let estimated_error = e.relative_errors();
         let mut result = receiver_result(r.name.clone(), r.kind, e.values, r.areas.clone(), total_flux)?;
         result.estimated_error = estimated_error;
@@ -379,6 +393,29 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         timings,
         interreflection: inter,
     })
+}
+
+/// Adds the light of a ray source's rays to the direct light `e` of receiver `r` (planar, checked
+/// when the scene was built): each point's cell gets Σ Φ / A, and its estimated error (three
+/// standard errors, as the focused view's) the rays' 3 √(Σ Φ²) / A in quadrature.
+fn add_rays(e: &mut lampyr::lighting::Illuminance, r: &ReceiverSetup, rays: &PlacedRays, free: &[f64]) {
+    let (flux, square) = match (&r.grid, &r.mesh) {
+        (Some(g), _) => rays.onto_grid(
+            free,
+            &GridCells { centre: g.centre, u: g.u_axis, v: g.v_axis, size: g.size_m, nx: g.nx, ny: g.ny },
+        ),
+        (None, Some(mesh)) => rays.onto_triangles(free, &lampyr::Scene::new(&[mesh])),
+        (None, None) => return,
+    };
+    for k in 0..e.values.len().min(flux.len()) {
+        let a = r.areas[k];
+        if a > 0.0 {
+            e.values[k] += flux[k] / a;
+            if let Some(errors) = e.errors.as_mut() {
+                errors[k] = errors[k].hypot(3.0 * square[k].sqrt() / a);
+            }
+        }
+    }
 }
 
 fn receiver_result(

@@ -124,7 +124,23 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             })
         })
         .collect();
-    root.insert("inputs".into(), json!({ "surfaces": surfaces, "point_sources": point_sources }));
+    let ray_sources: Vec<Value> = study
+        .setup
+        .ray_sources
+        .iter()
+        .map(|r| {
+            json!({
+                "name": r.name,
+                "file": r.file.display().to_string(),
+                "rays": r.rays.origins.len(),
+                k("flux", u.flux): num(r.rays.total_flux()),
+            })
+        })
+        .collect();
+    root.insert(
+        "inputs".into(),
+        json!({ "surfaces": surfaces, "point_sources": point_sources, "ray_sources": ray_sources }),
+    );
 
     // The lamp.
     if let Some(lamp) = &study.lamp {

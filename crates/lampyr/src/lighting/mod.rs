@@ -13,6 +13,7 @@
 //! - [`quantity`]: what a point measures: planar, vertical, cylindrical or semi-cylindrical
 //!   illuminance.
 //! - [`rays`]: rays that leave a lamp, for ray files (IES TM-25).
+//! - [`ray_source`]: a ray file's rays as a source in a scene, followed to the receivers.
 //!
 //! Units: lengths m, areas m², exitance lm/m², luminance cd/m², intensity cd, illuminance lx,
 //! flux lm (or W, W/m², W/sr and W/m² throughout for radiometric work).
@@ -25,6 +26,7 @@ pub mod intensity;
 pub mod interception;
 pub mod quantity;
 mod raster;
+pub mod ray_source;
 pub mod rays;
 mod refine;
 pub mod sources;

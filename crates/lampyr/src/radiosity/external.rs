@@ -98,6 +98,44 @@ pub fn point_source_light(system: &System, sources: &[crate::lighting::PointSour
     ExternalLight { irradiance, flux }
 }
 
+/// The irradiance of every element from a ray file's rays placed in the scene: each ray's flux
+/// lands on the side it meets of the first triangle it meets; what meets none escapes.
+pub fn ray_light(system: &System, rays: &crate::lighting::ray_source::PlacedRays) -> ExternalLight {
+    use crate::bvh::Ray;
+    let n = system.element_count();
+    let scene = &system.scene;
+    let hits: Vec<Option<(usize, f64)>> = (0..rays.origins.len())
+        .into_par_iter()
+        .map(|i| {
+            let ray = Ray { origin: rays.origins[i], dir: rays.directions[i] };
+            let hit = scene.bvh.closest_hit(&ray, f64::INFINITY)?;
+            let t = hit.triangle as usize;
+            let side = usize::from(scene.normals[t].dot(rays.directions[i]) > 0.0);
+            Some((2 * system.triangle_patch[t] as usize + side, rays.flux[i]))
+        })
+        .collect();
+    let mut irradiance = vec![0.0; n];
+    for (e, flux) in hits.into_iter().flatten() {
+        irradiance[e] += flux;
+    }
+    for (e, h) in irradiance.iter_mut().enumerate() {
+        let a = system.element_area(e);
+        *h = if a > 0.0 { *h / a } else { 0.0 };
+    }
+    ExternalLight { irradiance, flux: rays.total_flux() }
+}
+
+impl ExternalLight {
+    /// Both lights together: irradiance and flux summed.
+    pub fn plus(mut self, other: &ExternalLight) -> ExternalLight {
+        for (a, b) in self.irradiance.iter_mut().zip(&other.irradiance) {
+            *a += b;
+        }
+        self.flux += other.flux;
+        self
+    }
+}
+
 /// The solid angle (sr) of the triangle with corners `v` (relative to the eye): van Oosterom &
 /// Strackee, tan(Ω/2) = |a·(b×c)| / (abc + (a·b)c + (a·c)b + (b·c)a).
 pub(super) fn solid_angle(v: [DVec3; 3]) -> f64 {

@@ -39,7 +39,7 @@ use crate::device::Device;
 use crate::mesh::Mesh;
 use crate::{Error, Result};
 
-pub use external::{point_source_light, ExternalLight};
+pub use external::{point_source_light, ray_light, ExternalLight};
 pub use plan::{byte_size, plan, Plan};
 pub use rows::Rows;
 pub use solve::{solve, solve_with, Radiosity, SurfaceEnergy};
