@@ -347,8 +347,8 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
         progress.stage(&format!("illuminance on {}", r.name), planes);
         let points: Vec<_> = r.points.iter().copied().zip(r.normals.iter().copied()).collect();
         let mut e = quantity_illuminance(&scene, &points, &r.quantity, &params, progress)?;
-        for (source, free) in setup.ray_sources.iter().zip(&free_paths) {
-            add_rays(&mut e, r, &source.rays, free);
+        if !setup.ray_sources.is_empty() {
+            add_rays(&mut e, r, setup.ray_sources.iter().map(|s| &s.rays).zip(&free_paths));
         }
         let estimated_error = e.relative_errors();
         let mut result = receiver_result(r.name.clone(), r.kind, e.values, r.areas.clone(), total_flux)?;
@@ -395,24 +395,31 @@ pub fn run(setup: SceneSetup, progress: &dyn Progress) -> Result<Study> {
     })
 }
 
-/// Adds the light of a ray source's rays to the direct light `e` of receiver `r` (planar, checked
-/// when the scene was built): each point's cell gets Σ Φ / A, and its estimated error (three
-/// standard errors, as the focused view's) the rays' 3 √(Σ Φ²) / A in quadrature.
-fn add_rays(e: &mut lampyr::lighting::Illuminance, r: &ReceiverSetup, rays: &PlacedRays, free: &[f64]) {
-    let (flux, square) = match (&r.grid, &r.mesh) {
-        (Some(g), _) => rays.onto_grid(
-            free,
-            &GridCells { centre: g.centre, u: g.u_axis, v: g.v_axis, size: g.size_m, nx: g.nx, ny: g.ny },
-        ),
-        (None, Some(mesh)) => rays.onto_triangles(free, &lampyr::Scene::new(&[mesh])),
-        (None, None) => return,
-    };
-    for k in 0..e.values.len().min(flux.len()) {
-        let a = r.areas[k];
-        if a > 0.0 {
-            e.values[k] += flux[k] / a;
-            if let Some(errors) = e.errors.as_mut() {
-                errors[k] = errors[k].hypot(3.0 * square[k].sqrt() / a);
+/// Adds the light of the ray sources' rays (each with how far its rays go) to the direct light
+/// `e` of receiver `r` (planar, checked when the scene was built): each point's cell gets Σ Φ / A,
+/// and its estimated error (three standard errors, as the focused view's) the rays'
+/// 3 √(Σ Φ²) / A in quadrature.
+fn add_rays<'a>(
+    e: &mut lampyr::lighting::Illuminance,
+    r: &ReceiverSetup,
+    sources: impl Iterator<Item = (&'a PlacedRays, &'a Vec<f64>)>,
+) {
+    let cells =
+        r.grid.map(|g| GridCells { centre: g.centre, u: g.u_axis, v: g.v_axis, size: g.size_m, nx: g.nx, ny: g.ny });
+    let triangles = r.mesh.as_ref().filter(|_| cells.is_none()).map(|mesh| lampyr::Scene::new(&[mesh]));
+    for (rays, free) in sources {
+        let (flux, square) = match (&cells, &triangles) {
+            (Some(cells), _) => rays.onto_grid(free, cells),
+            (None, Some(triangles)) => rays.onto_triangles(free, triangles),
+            (None, None) => return,
+        };
+        for k in 0..e.values.len().min(flux.len()) {
+            let a = r.areas[k];
+            if a > 0.0 {
+                e.values[k] += flux[k] / a;
+                if let Some(errors) = e.errors.as_mut() {
+                    errors[k] = errors[k].hypot(3.0 * square[k].sqrt() / a);
+                }
             }
         }
     }

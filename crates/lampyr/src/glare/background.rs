@@ -11,9 +11,7 @@
 //! plane, Φ_C what they send above it; every flux is integrated from each luminaire's photometry
 //! as it is turned in the room.
 
-use std::f64::consts::PI;
-
-use super::standard_room::{transfer_factors, Reflectances};
+use super::standard_room::{flux_onto_cell, wall_background_luminance, FirstLanding, Reflectances};
 use crate::formfactor::quadrature::gauss_legendre_8;
 use crate::geometry::{DMat3, DVec3};
 use crate::photometry::IntensityDistribution;
@@ -67,16 +65,11 @@ pub fn flux_onto_floor(l: &RoomLuminaire<'_>, low: [f64; 2], high: [f64; 2], z: 
     let (dx, dy) = ((high[0] - low[0]) / nx as f64, (high[1] - low[1]) / ny as f64);
     let mut total = 0.0;
     for i in 0..nx {
-        let x0 = low[0] + i as f64 * dx;
+        // Offsets from the point below the luminaire.
+        let x0 = low[0] + i as f64 * dx - l.position.x;
         for j in 0..ny {
-            let y0 = low[1] + j as f64 * dy;
-            total += gauss_legendre_8(x0, x0 + dx, |x| {
-                gauss_legendre_8(y0, y0 + dy, |y| {
-                    let d = DVec3::new(x, y, z) - l.position;
-                    let d2 = d.length_squared();
-                    l.distribution.intensity(to_photometric * d) * h / (d2 * d2.sqrt())
-                })
-            });
+            let y0 = low[1] + j as f64 * dy - l.position.y;
+            total += flux_onto_cell(l.distribution, to_photometric, h, [x0, x0 + dx], [y0, y0 + dy]);
         }
     }
     total
@@ -111,12 +104,8 @@ pub fn room_background_luminance(
         below += flux_below(l);
         total += l.distribution.total_flux();
     }
-    let (width, length) = (high.x - low.x, high.y - low.y);
-    let [t_fw, t_ww, t_cw] = transfer_factors(width, length, height, rho);
-    let walls = (below - floor).max(0.0);
-    let ceiling = (total - below).max(0.0);
-    let e_wid = (floor * t_fw + walls * t_ww + ceiling * t_cw) / (2.0 * height * (width + length));
-    Ok(e_wid / PI)
+    let first = FirstLanding { floor, walls: (below - floor).max(0.0), ceiling: (total - below).max(0.0) };
+    Ok(wall_background_luminance(&first, high.x - low.x, high.y - low.y, height, rho))
 }
 
 #[cfg(test)]
@@ -124,6 +113,7 @@ mod tests {
     use super::*;
     use crate::glare::standard_room::{StandardRoom, Viewing, STANDARD_REFLECTANCES, STANDARD_ROOMS};
     use crate::photometry::Symmetry;
+    use std::f64::consts::PI;
 
     fn downlight() -> IntensityDistribution {
         IntensityDistribution::from_fn(Symmetry::Rotational, 0.0, 5.0, |_, g| {

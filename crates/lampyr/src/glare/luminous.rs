@@ -78,25 +78,6 @@ impl LuminousShape {
         }
     }
 
-    /// The radius of the smallest sphere about the photometric centre that holds the shape, m
-    /// (the centre taken at the middle of the shape).
-    pub fn radius(&self) -> f64 {
-        match *self {
-            LuminousShape::Rectangle { length, width, sides } => {
-                let h = sides.iter().copied().fold(0.0, f64::max);
-                0.5 * (length * length + width * width + h * h).sqrt()
-            }
-            LuminousShape::Ellipse { length, width, height } => {
-                0.5 * (length.max(width).powi(2) + height * height).sqrt()
-            }
-            LuminousShape::Ellipsoid { length, width, height } => 0.5 * length.max(width).max(height),
-            LuminousShape::HorizontalCylinder { length, breadth, height, .. } => {
-                0.5 * (length * length + breadth.max(height).powi(2)).sqrt()
-            }
-            LuminousShape::VerticalEllipse { width, height } => 0.5 * width.max(height),
-        }
-    }
-
     /// Whether `local` (m, in the photometric frame about the photometric centre) lies inside or
     /// on the shape: the opening at z = 0 with its luminous sides rising above it, or the solid
     /// about the centre; within 1e-9 m.
@@ -239,13 +220,11 @@ mod tests {
         assert!(close(v.projected_area(direction(0.0, 90.0)), PI * 0.01));
         assert!(close(v.projected_area(direction(180.0, 90.0)), PI * 0.01));
         assert!(v.projected_area(direction(90.0, 90.0)).abs() < 1e-15);
-        assert!(close(b.radius(), 0.5 * 1.26f64.sqrt()));
         // Inside: the box over the opening, the solids about the centre.
         assert!(b.contains(DVec3::new(0.49, -0.2, 0.05)) && !b.contains(DVec3::new(0.49, -0.2, -0.05)));
         assert!(!b.contains(DVec3::new(0.6, 0.0, 0.05)));
         assert!(sphere.contains(DVec3::new(0.0, 0.07, -0.07)) && !sphere.contains(DVec3::new(0.08, 0.07, 0.0)));
         assert!(h.contains(DVec3::new(0.59, 0.0, 0.04)) && !h.contains(DVec3::new(0.0, 0.04, 0.04)));
-        assert!(close(sphere.radius(), 0.1));
     }
 
     #[test]

@@ -150,7 +150,7 @@ mod tests {
         // The cosine on a 1° grid, interpolated: 3e-5 off.
         assert!((p.luminance / l - 1.0).abs() < 1e-4, "{} {l}", p.luminance);
         // The mesh's solid angle is exact; the point source's, A_p / r² from its centre, is the
-        // small-source approximation CIE 117 makes: 1 % apart here.
+        // small-source approximation CIE 117 makes: 0.24 % apart here (0.009 UGR).
         assert!((lamp.solid_angle / p.solid_angle - 1.0).abs() < 0.01, "{} {}", lamp.solid_angle, p.solid_angle);
         assert_eq!(lamp.position_index, p.position_index);
         let (a, b) = (unified_glare_rating(10.0, [lamp]).unwrap(), unified_glare_rating(10.0, [p]).unwrap());

@@ -173,14 +173,7 @@ impl StandardRoom {
             for k in -(ny - 1)..ny {
                 let weight = ((nx - j.abs()) * (ny - k.abs())) as f64;
                 let (u0, v0) = ((j as f64 - 0.5) * s, (k as f64 - 0.5) * s);
-                let cell = gauss_legendre_8(u0, u0 + s, |u| {
-                    gauss_legendre_8(v0, v0 + s, |v| {
-                        let d = DVec3::new(u, v, -h);
-                        let d2 = d.length_squared();
-                        distribution.intensity(to_photometric * d) * h / (d2 * d2.sqrt())
-                    })
-                });
-                total += weight * cell;
+                total += weight * flux_onto_cell(distribution, to_photometric, h, [u0, u0 + s], [v0, v0 + s]);
             }
         }
         total
@@ -202,10 +195,36 @@ impl StandardRoom {
     /// The background luminance L_b = E_WID / π, cd/m², of the array whose light lands first
     /// as `first` says, in a room of reflectances `rho`.
     pub fn background_luminance(&self, first: &FirstLanding, rho: Reflectances) -> f64 {
-        let [t_fw, t_ww, t_cw] = self.transfer_factors(rho);
-        let e_wid = (first.floor * t_fw + first.walls * t_ww + first.ceiling * t_cw) / self.wall_area();
-        e_wid / PI
+        wall_background_luminance(first, self.width, self.length, EYE_TO_LUMINAIRES, rho)
     }
+}
+
+/// L_b = E_WID / π, cd/m², with E_WID = (Φ_F T_FW + Φ_W (T_WW − 1) + Φ_C T_CW) / A_W: the walls'
+/// indirect luminance of a room `width` × `length` whose walls rise `height` from the floor cavity
+/// to the ceiling cavity, of reflectances `rho`, where the light lands first as `first` says.
+pub fn wall_background_luminance(first: &FirstLanding, width: f64, length: f64, height: f64, rho: Reflectances) -> f64 {
+    let [t_fw, t_ww, t_cw] = transfer_factors(width, length, height, rho);
+    let e_wid = (first.floor * t_fw + first.walls * t_ww + first.ceiling * t_cw) / (2.0 * height * (width + length));
+    e_wid / PI
+}
+
+/// The flux a luminaire sends straight onto the horizontal cell [u0, u1] × [v0, v1] of offsets
+/// from the point `h` below it, lm: ∫ I cos θ / d² dA by 8 × 8-point Gauss–Legendre, the intensity
+/// read in the photometric frame (`to_photometric` turns a room direction into it).
+pub(crate) fn flux_onto_cell(
+    distribution: &IntensityDistribution,
+    to_photometric: DMat3,
+    h: f64,
+    u: [f64; 2],
+    v: [f64; 2],
+) -> f64 {
+    gauss_legendre_8(u[0], u[1], |x| {
+        gauss_legendre_8(v[0], v[1], |y| {
+            let d = DVec3::new(x, y, -h);
+            let d2 = d.length_squared();
+            distribution.intensity(to_photometric * d) * h / (d2 * d2.sqrt())
+        })
+    })
 }
 
 /// The transfer factors (T_FW, T_WW − 1, T_CW) of a room `width` × `length` whose walls rise
