@@ -6,11 +6,13 @@
 //! a heat map's columns and rows are the parameter values as given (equal cells, whatever the
 //! spacing of the values).
 
+use super::canvas::Canvas;
 use super::colormap::{colour, lightness, normalise};
 use super::colour_bar::{value_range, ColourBar, BAR_WIDTH};
 use super::font::{text_width, ADVANCE, CAP_HEIGHT, LINE_HEIGHT};
 use super::image::{HAlign, Image, LineStyle, Point, VAlign, BLACK, GRID_GREY, NAN_GREY, WHITE};
 use super::map::check_size;
+use super::svg::Svg;
 use super::ticks::{format_tick, nice_ticks, tick_step};
 use crate::{Error, Result};
 
@@ -79,9 +81,9 @@ fn line_colour(k: usize, n: usize) -> super::Rgb {
 }
 
 /// The axes' names (x centred below the plot, y above its top-left corner) and the title.
-fn draw_labels(image: &mut Image, opts: &ChartOpts, plot_x: i64, plot_y: i64, plot_w: i64) {
+fn draw_labels(image: &mut dyn Canvas, opts: &ChartOpts, plot_x: i64, plot_y: i64, plot_w: i64) {
     let line = LINE_HEIGHT as i64 * opts.font_scale as i64;
-    let at = |image: &mut Image, x: i64, y: i64, text: &str, align: (HAlign, VAlign)| {
+    let at = |image: &mut dyn Canvas, x: i64, y: i64, text: &str, align: (HAlign, VAlign)| {
         image.draw_text_aligned(x, y, text, BLACK, opts.font_scale, align);
     };
     at(image, plot_x + plot_w / 2, opts.height as i64 - line, &opts.x_label, (HAlign::Centre, VAlign::Middle));
@@ -95,6 +97,22 @@ fn draw_labels(image: &mut Image, opts: &ChartOpts, plot_x: i64, plot_y: i64, pl
 /// title and, for more than one line, a legend on the right. Errors
 /// ([`Error::InvalidParameter`]): no series with a finite point, or bad options.
 pub fn line_chart(series: &[Series], opts: &ChartOpts) -> Result<Image> {
+    check_size(opts.width, opts.height, opts.font_scale, "line chart")?;
+    let mut image = Image::new(opts.width, opts.height, WHITE);
+    draw_line_chart(&mut image, series, opts)?;
+    Ok(image)
+}
+
+/// The same chart as [`line_chart`], as an SVG picture (text as text).
+pub fn line_chart_svg(series: &[Series], opts: &ChartOpts) -> Result<Svg> {
+    check_size(opts.width, opts.height, opts.font_scale, "line chart")?;
+    let mut svg = Svg::new(opts.width, opts.height);
+    draw_line_chart(&mut svg, series, opts)?;
+    Ok(svg)
+}
+
+/// Draws the chart of [`line_chart`] on `canvas`, which is `opts.width` × `opts.height`.
+pub fn draw_line_chart(image: &mut dyn Canvas, series: &[Series], opts: &ChartOpts) -> Result<()> {
     check_size(opts.width, opts.height, opts.font_scale, "line chart")?;
     let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
     if !series.iter().any(|s| s.points.iter().any(|p| finite(&p))) {
@@ -132,7 +150,6 @@ pub fn line_chart(series: &[Series], opts: &ChartOpts) -> Result<Image> {
         )
     };
 
-    let mut image = Image::new(opts.width, opts.height, WHITE);
     let grid = LineStyle::solid(GRID_GREY, 1.0);
     for (&t, label) in y_ticks.iter().zip(&y_labels) {
         let (_, y) = to_pixel((x_low, t));
@@ -182,8 +199,8 @@ pub fn line_chart(series: &[Series], opts: &ChartOpts) -> Result<Image> {
             image.draw_text_aligned(text_x, y, &one.label, BLACK, opts.font_scale, (HAlign::Left, VAlign::Middle));
         }
     }
-    draw_labels(&mut image, opts, plot_x, plot_y, plot_w);
-    Ok(image)
+    draw_labels(image, opts, plot_x, plot_y, plot_w);
+    Ok(())
 }
 
 /// Draws `values[i + nx j]` (nx = `x_labels.len()`, ny = `y_labels.len()`) as a grid of equal
@@ -199,6 +216,37 @@ pub fn heat_map(
     decimals: usize,
     opts: &ChartOpts,
 ) -> Result<Image> {
+    check_size(opts.width, opts.height, opts.font_scale, "heat map")?;
+    let mut image = Image::new(opts.width, opts.height, WHITE);
+    draw_heat_map(&mut image, values, x_labels, y_labels, unit, decimals, opts)?;
+    Ok(image)
+}
+
+/// The same heat map as [`heat_map`], as an SVG picture (text as text).
+pub fn heat_map_svg(
+    values: &[f64],
+    x_labels: &[String],
+    y_labels: &[String],
+    unit: &str,
+    decimals: usize,
+    opts: &ChartOpts,
+) -> Result<Svg> {
+    check_size(opts.width, opts.height, opts.font_scale, "heat map")?;
+    let mut svg = Svg::new(opts.width, opts.height);
+    draw_heat_map(&mut svg, values, x_labels, y_labels, unit, decimals, opts)?;
+    Ok(svg)
+}
+
+/// Draws the heat map of [`heat_map`] on `canvas`, which is `opts.width` × `opts.height`.
+pub fn draw_heat_map(
+    image: &mut dyn Canvas,
+    values: &[f64],
+    x_labels: &[String],
+    y_labels: &[String],
+    unit: &str,
+    decimals: usize,
+    opts: &ChartOpts,
+) -> Result<()> {
     check_size(opts.width, opts.height, opts.font_scale, "heat map")?;
     let (nx, ny) = (x_labels.len(), y_labels.len());
     if nx == 0 || ny == 0 || nx.checked_mul(ny) != Some(values.len()) {
@@ -237,7 +285,6 @@ pub fn heat_map(
     bar.x = plot_x + plot_w + 3 * ADVANCE as i64 * s;
     bar.y = plot_y;
 
-    let mut image = Image::new(opts.width, opts.height, WHITE);
     let edge = |k: usize, n: usize, length: i64| k as i64 * length / n as i64;
     for j in 0..ny {
         // Row j from the bottom.
@@ -282,9 +329,9 @@ pub fn heat_map(
         );
     }
     image.stroke_rect(plot_x - 1, plot_y - 1, plot_w + 2, plot_h + 2, BLACK);
-    bar.draw(&mut image);
-    draw_labels(&mut image, opts, plot_x, plot_y, plot_w);
-    Ok(image)
+    bar.draw(image);
+    draw_labels(image, opts, plot_x, plot_y, plot_w);
+    Ok(())
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! to the high end (top), nice ticks labelled in the quantity's unit, and optional marks (the
 //! iso-line levels), and the value range a picture is coloured over.
 
+use super::canvas::Canvas;
 use super::colormap::{colour, lightness};
 use super::image::{HAlign, Image, VAlign, BLACK, WHITE};
 use super::ticks::{format_tick, nice_ticks, tick_step};
@@ -54,12 +55,16 @@ impl ColourBar<'_> {
     }
 
     /// Draws the bar, its frame, ticks, labels, marks and title into `image`.
-    pub fn draw(&self, image: &mut Image) {
+    pub fn draw(&self, image: &mut dyn Canvas) {
         let s = self.font_scale as i64;
         // The gradient, one colour per row: t = 1 at the top row, 0 at the bottom row.
+        let mut gradient = Image::new(self.width.max(1) as usize, self.height.max(1) as usize, WHITE);
         for row in 0..self.height {
             let t = if self.height > 1 { 1.0 - row as f64 / (self.height - 1) as f64 } else { 0.5 };
-            image.fill_rect(self.x, self.y + row, self.width, 1, colour(t));
+            gradient.fill_rect(0, row, self.width, 1, colour(t));
+        }
+        if self.width > 0 && self.height > 0 {
+            image.draw_image(self.x, self.y, &gradient);
         }
         image.stroke_rect(self.x - 1, self.y - 1, self.width + 2, self.height + 2, BLACK);
         // Marks across the bar, dark on light colours and light on dark ones.

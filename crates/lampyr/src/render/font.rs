@@ -1,172 +1,111 @@
-//! A 5 × 9 bitmap font: printable ASCII (32–126) and the symbols that plots of light need
-//! (− U+2212, °, ², ³, γ, µ, ×, ·).
+//! Text in pictures: DejaVu Sans, embedded in the library (its licence, the Bitstream Vera licence,
+//! allows that: `assets/fonts/LICENSE-DejaVu.txt`), laid out with its advances and kerning and
+//! rasterised with anti-aliasing by `ab_glyph`. Nothing is read from the system or downloaded.
 //!
-//! Each glyph is 5 pixels wide on a 6-pixel advance. Rows 0–6 hold capitals and digits (cap height
-//! 7 pixels, baseline under row 6), lower case has an x-height of 5 rows (2–6), and descenders use
-//! rows 7–8. Glyphs are drawn as art below, one string per glyph: nine groups of five, `#` for ink.
-//! A character outside the table is drawn as `?`.
+//! Text sizes are given as a whole `scale`: the cap height (the height of "H") is
+//! [`CAP_HEIGHT`] × `scale` pixels, 7 pixels at scale 1, so the em square is about 9.6 pixels. The
+//! font covers Latin, Greek and the symbols of light and its units (− U+2212, – U+2013, °, ², ³, γ,
+//! µ, ×, ·, Ω); a character it lacks is drawn as its empty box.
 
-/// Width of a glyph's ink box, pixels at scale 1.
-pub const GLYPH_WIDTH: usize = 5;
-/// Horizontal advance from one character to the next, pixels at scale 1.
-pub const ADVANCE: usize = 6;
+use std::sync::OnceLock;
+
+use ab_glyph::{point, Font, FontRef, GlyphId, PxScale, ScaleFont};
+
+/// The font's family name, for vector pictures that name it (SVG falls back to any sans-serif).
+pub const FAMILY: &str = "DejaVu Sans";
+/// The font file, DejaVu Sans 2.37 as released.
+pub const TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
 /// Height of capitals and digits above the baseline, pixels at scale 1.
 pub const CAP_HEIGHT: usize = 7;
-/// Rows of a glyph, descenders included, pixels at scale 1.
-pub const ROWS: usize = 9;
+/// A character's typical advance, pixels at scale 1 (the advance of "0": digits are all as wide),
+/// for layouts that leave room in units of characters.
+pub const ADVANCE: usize = 6;
 /// Distance between baselines of successive lines, pixels at scale 1.
 pub const LINE_HEIGHT: usize = 11;
 
-/// Bit masks of one glyph's rows, top first; bit 4 is the leftmost column.
-type Rows = [u8; ROWS];
-
-/// Parses glyph art (nine groups of five `#`/`.` separated by single spaces) at compile time.
-const fn parse(art: &str) -> Rows {
-    let bytes = art.as_bytes();
-    let mut rows = [0u8; ROWS];
-    let mut row = 0;
-    while row < ROWS {
-        let mut column = 0;
-        while column < GLYPH_WIDTH {
-            if bytes[row * (GLYPH_WIDTH + 1) + column] == b'#' {
-                rows[row] |= 1 << (GLYPH_WIDTH - 1 - column);
-            }
-            column += 1;
-        }
-        row += 1;
-    }
-    rows
+/// The parsed font and the unscaled cap height, parsed once.
+struct Face {
+    font: FontRef<'static>,
+    /// Height of "H" in font units.
+    cap_units: f32,
 }
 
-/// The glyph table, in code point order within ASCII, then the extra symbols.
-#[rustfmt::skip]
-const GLYPHS: &[(char, Rows)] = &[
-    (' ',  parse("..... ..... ..... ..... ..... ..... ..... ..... .....")),
-    ('!',  parse("..#.. ..#.. ..#.. ..#.. ..#.. ..... ..#.. ..... .....")),
-    ('"',  parse(".#.#. .#.#. .#.#. ..... ..... ..... ..... ..... .....")),
-    ('#',  parse(".#.#. .#.#. ##### .#.#. ##### .#.#. .#.#. ..... .....")),
-    ('$',  parse("..#.. .#### #.#.. .###. ..#.# ####. ..#.. ..... .....")),
-    ('%',  parse("##... ##..# ...#. ..#.. .#... #..## ...## ..... .....")),
-    ('&',  parse(".##.. #..#. #.#.. .#... #.#.# #..#. .##.# ..... .....")),
-    ('\'', parse("..#.. ..#.. ..#.. ..... ..... ..... ..... ..... .....")),
-    ('(',  parse("...#. ..#.. .#... .#... .#... ..#.. ...#. ..... .....")),
-    (')',  parse(".#... ..#.. ...#. ...#. ...#. ..#.. .#... ..... .....")),
-    ('*',  parse("..... ..#.. #.#.# .###. #.#.# ..#.. ..... ..... .....")),
-    ('+',  parse("..... ..#.. ..#.. ##### ..#.. ..#.. ..... ..... .....")),
-    (',',  parse("..... ..... ..... ..... ..... .##.. .##.. ..#.. .#...")),
-    ('-',  parse("..... ..... ..... .###. ..... ..... ..... ..... .....")),
-    ('.',  parse("..... ..... ..... ..... ..... .##.. .##.. ..... .....")),
-    ('/',  parse("....# ....# ...#. ..#.. .#... #.... #.... ..... .....")),
-    ('0',  parse(".###. #...# #..## #.#.# ##..# #...# .###. ..... .....")),
-    ('1',  parse("..#.. .##.. ..#.. ..#.. ..#.. ..#.. .###. ..... .....")),
-    ('2',  parse(".###. #...# ....# ...#. ..#.. .#... ##### ..... .....")),
-    ('3',  parse("##### ...#. ..#.. ...#. ....# #...# .###. ..... .....")),
-    ('4',  parse("...#. ..##. .#.#. #..#. ##### ...#. ...#. ..... .....")),
-    ('5',  parse("##### #.... ####. ....# ....# #...# .###. ..... .....")),
-    ('6',  parse("..##. .#... #.... ####. #...# #...# .###. ..... .....")),
-    ('7',  parse("##### ....# ...#. ..#.. .#... .#... .#... ..... .....")),
-    ('8',  parse(".###. #...# #...# .###. #...# #...# .###. ..... .....")),
-    ('9',  parse(".###. #...# #...# .#### ....# ...#. .##.. ..... .....")),
-    (':',  parse("..... .##.. .##.. ..... .##.. .##.. ..... ..... .....")),
-    (';',  parse("..... .##.. .##.. ..... .##.. .##.. ..#.. .#... .....")),
-    ('<',  parse("...#. ..#.. .#... #.... .#... ..#.. ...#. ..... .....")),
-    ('=',  parse("..... ..... ##### ..... ##### ..... ..... ..... .....")),
-    ('>',  parse(".#... ..#.. ...#. ....# ...#. ..#.. .#... ..... .....")),
-    ('?',  parse(".###. #...# ....# ...#. ..#.. ..... ..#.. ..... .....")),
-    ('@',  parse(".###. #...# ....# .##.# #.#.# #.#.# .###. ..... .....")),
-    ('A',  parse(".###. #...# #...# ##### #...# #...# #...# ..... .....")),
-    ('B',  parse("####. #...# #...# ####. #...# #...# ####. ..... .....")),
-    ('C',  parse(".###. #...# #.... #.... #.... #...# .###. ..... .....")),
-    ('D',  parse("###.. #..#. #...# #...# #...# #..#. ###.. ..... .....")),
-    ('E',  parse("##### #.... #.... ####. #.... #.... ##### ..... .....")),
-    ('F',  parse("##### #.... #.... ####. #.... #.... #.... ..... .....")),
-    ('G',  parse(".###. #...# #.... #.### #...# #...# .#### ..... .....")),
-    ('H',  parse("#...# #...# #...# ##### #...# #...# #...# ..... .....")),
-    ('I',  parse(".###. ..#.. ..#.. ..#.. ..#.. ..#.. .###. ..... .....")),
-    ('J',  parse("..### ...#. ...#. ...#. ...#. #..#. .##.. ..... .....")),
-    ('K',  parse("#...# #..#. #.#.. ##... #.#.. #..#. #...# ..... .....")),
-    ('L',  parse("#.... #.... #.... #.... #.... #.... ##### ..... .....")),
-    ('M',  parse("#...# ##.## #.#.# #.#.# #...# #...# #...# ..... .....")),
-    ('N',  parse("#...# #...# ##..# #.#.# #..## #...# #...# ..... .....")),
-    ('O',  parse(".###. #...# #...# #...# #...# #...# .###. ..... .....")),
-    ('P',  parse("####. #...# #...# ####. #.... #.... #.... ..... .....")),
-    ('Q',  parse(".###. #...# #...# #...# #.#.# #..#. .##.# ..... .....")),
-    ('R',  parse("####. #...# #...# ####. #.#.. #..#. #...# ..... .....")),
-    ('S',  parse(".#### #.... #.... .###. ....# ....# ####. ..... .....")),
-    ('T',  parse("##### ..#.. ..#.. ..#.. ..#.. ..#.. ..#.. ..... .....")),
-    ('U',  parse("#...# #...# #...# #...# #...# #...# .###. ..... .....")),
-    ('V',  parse("#...# #...# #...# #...# #...# .#.#. ..#.. ..... .....")),
-    ('W',  parse("#...# #...# #...# #.#.# #.#.# #.#.# .#.#. ..... .....")),
-    ('X',  parse("#...# #...# .#.#. ..#.. .#.#. #...# #...# ..... .....")),
-    ('Y',  parse("#...# #...# .#.#. ..#.. ..#.. ..#.. ..#.. ..... .....")),
-    ('Z',  parse("##### ....# ...#. ..#.. .#... #.... ##### ..... .....")),
-    ('[',  parse(".###. .#... .#... .#... .#... .#... .###. ..... .....")),
-    ('\\', parse("#.... #.... .#... ..#.. ...#. ....# ....# ..... .....")),
-    (']',  parse(".###. ...#. ...#. ...#. ...#. ...#. .###. ..... .....")),
-    ('^',  parse("..#.. .#.#. #...# ..... ..... ..... ..... ..... .....")),
-    ('_',  parse("..... ..... ..... ..... ..... ..... ..... ##### .....")),
-    ('`',  parse(".#... ..#.. ..... ..... ..... ..... ..... ..... .....")),
-    ('a',  parse("..... ..... .###. ....# .#### #...# .#### ..... .....")),
-    ('b',  parse("#.... #.... #.##. ##..# #...# #...# ####. ..... .....")),
-    ('c',  parse("..... ..... .###. #.... #.... #...# .###. ..... .....")),
-    ('d',  parse("....# ....# .##.# #..## #...# #...# .#### ..... .....")),
-    ('e',  parse("..... ..... .###. #...# ##### #.... .###. ..... .....")),
-    ('f',  parse("..##. .#..# .#... ###.. .#... .#... .#... ..... .....")),
-    ('g',  parse("..... ..... .#### #...# #...# .#### ....# #...# .###.")),
-    ('h',  parse("#.... #.... #.##. ##..# #...# #...# #...# ..... .....")),
-    ('i',  parse("..#.. ..... .##.. ..#.. ..#.. ..#.. .###. ..... .....")),
-    ('j',  parse("...#. ..... ..##. ...#. ...#. ...#. ...#. #..#. .##..")),
-    ('k',  parse("#.... #.... #..#. #.#.. ##... #.#.. #..#. ..... .....")),
-    ('l',  parse(".##.. ..#.. ..#.. ..#.. ..#.. ..#.. .###. ..... .....")),
-    ('m',  parse("..... ..... ##.#. #.#.# #.#.# #.#.# #.#.# ..... .....")),
-    ('n',  parse("..... ..... #.##. ##..# #...# #...# #...# ..... .....")),
-    ('o',  parse("..... ..... .###. #...# #...# #...# .###. ..... .....")),
-    ('p',  parse("..... ..... ####. #...# #...# #...# ####. #.... #....")),
-    ('q',  parse("..... ..... .#### #...# #...# #...# .#### ....# ....#")),
-    ('r',  parse("..... ..... #.##. ##..# #.... #.... #.... ..... .....")),
-    ('s',  parse("..... ..... .###. #.... .###. ....# ####. ..... .....")),
-    ('t',  parse(".#... .#... ###.. .#... .#... .#..# ..##. ..... .....")),
-    ('u',  parse("..... ..... #...# #...# #...# #..## .##.# ..... .....")),
-    ('v',  parse("..... ..... #...# #...# #...# .#.#. ..#.. ..... .....")),
-    ('w',  parse("..... ..... #...# #...# #.#.# #.#.# .#.#. ..... .....")),
-    ('x',  parse("..... ..... #...# .#.#. ..#.. .#.#. #...# ..... .....")),
-    ('y',  parse("..... ..... #...# #...# #...# #...# .#### ....# .###.")),
-    ('z',  parse("..... ..... ##### ...#. ..#.. .#... ##### ..... .....")),
-    ('{',  parse("...#. ..#.. ..#.. .#... ..#.. ..#.. ...#. ..... .....")),
-    ('|',  parse("..#.. ..#.. ..#.. ..#.. ..#.. ..#.. ..#.. ..#.. .....")),
-    ('}',  parse(".#... ..#.. ..#.. ...#. ..#.. ..#.. .#... ..... .....")),
-    ('~',  parse("..... ..... .#... #.#.# ...#. ..... ..... ..... .....")),
-    ('−',  parse("..... ..... ..... ##### ..... ..... ..... ..... .....")),
-    ('°',  parse(".##.. #..#. #..#. .##.. ..... ..... ..... ..... .....")),
-    ('²',  parse(".##.. ...#. ..#.. .###. ..... ..... ..... ..... .....")),
-    ('³',  parse("###.. ..#.. .##.. ...#. ###.. ..... ..... ..... .....")),
-    ('γ',  parse("..... ..... #...# #...# .#.#. .#.#. ..#.. ..#.. ..#..")),
-    ('µ',  parse("..... ..... #...# #...# #...# #..## ###.# #.... #....")),
-    ('×',  parse("..... #...# .#.#. ..#.. .#.#. #...# ..... ..... .....")),
-    ('·',  parse("..... ..... ..... ..#.. ..... ..... ..... ..... .....")),
-];
+fn face() -> &'static Face {
+    static FACE: OnceLock<Face> = OnceLock::new();
+    FACE.get_or_init(|| {
+        // The embedded file is checked by the tests below; it cannot fail to parse at run time.
+        let font = FontRef::try_from_slice(TTF).expect("the embedded DejaVu Sans parses");
+        let cap_units = font.outline(font.glyph_id('H')).map_or(1493.0, |o| (o.bounds.max.y - o.bounds.min.y).abs());
+        Face { font, cap_units }
+    })
+}
 
-/// The rows of `c`'s glyph, or of `?` where the font has none.
-pub fn glyph(c: char) -> &'static [u8; ROWS] {
-    let find = |c: char| GLYPHS.iter().find(|(g, _)| *g == c).map(|(_, rows)| rows);
-    find(c).or_else(|| find('?')).expect("the font has '?'")
+/// The font size (the em square) at which capitals are `cap_px` pixels high, pixels.
+pub fn em_px(cap_px: f64) -> f64 {
+    let f = face();
+    cap_px * f.font.units_per_em().unwrap_or(2048.0) as f64 / f.cap_units as f64
+}
+
+/// The `ab_glyph` scale at which capitals are `cap_px` pixels high.
+fn px_scale(cap_px: f64) -> PxScale {
+    let f = face();
+    PxScale::from((cap_px * f.font.height_unscaled() as f64 / f.cap_units as f64) as f32)
+}
+
+/// Each character's glyph and the x of its origin on the baseline, from 0, pixels; and the advance
+/// of the whole text.
+fn layout(text: &str, cap_px: f64) -> (Vec<(GlyphId, f32)>, f32) {
+    let f = face();
+    let scaled = f.font.as_scaled(px_scale(cap_px));
+    let mut x = 0.0f32;
+    let mut previous: Option<GlyphId> = None;
+    let mut glyphs = Vec::with_capacity(text.len());
+    for c in text.chars() {
+        let id = f.font.glyph_id(c);
+        if let Some(p) = previous {
+            x += scaled.kern(p, id);
+        }
+        glyphs.push((id, x));
+        x += scaled.h_advance(id);
+        previous = Some(id);
+    }
+    (glyphs, x)
+}
+
+/// Width of `text` on one line, pixels, for capitals `cap_px` high: the sum of advances and kerning.
+pub fn text_width_px(text: &str, cap_px: f64) -> f64 {
+    layout(text, cap_px).1 as f64
+}
+
+/// Width of `text` on one line at `scale`, whole pixels (rounded up; 0 for the empty string).
+pub fn text_width(text: &str, scale: usize) -> usize {
+    text_width_px(text, (CAP_HEIGHT * scale.max(1)) as f64).ceil() as usize
 }
 
 /// Whether the font has a glyph of its own for `c`.
 pub fn has_glyph(c: char) -> bool {
-    GLYPHS.iter().any(|(g, _)| *g == c)
+    face().font.glyph_id(c).0 != 0
 }
 
-/// Whether pixel (`column`, `row`) of `c`'s glyph is ink (scale 1; outside the glyph: no ink).
-pub fn ink(c: char, column: usize, row: usize) -> bool {
-    column < GLYPH_WIDTH && row < ROWS && glyph(c)[row] & (1 << (GLYPH_WIDTH - 1 - column)) != 0
-}
-
-/// Width of `text` on one line at integer `scale`, pixels: (6 n − 1) × scale for n characters
-/// (0 for the empty string).
-pub fn text_width(text: &str, scale: usize) -> usize {
-    let n = text.chars().count();
-    (n * ADVANCE).saturating_sub(ADVANCE - GLYPH_WIDTH) * scale
+/// Rasterises `text` with the left end of its baseline at (`x`, `baseline`) in pixel coordinates
+/// (y down), capitals `cap_px` high; calls `plot(px, py, coverage)` for every pixel a glyph covers,
+/// coverage in (0, 1].
+pub fn rasterise(text: &str, x: f64, baseline: f64, cap_px: f64, mut plot: impl FnMut(i64, i64, f32)) {
+    let f = face();
+    let scale = px_scale(cap_px);
+    let (glyphs, _) = layout(text, cap_px);
+    for (id, gx) in glyphs {
+        let glyph = id.with_scale_and_position(scale, point(x as f32 + gx, baseline as f32));
+        if let Some(outlined) = f.font.outline_glyph(glyph) {
+            let bounds = outlined.px_bounds();
+            outlined.draw(|px, py, coverage| {
+                if coverage > 0.0 {
+                    plot(bounds.min.x as i64 + px as i64, bounds.min.y as i64 + py as i64, coverage.min(1.0));
+                }
+            });
+        }
+    }
 }
 
 #[cfg(test)]
@@ -174,44 +113,52 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_printable_ascii_character_and_the_plot_symbols_have_glyphs() {
+    fn the_embedded_font_parses_and_has_the_symbols_of_light() {
+        assert!(FontRef::try_from_slice(TTF).is_ok());
         for c in (32u8..=126).map(char::from) {
             assert!(has_glyph(c), "{c:?}");
         }
-        for c in "−°²³γµ×·".chars() {
+        for c in "−–°²³γµ×·ΩΦ".chars() {
             assert!(has_glyph(c), "{c:?}");
         }
-        assert!(!has_glyph('€'));
-        assert_eq!(glyph('€'), glyph('?'));
+        assert!(!has_glyph('\u{E000}'));
     }
 
     #[test]
-    fn glyph_table_has_no_duplicates_and_only_space_is_blank() {
-        for (i, (c, rows)) in GLYPHS.iter().enumerate() {
-            assert!(GLYPHS[i + 1..].iter().all(|(d, _)| d != c), "{c:?} twice");
-            assert_eq!(rows.iter().all(|&r| r == 0), *c == ' ', "{c:?}");
+    fn capitals_are_as_high_as_asked() {
+        // The ink of "H" spans CAP_HEIGHT × scale rows (to a pixel of anti-aliasing).
+        for scale in [1usize, 2, 3] {
+            let cap = (CAP_HEIGHT * scale) as f64;
+            let (mut top, mut bottom) = (i64::MAX, i64::MIN);
+            rasterise("H", 0.0, 100.0, cap, |_, y, c| {
+                if c > 0.5 {
+                    top = top.min(y);
+                    bottom = bottom.max(y);
+                }
+            });
+            let rows = (bottom - top + 1) as f64;
+            assert!((rows - cap).abs() <= 1.0, "scale {scale}: {rows} rows for {cap}");
+            assert!(bottom <= 100 && bottom >= 98, "ink ends at the baseline: {bottom}");
         }
     }
 
     #[test]
-    fn art_parses_column_by_column() {
-        // 'L': a left column of 7 and a bottom row of 5.
-        assert!((0..7).all(|row| ink('L', 0, row)));
-        assert!((0..5).all(|column| ink('L', column, 6)));
-        assert!(!ink('L', 1, 5) && !ink('L', 0, 7));
-        // '1' has its stem in the middle column; nothing outside the 5 × 9 box.
-        assert!((1..7).all(|row| ink('1', 2, row)));
-        assert!(!ink('1', 5, 0) && !ink('1', 0, 9));
-        // Descenders reach the last row; capitals never do.
-        assert!(glyph('g')[8] != 0 && glyph('p')[8] != 0 && glyph('y')[8] != 0);
-        assert!(GLYPHS.iter().filter(|(c, _)| c.is_ascii_uppercase() || c.is_ascii_digit()).all(|(_, r)| r[7] == 0));
+    fn widths_grow_with_text_and_scale_and_count_characters_not_bytes() {
+        assert_eq!(text_width("", 3), 0);
+        let one = text_width_px("0", 7.0);
+        assert!((one - ADVANCE as f64).abs() < 0.6, "the advance of a digit: {one}");
+        assert!((text_width_px("00", 14.0) - 4.0 * one).abs() < 1e-3);
+        // "−5°" is three characters of seven bytes.
+        assert!(text_width("−5°", 1) < text_width("00000", 1));
+        assert!(text_width("WWW", 1) > text_width("iii", 1));
     }
 
     #[test]
-    fn text_width_counts_characters_not_bytes() {
-        assert_eq!(text_width("", 3), 0);
-        assert_eq!(text_width("1", 1), 5);
-        assert_eq!(text_width("12", 2), 22);
-        assert_eq!(text_width("−5°", 1), 17);
+    fn text_is_anti_aliased() {
+        let mut levels = std::collections::BTreeSet::new();
+        rasterise("C0 – C180 γ", 0.0, 20.0, 14.0, |_, _, c| {
+            levels.insert((c * 255.0).round() as u8);
+        });
+        assert!(levels.len() > 20, "{} coverage levels", levels.len());
     }
 }

@@ -5,7 +5,7 @@
 //! anti-aliased by the coverage of a capsule of the line's width around the segment, estimated from
 //! the distance d of the pixel centre to the segment: α = clamp(w/2 + 1/2 − d, 0, 1). A stroke takes
 //! the largest coverage of its pieces at each pixel, so joints of a polyline are not drawn twice.
-//! Text is the bitmap [`font`], scaled by whole pixels and never blended.
+//! Text is the embedded TrueType [`font`], anti-aliased.
 
 use std::path::Path;
 
@@ -217,21 +217,13 @@ impl Image {
         }
     }
 
-    /// Draws `text` on one line with the top-left of its cap box at (x, y), each font pixel a
-    /// `scale` × `scale` square.
+    /// Draws `text` on one line with the top-left of its cap box at (x, y), capitals
+    /// [`font::CAP_HEIGHT`] × `scale` pixels high, anti-aliased.
     pub fn draw_text(&mut self, x: i64, y: i64, text: &str, colour: Rgb, scale: usize) {
-        let s = scale.max(1) as i64;
-        for (k, c) in text.chars().enumerate() {
-            let left = x + (k * font::ADVANCE) as i64 * s;
-            let rows = font::glyph(c);
-            for (row, bits) in rows.iter().enumerate() {
-                for column in 0..font::GLYPH_WIDTH {
-                    if bits & (1 << (font::GLYPH_WIDTH - 1 - column)) != 0 {
-                        self.fill_rect(left + column as i64 * s, y + row as i64 * s, s, s, colour);
-                    }
-                }
-            }
-        }
+        let cap = (font::CAP_HEIGHT * scale.max(1)) as f64;
+        font::rasterise(text, x as f64, y as f64 + cap, cap, |px, py, coverage| {
+            self.blend(px, py, colour, coverage as f64)
+        });
     }
 
     /// Draws `text` with the point of its cap box given by the alignments (horizontal, vertical) at (x, y); returns the
@@ -476,32 +468,34 @@ mod tests {
     }
 
     #[test]
-    fn text_is_drawn_glyph_by_glyph_at_integer_scale() {
-        let mut image = Image::new(40, 30, WHITE);
+    fn text_is_anti_aliased_inside_its_box() {
+        let mut image = Image::new(60, 30, WHITE);
         image.draw_text(2, 3, "L1", BLACK, 2);
-        // 'L' at scale 2: its left column covers x 2–3, rows 3 to 16; its bottom row y 15–16.
-        for y in 3..17 {
-            assert_eq!(image.get(2, y), Some(BLACK));
-            assert_eq!(image.get(3, y), Some(BLACK));
+        // Ink only within the cap box (14 rows from y = 3) and the text's width, to a pixel.
+        let w = font::text_width("L1", 2) as usize;
+        for (k, p) in image.pixels.iter().enumerate() {
+            let (x, y) = (k % 60, k / 60);
+            if *p != WHITE {
+                assert!((2..=3 + w).contains(&x) && (2..=17).contains(&y), "ink at ({x}, {y})");
+            }
         }
-        assert_eq!(image.get(4, 3), Some(WHITE));
-        assert_eq!(image.get(11, 16), Some(BLACK));
-        assert_eq!(image.get(2, 17), Some(WHITE));
-        // '1' starts 12 pixels right of 'L'; its stem is its column 2 (x 18–19).
-        assert_eq!(image.get(18, 8), Some(BLACK));
-        let ink = image.pixels.iter().filter(|&&p| p == BLACK).count();
-        let font_ink: usize =
-            "L1".chars().map(|c| font::glyph(c).iter().map(|r| r.count_ones() as usize).sum::<usize>()).sum();
-        assert_eq!(ink, 4 * font_ink);
+        // The stems are solid black; their edges take grey levels between.
+        assert!(image.pixels.iter().filter(|&&p| p == BLACK).count() >= 14);
+        let greys: std::collections::BTreeSet<u8> =
+            image.pixels.iter().map(|p| p[0]).filter(|&v| v > 0 && v < 255).collect();
+        assert!(greys.len() > 2, "{greys:?}");
     }
 
     #[test]
     fn aligned_text_box_puts_the_anchor_where_asked() {
-        assert_eq!(text_box(100, 50, "ab", 1, HAlign::Right, VAlign::Bottom), (89, 43, 11, 7));
-        assert_eq!(text_box(100, 50, "ab", 2, HAlign::Centre, VAlign::Middle), (89, 43, 22, 14));
+        let w = font::text_width("ab", 1) as i64;
+        assert_eq!(text_box(100, 50, "ab", 1, HAlign::Right, VAlign::Bottom), (100 - w, 43, w, 7));
+        let w2 = font::text_width("ab", 2) as i64;
+        assert_eq!(text_box(100, 50, "ab", 2, HAlign::Centre, VAlign::Middle), (100 - w2 / 2, 43, w2, 14));
         let mut image = Image::new(30, 20, WHITE);
-        let (x, y, w, h) = image.draw_text_aligned(15, 10, "I", BLACK, 1, (HAlign::Centre, VAlign::Middle));
-        assert_eq!((x, y, w, h), (13, 7, 5, 7));
-        assert_eq!(image.get(15, 10), Some(BLACK));
+        let (x, y, w, h) = image.draw_text_aligned(15, 10, "I", BLACK, 2, (HAlign::Centre, VAlign::Middle));
+        assert_eq!((y, h), (3, 14));
+        assert!(x <= 15 && x + w >= 15);
+        assert!(image.get(15, 10).is_some_and(|p| p[0] < 128), "the stem of I at the anchor");
     }
 }

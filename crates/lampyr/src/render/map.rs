@@ -12,11 +12,14 @@
 //! interpolant of the four surrounding centres (held constant over the outer half cells); iso-lines
 //! join the points where that interpolant equals a level, by marching squares over the centres.
 
+use super::canvas::Canvas;
 use super::colormap::{colour, normalise};
 use super::colour_bar::{value_range, ColourBar, BAR_WIDTH};
 use super::contour::{iso_segments, nice_levels};
 use super::font::{text_width, CAP_HEIGHT};
 use super::image::{text_box, HAlign, Image, LineStyle, Point, VAlign, BLACK, MAX_SIDE, NAN_GREY, WHITE};
+use super::svg::Svg;
+use super::ticks::nice_step;
 use super::ticks::{format_tick, nice_ticks, tick_step};
 use crate::{Error, Result};
 
@@ -57,8 +60,14 @@ pub struct MapOpts {
     pub interpolation: Interpolation,
     /// Whether iso-lines carry their value where there is room for it.
     pub label_levels: bool,
-    /// Text size, font pixels per image pixel (1 to 8).
+    /// Text size: capitals are 7 × `font_scale` pixels high (1 to 8).
     pub font_scale: usize,
+    /// Points to mark on the plane (u, v), m: the luminaires' positions, drawn as a ring with a
+    /// cross; those outside the extent are left out.
+    pub markers: Vec<[f64; 2]>,
+    /// Whether a scale bar of a nice length (1, 2, 2.5 or 5 × 10^k m, about a fifth of the plot's
+    /// width) is drawn under the plot's right end.
+    pub scale_bar: bool,
 }
 
 impl Default for MapOpts {
@@ -77,6 +86,8 @@ impl Default for MapOpts {
             interpolation: Interpolation::Bilinear,
             label_levels: true,
             font_scale: 2,
+            markers: Vec::new(),
+            scale_bar: true,
         }
     }
 }
@@ -109,6 +120,29 @@ impl Layout {
 /// values other than nx × ny, an extent that is not finite and increasing, bad options, or a
 /// picture too small for its plot.
 pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4], opts: &MapOpts) -> Result<Image> {
+    let mut image = Image::new(opts.width, opts.height, WHITE);
+    draw_illuminance_map(&mut image, values, nx, ny, extent_m, opts)?;
+    Ok(image)
+}
+
+/// The same map as [`illuminance_map`], as an SVG picture: text as text, lines as paths, the field
+/// as an embedded PNG of the plot's pixels.
+pub fn illuminance_map_svg(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4], opts: &MapOpts) -> Result<Svg> {
+    check_size(opts.width, opts.height, opts.font_scale, "illuminance map")?;
+    let mut svg = Svg::new(opts.width, opts.height);
+    draw_illuminance_map(&mut svg, values, nx, ny, extent_m, opts)?;
+    Ok(svg)
+}
+
+/// Draws the map of [`illuminance_map`] on `canvas`, which is `opts.width` × `opts.height`.
+pub fn draw_illuminance_map(
+    canvas: &mut dyn Canvas,
+    values: &[f64],
+    nx: usize,
+    ny: usize,
+    extent_m: [f64; 4],
+    opts: &MapOpts,
+) -> Result<()> {
     let fail = |message: String| Err(Error::InvalidParameter(format!("illuminance map: {message}")));
     if nx == 0 || ny == 0 {
         return fail(format!("grid of {nx} × {ny} cells has none"));
@@ -133,20 +167,25 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
         None => nice_levels(data_min, data_max),
     };
 
+    if let Some(bad) = opts.markers.iter().find(|m| !(m[0].is_finite() && m[1].is_finite())) {
+        return fail(format!("marker at ({}, {}) m is not finite", bad[0], bad[1]));
+    }
     let layout = layout(opts, &extent_m, low, high)?;
-    let mut image = Image::new(opts.width, opts.height, WHITE);
+    let image = canvas;
     let field = Field { values, nx, ny, extent: extent_m };
 
     // The field, pixel by pixel.
+    let mut pixels = Image::new(layout.plot_w as usize, layout.plot_h as usize, WHITE);
     for py in 0..layout.plot_h {
         let v = v_max - (py as f64 + 0.5) / layout.scale_v;
         for px in 0..layout.plot_w {
             let u = u_min + (px as f64 + 0.5) / layout.scale_u;
             let value = field.sample(u, v, opts.interpolation);
             let c = if value.is_nan() { NAN_GREY } else { colour(normalise(value, low, high)) };
-            image.set(layout.plot_x + px, layout.plot_y + py, c);
+            pixels.set(px, py, c);
         }
     }
+    image.draw_image(layout.plot_x, layout.plot_y, &pixels);
 
     // Iso-lines: a light halo under a dark core reads on every colour of the map.
     let s = opts.font_scale as i64;
@@ -163,8 +202,9 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
         image.draw_segments(segments, &LineStyle::solid(BLACK, 1.5));
     }
     if opts.label_levels {
-        label_levels(&mut image, &layout, &levels, &lines, opts.font_scale);
+        label_levels(image, &layout, &levels, &lines, opts.font_scale);
     }
+    draw_markers(image, &layout, &extent_m, &opts.markers, opts.font_scale);
 
     // Frame and axes.
     image.stroke_rect(layout.plot_x - 1, layout.plot_y - 1, layout.plot_w + 2, layout.plot_h + 2, BLACK);
@@ -207,9 +247,63 @@ pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4],
         image.draw_text_aligned(x, y, &opts.subtitle, BLACK, opts.font_scale, (HAlign::Centre, VAlign::Top));
     }
 
+    if opts.scale_bar {
+        let clear_of = centre_x + text_width(&opts.u_label, opts.font_scale) as i64 / 2 + 4 * s;
+        draw_scale_bar(image, &layout, u_max - u_min, u_label_y, clear_of, opts.font_scale);
+    }
+
     // The colour bar, with the levels marked.
-    colour_bar(&layout, low, high, &opts.unit, &levels, opts.font_scale).draw(&mut image);
-    Ok(image)
+    colour_bar(&layout, low, high, &opts.unit, &levels, opts.font_scale).draw(image);
+    Ok(())
+}
+
+/// The luminaires' positions: a white ring under a black ring with a cross, readable on every
+/// colour of the map.
+fn draw_markers(image: &mut dyn Canvas, layout: &Layout, extent: &[f64; 4], markers: &[[f64; 2]], font_scale: usize) {
+    let r = 3.0 * font_scale as f64;
+    for m in markers {
+        if !(m[0] >= extent[0] && m[0] <= extent[1] && m[1] >= extent[2] && m[1] <= extent[3]) {
+            continue;
+        }
+        let (x, y) = layout.pixel_of(extent, m[0], m[1]);
+        image.draw_circle((x, y), r, &LineStyle::solid(WHITE, 3.5));
+        image.draw_circle((x, y), r, &LineStyle::solid(BLACK, 1.5));
+        let arm = r * std::f64::consts::FRAC_1_SQRT_2;
+        let cross = [[(x - arm, y - arm), (x + arm, y + arm)], [(x - arm, y + arm), (x + arm, y - arm)]];
+        image.draw_segments(&cross, &LineStyle::solid(BLACK, 1.5));
+    }
+}
+
+/// A scale bar under the plot's right end, on the line of the u axis's name: a nice length of
+/// about a fifth of the plot's width, with its length written beside it; none where it would reach
+/// left of `clear_of` (the axis's name).
+fn draw_scale_bar(image: &mut dyn Canvas, layout: &Layout, width_m: f64, y: i64, clear_of: i64, font_scale: usize) {
+    let Some(length) = nice_step(width_m / 5.0) else { return };
+    let pixels = length * layout.scale_u;
+    if !(pixels.is_finite() && pixels >= 8.0) {
+        return;
+    }
+    let s = font_scale as i64;
+    let right = (layout.plot_x + layout.plot_w) as f64;
+    let left = right - pixels;
+    let mid = y as f64 + (CAP_HEIGHT as i64 * s) as f64 / 2.0;
+    let style = LineStyle::solid(BLACK, 1.5);
+    image.draw_line((left, mid), (right, mid), &style);
+    for x in [left, right] {
+        image.draw_line((x, mid - 2.0 * s as f64), (x, mid + 2.0 * s as f64), &style);
+    }
+    let label = format!("{} m", format_tick(length, length));
+    if (left as i64) - 3 * s - (text_width(&label, font_scale) as i64) < clear_of {
+        return;
+    }
+    image.draw_text_aligned(
+        left.floor() as i64 - 3 * s,
+        mid.round() as i64,
+        &label,
+        BLACK,
+        font_scale,
+        (HAlign::Right, VAlign::Middle),
+    );
 }
 
 /// A grid of cell values over an extent.
@@ -265,7 +359,7 @@ impl Field<'_> {
 /// plot without covering another label and the line is long enough (3 box widths) to carry it.
 /// Level k of n is placed at the point of its line nearest to the plot's diagonal point at
 /// (k + 1)/(n + 1), so that labels of neighbouring levels are staggered.
-fn label_levels(image: &mut Image, layout: &Layout, levels: &[f64], lines: &[Vec<[Point; 2]>], font_scale: usize) {
+fn label_levels(image: &mut dyn Canvas, layout: &Layout, levels: &[f64], lines: &[Vec<[Point; 2]>], font_scale: usize) {
     let mut sorted: Vec<f64> = levels.to_vec();
     sorted.sort_by(f64::total_cmp);
     let step = sorted.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).fold(f64::INFINITY, f64::min);

@@ -23,7 +23,10 @@
 //!
 //! # Colour
 //!
-//! A triangle's colour is the colour map's at its value (grey for NaN), times a flat Lambert term
+//! A triangle's colour is the colour map's at its value (grey for NaN), or with `smooth` the colour
+//! of the value interpolated across it from its corners (each corner the area-weighted mean of the
+//! finite values of the triangles around it: Gouraud's interpolation of the values, not of the
+//! colours), times a flat Lambert term
 //! so that the shape reads: shade = A + (1 − A) |n·l| with A = [`AMBIENT`], n the triangle's unit
 //! normal and l a light over the viewer's left shoulder, l = normalise(d + ½ up' − ⅓ right).
 //!
@@ -77,8 +80,11 @@ pub struct MeshViewOpts {
     pub projection: Projection,
     /// Samples per pixel along each axis (1 to 4); 2 smooths the edges.
     pub supersample: usize,
-    /// Text size, font pixels per image pixel (1 to 8).
+    /// Text size: capitals are 7 × `font_scale` pixels high (1 to 8).
     pub font_scale: usize,
+    /// Whether values are interpolated across triangles from their corners (see the module's
+    /// notes on colour) rather than drawn one flat colour a triangle.
+    pub smooth: bool,
 }
 
 impl Default for MeshViewOpts {
@@ -94,6 +100,7 @@ impl Default for MeshViewOpts {
             projection: Projection::Orthographic,
             supersample: 2,
             font_scale: 2,
+            smooth: false,
         }
     }
 }
@@ -140,7 +147,8 @@ pub fn mesh_view(mesh: &Mesh, triangle_values: &[f64], opts: &MeshViewOpts) -> R
         let mut used = vec![false; projected.len()];
         mesh.triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
         let fit = Fit::new(projected.iter().zip(&used).filter(|(_, &u)| u).map(|(p, _)| (p.0, p.1)), w, h);
-        raster.draw_mesh(mesh, triangle_values, (low, high), camera.light, &projected, &fit);
+        let corners = opts.smooth.then(|| corner_values(mesh, triangle_values));
+        raster.draw_mesh(mesh, triangle_values, corners.as_deref(), (low, high), camera.light, &projected, &fit);
         raster.resolve_into(&mut image, layout.area_x, layout.area_y, s);
     } else {
         let (x, y) = ((layout.area_x + layout.area_w / 2) as i64, (layout.area_y + layout.area_h / 2) as i64);
@@ -153,6 +161,39 @@ pub fn mesh_view(mesh: &Mesh, triangle_values: &[f64], opts: &MeshViewOpts) -> R
     }
     layout.bar(low, high, &opts.value_label, opts.font_scale).draw(&mut image);
     Ok(image)
+}
+
+/// Each vertex's value: the area-weighted mean of the finite values of the triangles around it (NaN
+/// where none is finite).
+fn corner_values(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f64> {
+    let mut sum = vec![0.0; mesh.vertices.len()];
+    let mut weight = vec![0.0; mesh.vertices.len()];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let value = triangle_values[t];
+        if !value.is_finite() {
+            continue;
+        }
+        let [a, b, c] = mesh.triangle(t);
+        let area = 0.5 * (b - a).cross(c - a).length();
+        let area = if area > 0.0 { area } else { 1e-300 };
+        for &v in tri {
+            sum[v as usize] += area * value;
+            weight[v as usize] += area;
+        }
+    }
+    sum.iter().zip(&weight).map(|(s, w)| if *w > 0.0 { s / w } else { f64::NAN }).collect()
+}
+
+/// How a triangle's pixels are coloured.
+#[derive(Clone, Copy, Debug)]
+enum Paint {
+    Flat(Rgb),
+    /// The values at the three corners, interpolated, on the range, times the shade.
+    Smooth {
+        values: [f64; 3],
+        range: (f64, f64),
+        shade: f64,
+    },
 }
 
 /// The colour of a triangle of `value` on the range, shaded by its unit normal.
@@ -306,10 +347,12 @@ impl Raster {
     }
 
     /// Fills every triangle in order, from the vertices' camera-plane projections.
+    #[allow(clippy::too_many_arguments)]
     fn draw_mesh(
         &mut self,
         mesh: &Mesh,
         values: &[f64],
+        corners: Option<&[f64]>,
         range: (f64, f64),
         light: DVec3,
         projected: &[(f64, f64, f64)],
@@ -323,15 +366,22 @@ impl Raster {
             };
             let (pa, pb, pc) = (mesh.vertices[a], mesh.vertices[b], mesh.vertices[c]);
             let normal = (pb - pa).cross(pc - pa).normalize_or_zero();
-            let rgb = triangle_colour(values[t], range, normal, light);
-            self.fill_triangle([sa, sb, sc], rgb);
+            let paint = match corners {
+                Some(at) if values[t].is_finite() => {
+                    let lambert = if normal.is_finite() { normal.dot(light).abs() } else { 1.0 };
+                    // A corner that no finite triangle touches cannot occur here: this one is finite.
+                    Paint::Smooth { values: [at[a], at[b], at[c]], range, shade: AMBIENT + (1.0 - AMBIENT) * lambert }
+                }
+                _ => Paint::Flat(triangle_colour(values[t], range, normal, light)),
+            };
+            self.fill_triangle([sa, sb, sc], paint);
         }
     }
 
     /// Fills the pixels whose centres lie in the triangle or on its edges, where it is nearer than
     /// what is there. Edge functions are exact in integers, so triangles sharing an edge leave no gap.
     #[inline]
-    fn fill_triangle(&mut self, [p0, mut p1, mut p2]: [ScreenVertex; 3], rgb: Rgb) {
+    fn fill_triangle(&mut self, [p0, mut p1, mut p2]: [ScreenVertex; 3], mut paint: Paint) {
         let edge = |a: ScreenVertex, b: ScreenVertex, x: i64, y: i64| (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
         let mut area = edge(p0, p1, p2.x, p2.y);
         if area == 0 {
@@ -339,6 +389,9 @@ impl Raster {
         }
         if area < 0 {
             std::mem::swap(&mut p1, &mut p2);
+            if let Paint::Smooth { values, .. } = &mut paint {
+                values.swap(1, 2);
+            }
             area = -area;
         }
         // Pixels whose centres (x + ½, y + ½) can lie in the triangle, clipped to the raster: the
@@ -370,7 +423,14 @@ impl Raster {
                     let k = row + x;
                     if depth > self.depth[k] {
                         self.depth[k] = depth;
-                        self.colour[k] = rgb;
+                        self.colour[k] = match paint {
+                            Paint::Flat(rgb) => rgb,
+                            Paint::Smooth { values: v, range, shade: factor } => {
+                                let value =
+                                    (w[0] as f64 * v[0] + w[1] as f64 * v[1] + w[2] as f64 * v[2]) * inverse_area;
+                                shade(colour(normalise(value, range.0, range.1)), factor)
+                            }
+                        };
                     }
                 }
                 for e in 0..3 {
@@ -536,6 +596,54 @@ mod tests {
         let x = (bar.x + bar.width / 2) as usize;
         assert_eq!(image.get(x, bar.y as usize), Some(colour(1.0)));
         assert_eq!(image.get(x, (bar.y + bar.height - 1) as usize), Some(colour(0.0)));
+    }
+
+    #[test]
+    fn smooth_values_run_across_the_mesh_from_corner_means() {
+        // A value that rises with x by cell: flat, one colour a cell column; smooth, a gradient
+        // whose colours lie between the ends and change little from pixel to pixel.
+        let mesh = rectangle(2.0, 1.0, 4, 2).unwrap();
+        let values: Vec<f64> = (0..mesh.len())
+            .map(|t| {
+                let [a, b, c] = mesh.triangle(t);
+                ((a.x + b.x + c.x) / 3.0 + 1.0) / 2.0
+            })
+            .collect();
+        let flat_opts = MeshViewOpts { range: Some((0.0, 1.0)), supersample: 1, ..from_above() };
+        let smooth_opts = MeshViewOpts { smooth: true, ..flat_opts.clone() };
+        let flat = mesh_view(&mesh, &values, &flat_opts).unwrap();
+        let smooth = mesh_view(&mesh, &values, &smooth_opts).unwrap();
+        let layout = Layout::new(&flat_opts, 0.0, 1.0, "value").unwrap();
+        let y = layout.area_y + layout.area_h / 2;
+        let row = |image: &Image| -> Vec<Rgb> {
+            (layout.area_x..layout.area_x + layout.area_w)
+                .map(|x| image.get(x, y).unwrap())
+                .filter(|&p| p != WHITE)
+                .collect()
+        };
+        let distinct = |pixels: &[Rgb]| pixels.iter().collect::<std::collections::BTreeSet<_>>().len();
+        let (flat_row, smooth_row) = (row(&flat), row(&smooth));
+        assert!(distinct(&flat_row) <= 8, "flat: {}", distinct(&flat_row));
+        assert!(distinct(&smooth_row) > 40, "smooth: {}", distinct(&smooth_row));
+        let step = |pixels: &[Rgb]| {
+            pixels
+                .windows(2)
+                .map(|w| (0..3).map(|k| (w[0][k] as i32 - w[1][k] as i32).abs()).max().unwrap())
+                .max()
+                .unwrap()
+        };
+        assert!(step(&smooth_row) < step(&flat_row) / 3, "{} against {}", step(&smooth_row), step(&flat_row));
+        // A NaN triangle stays grey, and its neighbours' corners ignore it.
+        let mut with_nan = values.clone();
+        with_nan[0] = f64::NAN;
+        let corners = corner_values(&mesh, &with_nan);
+        assert!(corners.iter().all(|c| c.is_finite()) && corners.iter().all(|&c| (0.0..=1.0).contains(&c)));
+        let image = mesh_view(&mesh, &with_nan, &smooth_opts).unwrap();
+        let greys = (layout.area_y..layout.area_y + layout.area_h)
+            .flat_map(|y| (layout.area_x..layout.area_x + layout.area_w).map(move |x| (x, y)))
+            .filter(|&(x, y)| image.get(x, y).is_some_and(|p| p[0] == p[1] && p[1] == p[2] && p != WHITE))
+            .count();
+        assert!(greys > 1000, "{greys} grey pixels of the NaN triangle");
     }
 
     #[test]

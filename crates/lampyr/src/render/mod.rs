@@ -1,9 +1,11 @@
-//! Pictures of results as PNG files: false-colour illuminance maps with iso-lines, luminaire polar
-//! intensity diagrams, and false-colour views of meshes.
+//! Pictures of results as PNG and SVG files: false-colour illuminance maps with iso-lines, luminaire
+//! polar intensity diagrams, charts, and false-colour views of meshes.
 //!
 //! - [`image`]: an 8-bit sRGB raster, its drawing primitives (rectangles, anti-aliased and dashed
-//!   lines, bitmap text) and its atomic PNG writer.
-//! - [`font`]: the 5 × 9 bitmap font of printable ASCII and a few symbols.
+//!   lines, anti-aliased text) and its atomic PNG writer.
+//! - [`font`]: DejaVu Sans, embedded, laid out and rasterised with anti-aliasing.
+//! - [`canvas`]: the drawing operations every plot makes, carried out on an [`Image`] or an [`Svg`].
+//! - [`svg`]: vector pictures, text as text.
 //! - [`colormap`]: the perceptual false-colour map (lightness rising linearly, viridis-like).
 //! - [`ticks`]: nice tick values (1, 2, 2.5, 5 × 10^k) and their labels.
 //! - [`contour`]: iso-lines by marching squares, and their levels.
@@ -17,6 +19,7 @@
 //! [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the picture; writing a file
 //! that fails is an [`Error::Io`](crate::Error::Io) naming the path.
 
+pub mod canvas;
 pub mod chart;
 pub mod colormap;
 mod colour_bar;
@@ -26,12 +29,15 @@ pub mod image;
 pub mod map;
 pub mod mesh_view;
 pub mod polar;
+pub mod svg;
 pub mod ticks;
 
-pub use chart::{heat_map, line_chart, ChartOpts, Series};
+pub use canvas::Canvas;
+pub use chart::{heat_map, heat_map_svg, line_chart, line_chart_svg, ChartOpts, Series};
 pub use colormap::colour;
 pub use image::{Image, LineStyle, Rgb};
-pub use map::{illuminance_map, Interpolation, MapOpts};
+pub use map::{illuminance_map, illuminance_map_svg, Interpolation, MapOpts};
 pub use mesh_view::{mesh_view, MeshViewOpts, Projection};
-pub use polar::{polar_curves_from, polar_intensity_plot, PolarCurve, PolarOpts};
+pub use polar::{polar_curves_from, polar_intensity_plot, polar_intensity_svg, PolarCurve, PolarOpts};
+pub use svg::Svg;
 pub use ticks::nice_ticks;

@@ -10,9 +10,11 @@
 //! with + on the right, R the outer ring's radius in pixels and I_scale the outer ring's value.
 //! Concentric rings are drawn at nice intensities, radial lines every 30°.
 
+use super::canvas::Canvas;
 use super::font::{text_width, CAP_HEIGHT, LINE_HEIGHT};
 use super::image::{HAlign, Image, LineStyle, Point, Rgb, VAlign, BLACK, GRID_GREY, WHITE};
 use super::map::check_size;
+use super::svg::Svg;
 use super::ticks::{format_tick, nice_step, ticks_with_step};
 use crate::photometry::IntensityDistribution;
 use crate::{Error, Result};
@@ -20,7 +22,7 @@ use crate::{Error, Result};
 /// One curve of a polar diagram: the intensities of a C-plane pair against γ.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PolarCurve {
-    /// Shown in the legend (for example "C0 - C180").
+    /// Shown in the legend (for example "C0 – C180").
     pub label: String,
     /// Points (γ in degrees from nadir, 0 to 180; intensity, cd/klm ≥ 0) of the plane drawn on the
     /// right, in the order they are joined. A NaN intensity leaves a gap.
@@ -97,6 +99,22 @@ impl Layout {
 /// infinite, a scale that is not positive and finite, or bad options.
 pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<Image> {
     check_size(opts.width, opts.height, opts.font_scale, "polar plot")?;
+    let mut image = Image::new(opts.width, opts.height, WHITE);
+    draw_polar_intensity(&mut image, planes, opts)?;
+    Ok(image)
+}
+
+/// The same diagram as [`polar_intensity_plot`], as an SVG picture (text as text).
+pub fn polar_intensity_svg(planes: &[PolarCurve], opts: &PolarOpts) -> Result<Svg> {
+    check_size(opts.width, opts.height, opts.font_scale, "polar plot")?;
+    let mut svg = Svg::new(opts.width, opts.height);
+    draw_polar_intensity(&mut svg, planes, opts)?;
+    Ok(svg)
+}
+
+/// Draws the diagram of [`polar_intensity_plot`] on `canvas`, which is `opts.width` × `opts.height`.
+pub fn draw_polar_intensity(canvas: &mut dyn Canvas, planes: &[PolarCurve], opts: &PolarOpts) -> Result<()> {
+    check_size(opts.width, opts.height, opts.font_scale, "polar plot")?;
     for curve in planes {
         for (side, points) in [("right", &curve.right), ("left", &curve.left)] {
             if let Some((k, &(g, v))) =
@@ -113,7 +131,7 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
     let largest = planes.iter().flat_map(|c| c.right.iter().chain(&c.left)).map(|p| p.1).filter(|v| v.is_finite());
     let largest = largest.fold(0.0, f64::max);
     let layout = layout(opts, planes.len(), largest)?;
-    let mut image = Image::new(opts.width, opts.height, WHITE);
+    let image = canvas;
     let s = opts.font_scale as i64;
     let (cx, cy) = layout.centre;
 
@@ -139,7 +157,7 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
         let (x, y) = ((cx + 3.0 * s as f64) as i64, (cy - r + 3.0) as i64);
         let (bx, by, bw, bh) = super::image::text_box(x, y, &label, opts.font_scale, HAlign::Left, VAlign::Top);
         image.fill_rect(bx - 1, by - 1, bw + 2, bh + 2, WHITE);
-        image.draw_text(bx, by, &label, [90, 90, 90], opts.font_scale);
+        image.draw_text_aligned(bx, by, &label, [90, 90, 90], opts.font_scale, (HAlign::Left, VAlign::Top));
     }
     // Angle labels outside the outer ring.
     let label_radius = layout.radius + LABEL_GAP * s as f64;
@@ -194,7 +212,7 @@ pub fn polar_intensity_plot(planes: &[PolarCurve], opts: &PolarOpts) -> Result<I
         let text_x = (x0 + sample) as i64 + 4 * s;
         image.draw_text_aligned(text_x, y as i64, &curve.label, BLACK, opts.font_scale, (HAlign::Left, VAlign::Middle));
     }
-    Ok(image)
+    Ok(())
 }
 
 /// The line style of curve `k`.
@@ -284,8 +302,8 @@ pub fn polar_curves_from(distribution: &IntensityDistribution, lamp_flux_lm: f64
         (0..=180).map(|g| (g as f64, distribution.intensity_at(c, g as f64) * per_klm)).collect()
     };
     Ok(vec![
-        PolarCurve { label: "C0 - C180".into(), right: plane(0.0), left: plane(180.0), dashed: false },
-        PolarCurve { label: "C90 - C270".into(), right: plane(90.0), left: plane(270.0), dashed: true },
+        PolarCurve { label: "C0 – C180".into(), right: plane(0.0), left: plane(180.0), dashed: false },
+        PolarCurve { label: "C90 – C270".into(), right: plane(90.0), left: plane(270.0), dashed: true },
     ])
 }
 
@@ -359,8 +377,8 @@ mod tests {
         .unwrap();
         let curves = polar_curves_from(&distribution, 1000.0).unwrap();
         assert_eq!(curves.len(), 2);
-        assert_eq!((curves[0].label.as_str(), curves[0].dashed), ("C0 - C180", false));
-        assert_eq!((curves[1].label.as_str(), curves[1].dashed), ("C90 - C270", true));
+        assert_eq!((curves[0].label.as_str(), curves[0].dashed), ("C0 – C180", false));
+        assert_eq!((curves[1].label.as_str(), curves[1].dashed), ("C90 – C270", true));
         assert_eq!(curves[0].right.len(), 181);
         assert!((curves[0].right[90].1 - 100.0).abs() < 1e-9);
         assert!(curves[0].left.iter().all(|p| p.1 == 0.0));
