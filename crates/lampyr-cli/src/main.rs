@@ -51,6 +51,9 @@ enum Command {
     /// crosswise and endwise) from its IES or EULUMDAT file.
     #[command(allow_negative_numbers = true)]
     Ugr(commands::ugr::Args),
+    /// report.html from a study's output folder (its report.json and files); with --pdf also
+    /// report.pdf, printed by headless Chromium.
+    Report(commands::report::Args),
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     #[command(allow_negative_numbers = true)]
     ViewFactor(commands::view_factor::Args),
@@ -88,6 +91,7 @@ fn main() -> ExitCode {
         Command::Photometry(args) => commands::emitter::run_photometry(args),
         Command::Rayfile(args) => commands::rayfile::run(args),
         Command::Ugr(args) => commands::ugr::run(args),
+        Command::Report(args) => commands::report::run(args),
         Command::ViewFactor(args) => commands::view_factor::run(args),
         Command::ViewFactorMatrix(args) => commands::matrix::run(args),
         Command::Validate(args) => commands::validate::run(args),

@@ -5,6 +5,7 @@ pub mod lamp;
 pub mod matrix;
 pub mod mesh_info;
 pub mod rayfile;
+pub mod report;
 pub mod room;
 pub mod run;
 pub mod sweep;

@@ -224,6 +224,29 @@ pub fn run_and_report(
             }
         }
     }
+    // What the receivers must reach, and whether they do.
+    let mf = study.setup.analysis.maintenance_factor;
+    let units = lampyr_study::study::report::Units::of(study.setup.radiometric);
+    for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
+        let Some(req) = &setup.requirement else { continue };
+        let parts: Vec<String> = lampyr_study::study::requirement::checks(req, r, mf, &units)
+            .iter()
+            .map(|c| {
+                let verdict = if c.pass() { "pass" } else { "FAIL" };
+                if c.key == "uniformity" {
+                    format!("U0 {:.2} against {:.2}: {verdict} ({:+.2})", c.achieved, c.required, c.margin())
+                } else {
+                    format!(
+                        "Em {:.1} {e_unit} against {:.1}: {verdict} ({:+.1} {e_unit})",
+                        c.achieved,
+                        c.required,
+                        c.margin()
+                    )
+                }
+            })
+            .collect();
+        crate::outln!("requirement {:<8} {} (MF {mf})", r.name, parts.join("; "));
+    }
     for o in &study.observers {
         // CIE 117's scale runs from 10 (no discomfort) to 30 (intolerable).
         let ugr = match o.ugr {

@@ -46,8 +46,8 @@ pub(crate) use receiver::grid_frame;
 pub use receiver::{grid_spacing_m, MAX_RECEIVER_POINTS};
 pub use setup::{
     AnalysisOptions, Emission, GridShape, IlluminanceMethod, ObserverSetup, OutputOptions, PointSourceSetup,
-    RadiosityOptions, ReceiverKind, ReceiverSetup, RoomSetup, SceneSetup, SurfaceSetup, MAX_RAYS_PER_PATCH,
-    MAX_RESOLUTION,
+    RadiosityOptions, ReceiverKind, ReceiverSetup, Requirement, RoomSetup, SceneSetup, SurfaceSetup,
+    MAX_RAYS_PER_PATCH, MAX_RESOLUTION,
 };
 pub use validate::{MAX_GENERATED_CELLS, MAX_SCENE_CELLS, MAX_SCENE_POINTS};
 
@@ -120,9 +120,12 @@ impl SceneFile {
             .iter()
             .enumerate()
             .map(|(i, p)| source::build_point_source(p, &format!("point_source[{i}]"), cx));
-        let receivers =
-            raw.receiver.iter().enumerate().map(|(i, r)| receiver::build_receiver(r, &format!("receiver[{i}]"), cx));
         let radiometric = raw.surface.iter().flat_map(|s| s.emit.iter().flat_map(|e| e.given())).any(|(_, _, w)| w);
+        let receivers = raw
+            .receiver
+            .iter()
+            .enumerate()
+            .map(|(i, r)| receiver::build_receiver(r, &format!("receiver[{i}]"), cx, radiometric));
         let mut surfaces: Vec<SurfaceSetup> = surfaces.collect::<Result<_>>()?;
         let room = match &raw.room {
             Some(r) => Some(room::build_room(r, cx, &mut surfaces)?),

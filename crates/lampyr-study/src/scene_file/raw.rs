@@ -346,6 +346,16 @@ pub(crate) struct RawReceiver {
     pub occludes: Option<bool>,
     pub quantity: Option<String>,
     pub facing: Option<[f64; 3]>,
+    pub requirement: Option<RawRequirement>,
+}
+
+/// A receiver's `requirement = { ... }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRequirement {
+    pub maintained_lx: Option<f64>,
+    pub maintained_w_m2: Option<f64>,
+    pub uniformity: Option<f64>,
 }
 
 impl RawSurface {

@@ -4,7 +4,7 @@
 use super::locate::Context;
 use super::raw::RawReceiver;
 use super::setup::DEFAULT_RECEIVER_SUBDIVISIONS;
-use super::setup::{GridShape, ReceiverKind, ReceiverSetup};
+use super::setup::{GridShape, ReceiverKind, ReceiverSetup, Requirement};
 use super::surface::place_shape;
 use lampyr::geometry::{triangle_area, triangle_cross, DMat4, DVec3};
 use lampyr::lighting::Quantity;
@@ -98,6 +98,7 @@ pub(crate) fn grid_receiver(name: &str, shape: GridShape, occludes: bool) -> Rec
         mesh: None,
         occludes,
         quantity: Quantity::Planar,
+        requirement: None,
     }
 }
 
@@ -124,6 +125,7 @@ pub(crate) fn mesh_receiver(name: &str, kind: ReceiverKind, mesh: Mesh, occludes
         mesh: Some(mesh),
         occludes,
         quantity,
+        requirement: None,
     }
 }
 
@@ -157,8 +159,52 @@ pub(crate) fn receiver_quantity(r: &RawReceiver, key: &str, cx: &Context) -> Res
     })
 }
 
+/// The receiver's `requirement`, checked: a positive, finite maintained illuminance in the study's
+/// unit (`maintained_lx`, or `maintained_w_m2` where the study is radiometric) and a uniformity in
+/// (0, 1].
+pub(crate) fn receiver_requirement(
+    r: &RawReceiver,
+    key: &str,
+    cx: &Context,
+    radiometric: bool,
+) -> Result<Option<Requirement>> {
+    let Some(raw) = &r.requirement else { return Ok(None) };
+    let key = format!("{key}.requirement");
+    let (wanted, other) =
+        if radiometric { ("maintained_w_m2", "maintained_lx") } else { ("maintained_lx", "maintained_w_m2") };
+    let (given, wrong) =
+        if radiometric { (raw.maintained_w_m2, raw.maintained_lx) } else { (raw.maintained_lx, raw.maintained_w_m2) };
+    if wrong.is_some() {
+        let study = if radiometric { "a radiometric study (its emitters give watts)" } else { "a photometric study" };
+        return Err(cx.error(&format!("{key}.{other}"), format!("does not apply to {study}: use {wanted}")));
+    }
+    if let Some(v) = given {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(cx.error(&format!("{key}.{wanted}"), format!("must be a positive number, got {v}")));
+        }
+    }
+    if let Some(v) = raw.uniformity {
+        if !(v > 0.0 && v <= 1.0) {
+            return Err(
+                cx.error(&format!("{key}.uniformity"), format!("must lie in (0, 1] (U0 = Emin / Emean), got {v}"))
+            );
+        }
+    }
+    if given.is_none() && raw.uniformity.is_none() {
+        return Err(cx.error(&key, format!("asks for nothing: give {wanted}, uniformity or both")));
+    }
+    Ok(Some(Requirement { maintained: given, uniformity: raw.uniformity }))
+}
+
 /// Builds a checked receiver.
-pub(crate) fn build_receiver(r: &RawReceiver, key: &str, cx: &Context) -> Result<ReceiverSetup> {
+pub(crate) fn build_receiver(r: &RawReceiver, key: &str, cx: &Context, radiometric: bool) -> Result<ReceiverSetup> {
+    let mut receiver = build_receiver_shape(r, key, cx)?;
+    receiver.requirement = receiver_requirement(r, key, cx, radiometric)?;
+    Ok(receiver)
+}
+
+/// Builds a checked receiver's points.
+fn build_receiver_shape(r: &RawReceiver, key: &str, cx: &Context) -> Result<ReceiverSetup> {
     let centre = r.centre_m.map_or(DVec3::ZERO, DVec3::from_array);
     let occludes = r.occludes.unwrap_or(r.kind == ReceiverKind::Mesh);
     match r.kind {

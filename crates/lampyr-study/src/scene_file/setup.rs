@@ -212,6 +212,18 @@ pub struct ReceiverSetup {
     pub occludes: bool,
     /// What its points measure (grids; planar for the others).
     pub quantity: Quantity,
+    /// What it must reach, in EN 12464-1's terms (`requirement = { maintained_lx = 500,
+    /// uniformity = 0.6 }`); `None` where nothing is asked.
+    pub requirement: Option<Requirement>,
+}
+
+/// What a receiver must reach: the maintained mean Ē_m = MF × Ē of its quantity (lx, or W/m² in a
+/// radiometric study) at least `maintained`, and the uniformity U₀ = E_min / Ē at least
+/// `uniformity`. Each is checked where given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Requirement {
+    pub maintained: Option<f64>,
+    pub uniformity: Option<f64>,
 }
 
 impl ReceiverSetup {
@@ -323,11 +335,13 @@ pub struct OutputOptions {
     pub csv: bool,
     /// The receivers coloured by their values, as PLY.
     pub ply: bool,
+    /// `report.html`, the page for a reader, built from the report and the files (needs `report`).
+    pub html: bool,
 }
 
 impl Default for OutputOptions {
     fn default() -> Self {
-        OutputOptions { report: true, ies: true, ldt: true, png: true, csv: true, ply: true }
+        OutputOptions { report: true, ies: true, ldt: true, png: true, csv: true, ply: true, html: true }
     }
 }
 

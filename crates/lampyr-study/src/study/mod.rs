@@ -8,11 +8,13 @@
 
 pub mod glare;
 pub mod grid_view;
+pub mod html;
 pub mod interreflection;
 pub mod names;
 pub mod output;
 mod pictures;
 pub mod report;
+pub mod requirement;
 
 use std::time::Instant;
 

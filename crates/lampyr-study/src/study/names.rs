@@ -13,6 +13,16 @@ pub const ROOM_GLB: &str = "room.glb";
 pub const ROOM_PNG: &str = "room.png";
 /// The polar intensity diagram.
 pub const POLAR_PNG: &str = "intensity_polar.png";
+/// The same as SVG.
+pub const POLAR_SVG: &str = "intensity_polar.svg";
+/// The near field against the far field over distance, per direction.
+pub const DISTANCE_PNG: &str = "photometric_distance.png";
+/// The same as SVG.
+pub const DISTANCE_SVG: &str = "photometric_distance.svg";
+/// The page that gathers the study for a reader ([`crate::study::html`]).
+pub const REPORT_HTML: &str = "report.html";
+/// The same page printed to PDF.
+pub const REPORT_PDF: &str = "report.pdf";
 /// The stem of the lamp's files when it is not one surface's name.
 pub const LAMP: &str = "lamp";
 
@@ -28,6 +38,8 @@ pub struct LampFiles {
     pub ply: String,
     /// The view of the lamp coloured by self-interception.
     pub self_interception_png: String,
+    /// The lamp as binary glTF, coloured by self-interception, for the report's 3D view.
+    pub glb: String,
 }
 
 /// The names of the files of a lamp made of the emitting `surfaces`.
@@ -39,7 +51,8 @@ pub fn lamp_files(surfaces: &[String]) -> LampFiles {
             // receivers'. Compared in lower case, for file systems that ignore case.
             let lower = stem.to_ascii_lowercase();
             let taken = ["illuminance_", "irradiance_"].iter().any(|q| lower.starts_with(q));
-            if taken || lower == "room" || lower == "intensity_polar" {
+            let fixed = ["room", "intensity_polar", "photometric_distance", "report"];
+            if taken || fixed.contains(&lower.as_str()) {
                 LAMP.to_string()
             } else {
                 stem
@@ -52,6 +65,7 @@ pub fn lamp_files(surfaces: &[String]) -> LampFiles {
         ldt: format!("{stem}.ldt"),
         ply: format!("{stem}.ply"),
         self_interception_png: format!("{stem}_self_interception.png"),
+        glb: format!("{stem}.glb"),
     }
 }
 

@@ -9,7 +9,11 @@
 //! - `illuminance_NAME.csv` for every receiver: its points and their illuminance;
 //! - `illuminance_NAME.ply` (per-vertex `illuminance_lx`) and `lamp.ply` (named as `lamp.ies`;
 //!   per-vertex `self_interception` and `exitance_lm_m2`) for MeshLab or ParaView;
-//! - PNG pictures ([`lampyr::render`]).
+//! - `lamp.glb` (named as `lamp.ies`): the lamp coloured by self-interception, for the page's 3D
+//!   view and for glTF viewers;
+//! - PNG and SVG pictures ([`lampyr::render`]);
+//! - `report.html` ([`super::html`]), after `report.json`, from the folder's files, where
+//!   `[output] html` and `report` are on.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -35,6 +39,10 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
     let old_report = folder.join(names::REPORT);
     if out.report && old_report.is_file() {
         std::fs::remove_file(&old_report).map_err(|e| Error::io(&old_report, e))?;
+    }
+    let old_page = folder.join(names::REPORT_HTML);
+    if out.report && old_page.is_file() {
+        std::fs::remove_file(&old_page).map_err(|e| Error::io(&old_page, e))?;
     }
     let u = Units::of(study.setup.radiometric);
     let mut files = Vec::new();
@@ -89,9 +97,27 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         let si = vertex_values(&lamp.mesh, &per_triangle_si);
         let exitance = vertex_values(&lamp.mesh, &lamp.exitance);
         let key = format!("exitance_{}", u.exitance);
-        let name = names::lamp_files(&lamp.surfaces).ply;
-        write_ply_with_values(&folder.join(&name), &lamp.mesh, &[("self_interception", &si), (&key, &exitance)])?;
-        files.push(name);
+        let lamp_names = names::lamp_files(&lamp.surfaces);
+        let values: [(&str, &[f32]); 2] = [("self_interception", &si), (&key, &exitance)];
+        write_ply_with_values(&folder.join(&lamp_names.ply), &lamp.mesh, &values)?;
+        files.push(lamp_names.ply);
+        if !lamp.mesh.is_empty() {
+            // Coloured by self-interception on the pictures' colour map, the base (no light) grey.
+            let high = si.iter().copied().fold(0.0f32, f32::max).max(1e-10) as f64;
+            let si64: Vec<f64> = si.iter().map(|&v| v as f64).collect();
+            let mut colours = lampyr::render::colormap::linear_colours(&si64, 0.0, high);
+            let emits = vertex_values(
+                &lamp.mesh,
+                &lamp.emitting.iter().map(|&e| if e { 1.0 } else { 0.0 }).collect::<Vec<_>>(),
+            );
+            for (c, e) in colours.iter_mut().zip(&emits) {
+                if *e < 0.5 {
+                    *c = [0.3; 3];
+                }
+            }
+            lampyr::io::glb::write_glb(&folder.join(&lamp_names.glb), &lamp.mesh, &colours, &values)?;
+            files.push(lamp_names.glb);
+        }
     }
     if let (true, Some(inter)) = (out.ply, &study.interreflection) {
         let (mesh, luminance, illuminance) = super::interreflection::room_mesh(inter);
@@ -114,6 +140,11 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         let text = serde_json::to_string_pretty(&report(study, &files))
             .map_err(|e| Error::InvalidParameter(format!("report: {e}")))?;
         write_atomically(&folder.join(names::REPORT), (text + "\n").as_bytes())?;
+        // The page is built from the folder, as `lampyr report DIR` builds it.
+        if out.html {
+            super::html::write_report_html(folder)?;
+            files.push(names::REPORT_HTML.into());
+        }
     }
     Ok(files)
 }

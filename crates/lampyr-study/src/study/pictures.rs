@@ -1,8 +1,9 @@
-//! PNG pictures of a study: a false-colour map of every grid receiver with iso-lux lines and a
-//! colour bar, drawn as a person facing it sees it ([`GridView`]) and saying whether it holds the
-//! interreflected light; the polar intensity diagram (C0–C180 and C90–C270, cd/klm); a view of the
-//! lamp coloured by the self-interception of its emitting triangles (in %, the others grey); with
-//! interreflection, a cut-away view of the room coloured by illuminance.
+//! Pictures of a study: a false-colour map of every grid receiver with iso-lux lines, a colour bar
+//! and a scale bar, drawn as a person facing it sees it ([`GridView`]) and saying whether it holds
+//! the interreflected light, the luminaires marked on plans; the polar intensity diagram (C0–C180
+//! and C90–C270, cd/klm); these as PNG and as SVG. As PNG: a view of the lamp coloured by the
+//! self-interception of its emitting triangles (in %, smoothed between triangles, the others grey);
+//! with interreflection, a cut-away view of the room coloured by illuminance.
 
 use std::path::Path;
 
@@ -12,7 +13,8 @@ use super::report::Units;
 use super::Study;
 use lampyr::geometry::DVec3;
 use lampyr::render::{
-    illuminance_map, mesh_view, polar_curves_from, polar_intensity_plot, MapOpts, MeshViewOpts, PolarOpts, Projection,
+    illuminance_map, illuminance_map_svg, line_chart, line_chart_svg, mesh_view, polar_curves_from,
+    polar_intensity_plot, polar_intensity_svg, ChartOpts, MapOpts, MeshViewOpts, PolarOpts, Projection, Series,
 };
 use lampyr::{Mesh, Result};
 
@@ -39,12 +41,17 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             u_label: view.labels[0].clone(),
             v_label: view.labels[1].clone(),
             reversed: view.reversed,
+            markers: luminaire_marks(study, g, &view),
             ..Default::default()
         };
-        let image = illuminance_map(&view.reorder(&r.illuminance), view.nx, view.ny, view.extent_m, &opts)?;
-        let name = format!("{}.png", receiver_stem(u.illuminance_name(), &r.name));
-        image.save_png(folder.join(&name))?;
-        files.push(name);
+        let values = view.reorder(&r.illuminance);
+        let stem = receiver_stem(u.illuminance_name(), &r.name);
+        illuminance_map(&values, view.nx, view.ny, view.extent_m, &opts)?
+            .save_png(folder.join(format!("{stem}.png")))?;
+        illuminance_map_svg(&values, view.nx, view.ny, view.extent_m, &opts)?
+            .save(folder.join(format!("{stem}.svg")))?;
+        files.push(format!("{stem}.png"));
+        files.push(format!("{stem}.svg"));
     }
 
     if let (Some(intensity), Some(lamp)) = (&study.intensity, &study.lamp) {
@@ -55,7 +62,42 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             ..Default::default()
         };
         polar_intensity_plot(&curves, &opts)?.save_png(folder.join(names::POLAR_PNG))?;
+        polar_intensity_svg(&curves, &opts)?.save(folder.join(names::POLAR_SVG))?;
         files.push(names::POLAR_PNG.into());
+        files.push(names::POLAR_SVG.into());
+    }
+
+    if let Some(distance) = &study.distance {
+        // The near field over the far field against distance, one line a lit direction: the law
+        // E = I / d² holds where the line has come to 1.
+        let series: Vec<Series> = distance
+            .curves
+            .iter()
+            .filter(|c| !c.dark)
+            .map(|c| Series {
+                label: format!("C {}°, γ {}°", c.c_deg, c.gamma_deg),
+                points: (c.distance_m.iter().zip(c.near_field_lx.iter().zip(&c.far_field_lx)))
+                    .filter(|(_, (_, &far))| far > 0.0)
+                    .map(|(&d, (&near, &far))| (d, near / far))
+                    .collect(),
+            })
+            .filter(|s| !s.points.is_empty())
+            .collect();
+        if !series.is_empty() {
+            let opts = ChartOpts {
+                title: format!(
+                    "Photometric distance: {}",
+                    distance.photometric_distance_m.map_or("not reached".into(), |d| format!("{d:.2} m"))
+                ),
+                x_label: "distance (m)".into(),
+                y_label: format!("near field / far field (E d² / I), within {} %", 100.0 * distance.tolerance),
+                ..Default::default()
+            };
+            line_chart(&series, &opts)?.save_png(folder.join(names::DISTANCE_PNG))?;
+            line_chart_svg(&series, &opts)?.save(folder.join(names::DISTANCE_SVG))?;
+            files.push(names::DISTANCE_PNG.into());
+            files.push(names::DISTANCE_SVG.into());
+        }
     }
 
     if let Some(inter) = &study.interreflection {
@@ -106,6 +148,7 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                 ),
                 value_label: "self-interception (%)".into(),
                 range: Some((0.0, values.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-10))),
+                smooth: true,
                 ..Default::default()
             };
             let name = names::lamp_files(&lamp.surfaces).self_interception_png;
@@ -114,4 +157,19 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
         }
     }
     Ok(files)
+}
+
+/// Where the luminaires are on a plan (a grid that faces up or down), in its picture's coordinates:
+/// the point sources, and the middle of each emitting surface's bounding box; none on walls.
+fn luminaire_marks(study: &Study, grid: &crate::scene_file::GridShape, view: &GridView) -> Vec<[f64; 2]> {
+    if grid.normal().z.abs() <= std::f64::consts::FRAC_1_SQRT_2 {
+        return Vec::new();
+    }
+    let point_sources = study.setup.point_sources.iter().map(|p| p.position);
+    let surfaces = study.setup.surfaces.iter().filter(|s| s.emission.is_some() && !s.mesh.is_empty()).map(|s| {
+        let (lo, hi) =
+            s.mesh.vertices.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        0.5 * (lo + hi)
+    });
+    point_sources.chain(surfaces).map(|p| [p.dot(view.right), p.dot(view.up)]).collect()
 }

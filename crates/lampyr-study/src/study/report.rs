@@ -57,6 +57,8 @@ pub fn report(study: &Study, files: &[String]) -> Value {
     let k = |base: &str, unit: &str| format!("{base}_{unit}");
     let mut root = Map::new();
     root.insert("lampyr_version".into(), json!(env!("CARGO_PKG_VERSION")));
+    // The layout of this file, which `report.html` is built from (lampyr report DIR).
+    root.insert("report_format".into(), json!(super::html::REPORT_FORMAT));
     root.insert(
         "scene".into(),
         json!(study.setup.source.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string())),
@@ -245,6 +247,8 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 k("flux", u.flux): num(r.flux),
                 k(u.illuminance_name(), u.illuminance): { "min": num(r.min), "mean": num(r.mean), "max": num(r.max) },
                 "uniformity": num(r.uniformity),
+                // E_min / E_max (0 where nothing is lit).
+                "min_over_max": num(if r.max > 0.0 { r.min / r.max } else { 0.0 }),
                 "utilisation": num(r.utilisation),
                 "interreflection": r.direct.is_some(),
                 "maintained": {
@@ -260,6 +264,26 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 v[k("flux", u.flux)] = Value::Null;
                 v["utilisation"] = Value::Null;
             }
+            v["requirement"] = match &setup.requirement {
+                Some(req) => {
+                    let checks = super::requirement::checks(req, r, mf, &u);
+                    let mut o = Map::new();
+                    o.insert("pass".into(), json!(checks.iter().all(|c| c.pass())));
+                    for c in &checks {
+                        o.insert(
+                            c.key.clone(),
+                            json!({
+                                "required": num(c.required),
+                                "achieved": num(c.achieved),
+                                "margin": num(c.margin()),
+                                "pass": c.pass(),
+                            }),
+                        );
+                    }
+                    Value::Object(o)
+                }
+                None => Value::Null,
+            };
             // The direct light's estimated error (relative, over the points with light).
             v["estimated_error"] = match r.direct_light_error() {
                 Some((largest, mean)) => json!({ "of": "direct light", "largest": num(largest), "mean": num(mean) }),
@@ -280,6 +304,15 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             v
         })
         .collect();
+    let checked: Vec<&Value> = receivers.iter().filter(|r| !r["requirement"].is_null()).collect();
+    if !checked.is_empty() {
+        let failed: Vec<&Value> =
+            checked.iter().filter(|r| r["requirement"]["pass"] == json!(false)).map(|r| &r["name"]).collect();
+        root.insert(
+            "requirements".into(),
+            json!({ "checked": checked.len(), "pass": failed.is_empty(), "failed": failed }),
+        );
+    }
     root.insert("receivers".into(), Value::Array(receivers));
 
     // Glare at the observers.

@@ -1,0 +1,99 @@
+//! `report.html`: one self-contained page per study, built from its output folder alone (its
+//! `report.json` and the files it lists), for a client or a colleague: the summary, the luminaire
+//! data sheet, every receiver's table and plan, the requirements met or not, the energy balance,
+//! glare, and a 3D view of the room or the lamp that turns and zooms with the mouse.
+//!
+//! Everything is inline: the style, the SVG plots, the pictures as data URIs, the glTF model as
+//! base64 and the viewer's script ([`viewer.js`](../../../src/study/html/viewer.js), written for
+//! lampyr, no framework). A content security policy forbids the page any request, so it opens the
+//! same from a disk, a mail or a USB stick, with no network. Each section is a printed page
+//! (`lampyr report DIR --pdf`).
+//!
+//! Every number of the tables comes from `report.json`, with its JSON pointer and exact value in
+//! `data-key` and `data-value` ([`cells`]).
+
+mod cells;
+mod sections;
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+use super::names;
+use lampyr::io::write_atomically;
+use lampyr::{Error, Result};
+
+/// The version of `report.json`'s layout that this page reads, written in its key `report_format`.
+pub const REPORT_FORMAT: u64 = 2;
+
+/// The viewer's script, inlined into the page.
+const VIEWER_JS: &str = include_str!("viewer.js");
+/// The page's style.
+const STYLE_CSS: &str = include_str!("style.css");
+
+/// Largest file the page inlines (a picture, a plot or the model), bytes; a larger one is left
+/// out with a note, so the page stays one that a mail or a browser takes.
+pub const MAX_INLINE_BYTES: u64 = 64 << 20;
+
+/// Reads and checks `folder`'s `report.json`: it must exist, parse, and be of [`REPORT_FORMAT`].
+pub fn read_report(folder: &Path) -> Result<Value> {
+    let path = folder.join(names::REPORT);
+    if !folder.is_dir() {
+        return Err(Error::InvalidParameter(format!("{}: no such folder", folder.display())));
+    }
+    if !path.is_file() {
+        return Err(Error::InvalidParameter(format!(
+            "{}: no {} here: give the output folder of a study (lampyr run or lampyr room write one)",
+            folder.display(),
+            names::REPORT
+        )));
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let report: Value = serde_json::from_str(&text)
+        .map_err(|e| Error::InvalidParameter(format!("{}: not JSON ({e})", path.display())))?;
+    if !report.is_object() {
+        return Err(Error::InvalidParameter(format!("{}: not a study's report (not a JSON object)", path.display())));
+    }
+    match report.get("report_format") {
+        None => Err(Error::InvalidParameter(format!(
+            "{}: key report_format: missing, so the report is from an older lampyr ({}) whose layout this one \
+             does not read: run the study again",
+            path.display(),
+            report.get("lampyr_version").and_then(Value::as_str).unwrap_or("version unknown")
+        ))),
+        Some(v) if v.as_u64() == Some(REPORT_FORMAT) => Ok(report),
+        Some(v) => Err(Error::InvalidParameter(format!(
+            "{}: key report_format: {v}, while this lampyr ({}) reads {REPORT_FORMAT}: run the study again",
+            path.display(),
+            env!("CARGO_PKG_VERSION")
+        ))),
+    }
+}
+
+/// A file of the folder that the report lists, or `None` where it is not listed, missing or
+/// too large to inline.
+fn listed(report: &Value, folder: &Path, name: &str) -> Option<PathBuf> {
+    let files = report.get("files")?.as_array()?;
+    if !files.iter().any(|f| f.as_str() == Some(name)) {
+        return None;
+    }
+    let path = folder.join(name);
+    let size = std::fs::metadata(&path).ok()?.len();
+    (path.is_file() && size <= MAX_INLINE_BYTES).then_some(path)
+}
+
+/// The page of the study in `folder` (see the module's notes).
+pub fn report_page(folder: &Path) -> Result<String> {
+    let report = read_report(folder)?;
+    let page = sections::Page { report: &report, listed: &|name| listed(&report, folder, name) };
+    page.html(STYLE_CSS, VIEWER_JS)
+}
+
+/// Writes `report.html` into `folder` from its `report.json` and files, atomically; returns its
+/// path.
+pub fn write_report_html(folder: &Path) -> Result<PathBuf> {
+    let html = report_page(folder)?;
+    let path = folder.join(names::REPORT_HTML);
+    write_atomically(&path, html.as_bytes())?;
+    Ok(path)
+}

@@ -1,0 +1,524 @@
+//! The sections of `report.html`, each a printed page: the summary, the luminaire data sheet, one
+//! for each receiver, the energy balance, glare, the 3D view, and how the figures were computed.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use base64::Engine as _;
+use serde_json::Value;
+
+use super::cells::{cell, escape, figure, fixed, has, row, text, text_cell, Shown};
+use crate::study::names;
+use lampyr::photometry::file::read_luminaire;
+use lampyr::Result;
+
+/// What the page is built from.
+pub struct Page<'a> {
+    pub report: &'a Value,
+    /// The path of a file the report lists, where it can be inlined.
+    pub listed: &'a dyn Fn(&str) -> Option<PathBuf>,
+}
+
+/// The unit names of a photometric or a radiometric study.
+struct Units {
+    /// Key suffixes.
+    flux_key: &'static str,
+    e_key: &'static str,
+    /// "illuminance" or "irradiance".
+    e_name: &'static str,
+    /// As written.
+    flux: &'static str,
+    e: &'static str,
+}
+
+impl Units {
+    fn of(report: &Value) -> Units {
+        if text(report, "/units") == "radiometric" {
+            Units { flux_key: "w", e_key: "w_m2", e_name: "irradiance", flux: "W", e: "W/m²" }
+        } else {
+            Units { flux_key: "lm", e_key: "lx", e_name: "illuminance", flux: "lm", e: "lx" }
+        }
+    }
+}
+
+/// A base64 data URI of the file at `path` as `mime`, or `None` where it cannot be read.
+fn data_uri(path: &Path, mime: &str) -> Option<String> {
+    let bytes = std::fs::read(path).ok()?;
+    Some(format!("data:{mime};base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes)))
+}
+
+/// The SVG file at `path` for inlining: without its XML declaration.
+fn inline_svg(path: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let start = text.find("<svg")?;
+    Some(text[start..].to_string())
+}
+
+/// A pass or a fail, as a badge.
+fn verdict(pass: bool) -> &'static str {
+    if pass {
+        "<span class=\"pass\">pass</span>"
+    } else {
+        "<span class=\"fail\">fail</span>"
+    }
+}
+
+impl Page<'_> {
+    fn r(&self) -> &Value {
+        self.report
+    }
+
+    /// The whole page.
+    pub fn html(&self, style: &str, viewer: &str) -> Result<String> {
+        let r = self.r();
+        let scene = text(r, "/scene");
+        let mut body = String::new();
+        body.push_str(&self.summary());
+        body.push_str(&self.luminaire()?);
+        body.push_str(&self.receivers());
+        body.push_str(&self.energy());
+        body.push_str(&self.glare());
+        let (view, model) = self.model_view();
+        body.push_str(&view);
+        body.push_str(&self.method());
+        let mut page = String::new();
+        let _ = write!(
+            page,
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+             <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; \
+             style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n\
+             <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+             <meta name=\"generator\" content=\"lampyr {version}\">\n\
+             <title>lampyr report: {title}</title>\n<style>\n{style}</style>\n</head>\n<body>\n{body}",
+            version = env!("CARGO_PKG_VERSION"),
+            title = escape(scene),
+        );
+        if let Some(glb) = model {
+            let _ = write!(
+                page,
+                "<script id=\"model\" type=\"application/octet-stream\" data-encoding=\"base64\">{glb}</script>\n"
+            );
+        }
+        let _ = write!(page, "<script>\n{viewer}\n</script>\n</body>\n</html>\n");
+        Ok(page)
+    }
+
+    /// The summary: what was computed and the figures a reader looks for first.
+    fn summary(&self) -> String {
+        let r = self.r();
+        let u = Units::of(r);
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            "<section class=\"page\" id=\"summary\">\n<header><h1>Lighting report</h1>\n<p class=\"scene\">{}</p>\n\
+             <p class=\"meta\">lampyr {} · {} units · page written {}</p></header>\n<h2>Summary</h2>\n",
+            escape(text(r, "/scene")),
+            escape(text(r, "/lampyr_version")),
+            escape(text(r, "/units")),
+            lampyr::photometry::computed::today()
+        );
+        // Requirements first: they are what a client asks.
+        if has(r, "/requirements") {
+            let pass = r.pointer("/requirements/pass").and_then(Value::as_bool).unwrap_or(false);
+            let failed: Vec<&str> = r
+                .pointer("/requirements/failed")
+                .and_then(Value::as_array)
+                .map(|a| a.iter().filter_map(Value::as_str).collect())
+                .unwrap_or_default();
+            let _ = write!(
+                s,
+                "<p class=\"requirements\">Requirements (EN 12464-1): {} {}</p>\n",
+                verdict(pass),
+                if pass {
+                    "every receiver reaches what it must.".to_string()
+                } else {
+                    format!("not reached by {}.", escape(&failed.join(", ")))
+                }
+            );
+        }
+        s.push_str("<table class=\"figures\">\n");
+        if has(r, "/lamp") {
+            s.push_str(&row("Lamp flux", r, &format!("/lamp/flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row("Escape efficiency", r, "/lamp/escape_efficiency", Shown::percent(2)));
+            s.push_str(&row("Self-interception", r, "/lamp/self_interception", Shown::percent(2)));
+        }
+        for (i, rec) in r.pointer("/receivers").and_then(Value::as_array).into_iter().flatten().enumerate() {
+            let name = escape(rec.get("name").and_then(Value::as_str).unwrap_or("receiver"));
+            let key = format!("/receivers/{i}/{}_{}/mean", u.e_name, u.e_key);
+            s.push_str(&row(&format!("{name}: mean {}", u.e_name), r, &key, Shown::new(1, u.e)));
+            s.push_str(&row(
+                &format!("{name}: uniformity U<sub>0</sub>"),
+                r,
+                &format!("/receivers/{i}/uniformity"),
+                Shown::new(3, ""),
+            ));
+        }
+        if has(r, "/energy") {
+            s.push_str(&row("Energy balance (relative)", r, "/energy/balance_relative_error", Shown::new(12, "")));
+        }
+        for (i, o) in r.pointer("/observers").and_then(Value::as_array).into_iter().flatten().enumerate() {
+            let name = escape(o.get("name").and_then(Value::as_str).unwrap_or("observer"));
+            s.push_str(&row(&format!("UGR at {name}"), r, &format!("/observers/{i}/ugr"), Shown::new(1, "")));
+        }
+        s.push_str("</table>\n</section>\n");
+        s
+    }
+
+    /// The luminaire data sheet: flux, efficiency, self-interception, the intensity table and the
+    /// polar diagram, the photometric distance.
+    fn luminaire(&self) -> Result<String> {
+        let r = self.r();
+        if !has(r, "/lamp") && !has(r, "/intensity") {
+            return Ok(String::new());
+        }
+        let u = Units::of(r);
+        let mut s = String::from("<section class=\"page\" id=\"luminaire\">\n<h2>Luminaire data sheet</h2>\n");
+        let surfaces: Vec<String> = r
+            .pointer("/lamp/surfaces")
+            .and_then(Value::as_array)
+            .map(|a| a.iter().filter_map(Value::as_str).map(String::from).collect())
+            .unwrap_or_default();
+        if !surfaces.is_empty() {
+            let _ = writeln!(s, "<p>Emitting surfaces: {}.</p>", escape(&surfaces.join(", ")));
+        }
+        s.push_str("<div class=\"columns\"><table class=\"figures\">\n");
+        if has(r, "/lamp") {
+            s.push_str(&row("Lamp flux", r, &format!("/lamp/flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row(
+                "Emitting area",
+                r,
+                "/lamp/emitting_area_m2",
+                Shown { decimals: 2, scale: 1e4, unit: "cm²" },
+            ));
+            s.push_str(&row("Mean luminance", r, "/lamp/mean_luminance_cd_m2", Shown::new(0, "cd/m²")));
+            s.push_str(&row("Self-interception", r, "/lamp/self_interception", Shown::percent(2)));
+            s.push_str(&row("Escape efficiency", r, "/lamp/escape_efficiency", Shown::percent(2)));
+            s.push_str(&row(
+                "Escape efficiency, black tube",
+                r,
+                "/lamp/geometric_escape_efficiency",
+                Shown::percent(2),
+            ));
+            s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.flux_key), Shown::new(1, u.flux)));
+        }
+        if has(r, "/intensity") {
+            s.push_str(&row("Largest intensity", r, "/intensity/max_cd", Shown::new(1, "cd")));
+            s.push_str(&row("Intensity at nadir", r, "/intensity/nadir_cd", Shown::new(1, "cd")));
+            s.push_str(&row("∮ I dω", r, &format!("/intensity/flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row("Downward fraction", r, "/intensity/downward_fraction", Shown::percent(1)));
+        }
+        if has(r, "/photometric_distance") {
+            s.push_str(&row("Photometric distance", r, "/photometric_distance/distance_m", Shown::new(2, "m")));
+        }
+        s.push_str("</table>\n");
+        if let Some(svg) = (self.listed)(names::POLAR_SVG).and_then(|p| inline_svg(&p)) {
+            let _ = writeln!(s, "<figure class=\"plot polar\">{svg}<figcaption>Intensity distribution, cd/klm of the lamp flux.</figcaption></figure>");
+        }
+        s.push_str("</div>\n");
+        // The intensity table, read back from the IES file the study wrote.
+        let lamp_files = names::lamp_files(&surfaces);
+        if let Some(ies) = (self.listed)(&lamp_files.ies) {
+            let flux = r.pointer(&format!("/lamp/flux_{}", u.flux_key)).and_then(Value::as_f64).unwrap_or(0.0);
+            if let (Ok(d), true) = (read_luminaire(&ies), flux > 0.0) {
+                s.push_str(&intensity_table(&d, flux));
+            }
+        }
+        if let Some(svg) = (self.listed)(names::DISTANCE_SVG).and_then(|p| inline_svg(&p)) {
+            let _ = writeln!(
+                s,
+                "<figure class=\"plot\">{svg}<figcaption>Near field over far field against distance: the lamp acts as a \
+                 point source (E = I / d²) where a line stays within the tolerance of 1.</figcaption></figure>"
+            );
+        }
+        s.push_str("</section>\n");
+        Ok(s)
+    }
+
+    /// One section per receiver: its figures, what it must reach, and its plan.
+    fn receivers(&self) -> String {
+        let r = self.r();
+        let u = Units::of(r);
+        let mut s = String::new();
+        for (i, rec) in r.pointer("/receivers").and_then(Value::as_array).into_iter().flatten().enumerate() {
+            let name = rec.get("name").and_then(Value::as_str).unwrap_or("receiver");
+            let quantity = rec.get("quantity").and_then(Value::as_str).unwrap_or("planar");
+            let heading = if quantity == "planar" { u.e_name.to_string() } else { format!("{quantity} {}", u.e_name) };
+            let _ = write!(
+                s,
+                "<section class=\"page receiver\" id=\"receiver-{i}\">\n<h2>{}: {}</h2>\n<p>{} {} points, {}.</p>\n",
+                escape(name),
+                escape(&heading),
+                rec.get("kind").and_then(Value::as_str).unwrap_or(""),
+                figure(r, &format!("/receivers/{i}/points"), Shown::new(0, ""), "span"),
+                if rec.get("interreflection").and_then(Value::as_bool) == Some(true) {
+                    "direct light and interreflection"
+                } else {
+                    "direct light only"
+                },
+            );
+            let e = format!("/receivers/{i}/{}_{}", u.e_name, u.e_key);
+            let m = format!("/receivers/{i}/maintained/{}_{}", u.e_name, u.e_key);
+            let _ = write!(
+                s,
+                "<table class=\"grid\">\n<thead><tr><th></th><th>Ē</th><th>E<sub>min</sub></th><th>E<sub>max</sub></th>\
+                 <th>U<sub>0</sub> = E<sub>min</sub>/Ē</th><th>E<sub>min</sub>/E<sub>max</sub></th></tr></thead>\n<tbody>\n\
+                 <tr><th scope=\"row\">new ({unit})</th>{}{}{}{}{}</tr>\n\
+                 <tr><th scope=\"row\">maintained, MF {} ({unit})</th>{}{}{}<td></td><td></td></tr>\n",
+                cell(r, &format!("{e}/mean"), Shown::new(1, "")),
+                cell(r, &format!("{e}/min"), Shown::new(1, "")),
+                cell(r, &format!("{e}/max"), Shown::new(1, "")),
+                cell(r, &format!("/receivers/{i}/uniformity"), Shown::new(3, "")),
+                cell(r, &format!("/receivers/{i}/min_over_max"), Shown::new(3, "")),
+                figure(r, &format!("/receivers/{i}/maintained/maintenance_factor"), Shown::new(2, ""), "span"),
+                cell(r, &format!("{m}/mean"), Shown::new(1, "")),
+                cell(r, &format!("{m}/min"), Shown::new(1, "")),
+                cell(r, &format!("{m}/max"), Shown::new(1, "")),
+                unit = u.e,
+            );
+            if has(rec, "/direct") {
+                let d = format!("/receivers/{i}/direct/{}_{}", u.e_name, u.e_key);
+                let _ = write!(
+                    s,
+                    "<tr><th scope=\"row\">direct light only ({})</th>{}{}{}{}<td></td></tr>\n",
+                    u.e,
+                    cell(r, &format!("{d}/mean"), Shown::new(1, "")),
+                    cell(r, &format!("{d}/min"), Shown::new(1, "")),
+                    cell(r, &format!("{d}/max"), Shown::new(1, "")),
+                    cell(r, &format!("/receivers/{i}/direct/uniformity"), Shown::new(3, "")),
+                );
+            }
+            s.push_str("</tbody></table>\n");
+            let mut facts = String::new();
+            if has(rec, &format!("/flux_{}", u.flux_key)) {
+                let _ = write!(
+                    facts,
+                    "flux received {}",
+                    figure(r, &format!("/receivers/{i}/flux_{}", u.flux_key), Shown::new(2, u.flux), "span")
+                );
+                let _ = write!(
+                    facts,
+                    ", utilisation {}",
+                    figure(r, &format!("/receivers/{i}/utilisation"), Shown::new(4, ""), "span")
+                );
+            }
+            if has(rec, "/estimated_error") {
+                let _ = write!(
+                    facts,
+                    "{}estimated error of the direct light at most {}",
+                    if facts.is_empty() { "" } else { "; " },
+                    figure(r, &format!("/receivers/{i}/estimated_error/largest"), Shown::percent(3), "span")
+                );
+            }
+            if !facts.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "<p>Area {}; {facts}.</p>",
+                    figure(r, &format!("/receivers/{i}/area_m2"), Shown::new(2, "m²"), "span")
+                );
+            }
+            s.push_str(&self.requirement(i, rec, &u));
+            let stem = format!("{}_{}", u.e_name, names::file_stem(name));
+            if let Some(svg) = (self.listed)(&format!("{stem}.svg")).and_then(|p| inline_svg(&p)) {
+                let _ = writeln!(s, "<figure class=\"plot plan\">{svg}</figure>");
+            }
+            s.push_str("</section>\n");
+        }
+        s
+    }
+
+    /// A receiver's requirement, checked, where it has one.
+    fn requirement(&self, i: usize, rec: &Value, u: &Units) -> String {
+        let Some(req) = rec.get("requirement").filter(|v| v.is_object()) else { return String::new() };
+        let r = self.r();
+        let mut s = String::from(
+            "<table class=\"requirement\">\n<thead><tr><th>requirement</th><th>required</th><th>achieved</th>\
+             <th>margin</th><th></th></tr></thead>\n<tbody>\n",
+        );
+        let maintained = format!("maintained_{}", u.e_key);
+        for (key, name, shown) in [
+            (maintained.as_str(), "Ē<sub>m</sub>, maintained mean", Shown::new(1, u.e)),
+            ("uniformity", "U<sub>0</sub>", Shown::new(3, "")),
+        ] {
+            let Some(check) = req.get(key) else { continue };
+            let p = format!("/receivers/{i}/requirement/{key}");
+            let _ = write!(
+                s,
+                "<tr><th scope=\"row\">{name}</th>{}{}{}<td>{}</td></tr>\n",
+                cell(r, &format!("{p}/required"), shown),
+                cell(r, &format!("{p}/achieved"), shown),
+                cell(r, &format!("{p}/margin"), shown),
+                verdict(check.get("pass").and_then(Value::as_bool).unwrap_or(false)),
+            );
+        }
+        s.push_str("</tbody></table>\n");
+        s
+    }
+
+    /// The energy balance of the interreflection, per surface.
+    fn energy(&self) -> String {
+        let r = self.r();
+        if !has(r, "/energy") {
+            return String::new();
+        }
+        let u = Units::of(r);
+        let f = u.flux_key;
+        let mut s = format!(
+            "<section class=\"page\" id=\"energy\">\n<h2>Energy balance</h2>\n<p>{}</p>\n<table class=\"figures\">\n",
+            escape(text(r, "/energy/note"))
+        );
+        for (name, key) in
+            [("emitted", "emitted"), ("absorbed", "absorbed"), ("escaped", "escaped"), ("unshot", "unshot")]
+        {
+            s.push_str(&row(name, r, &format!("/energy/{key}_{f}"), Shown::new(2, u.flux)));
+        }
+        s.push_str(&row("relative error of the balance", r, "/energy/balance_relative_error", Shown::new(12, "")));
+        let _ = write!(
+            s,
+            "</table>\n<table class=\"grid\">\n<thead><tr><th>surface</th><th>ρ</th><th>received ({fl})</th>\
+             <th>absorbed ({fl})</th><th>mean {en} ({e})</th><th>direct ({e})</th></tr></thead>\n<tbody>\n",
+            fl = u.flux,
+            en = u.e_name,
+            e = u.e
+        );
+        for (k, surface) in r.pointer("/energy/surfaces").and_then(Value::as_array).into_iter().flatten().enumerate() {
+            let p = format!("/energy/surfaces/{k}");
+            let _ = writeln!(
+                s,
+                "<tr>{}{}{}{}{}{}</tr>",
+                text_cell(surface.get("name").and_then(Value::as_str).unwrap_or("")),
+                cell(r, &format!("{p}/reflectance"), Shown::new(2, "")),
+                cell(r, &format!("{p}/received_{f}"), Shown::new(2, "")),
+                cell(r, &format!("{p}/absorbed_{f}"), Shown::new(2, "")),
+                cell(r, &format!("{p}/mean_{}_{}", u.e_name, u.e_key), Shown::new(1, "")),
+                cell(r, &format!("{p}/mean_direct_{}_{}", u.e_name, u.e_key), Shown::new(1, "")),
+            );
+        }
+        s.push_str("</tbody></table>\n");
+        if has(r, "/radiosity") {
+            let _ = writeln!(
+                s,
+                "<p>Radiosity: {} patches, solver {}, residual {} after {} iterations.</p>",
+                figure(r, "/radiosity/patches", Shown::new(0, ""), "span"),
+                escape(text(r, "/radiosity/solver")),
+                figure(r, "/radiosity/residual", Shown::new(6, ""), "span"),
+                figure(r, "/radiosity/iterations", Shown::new(0, ""), "span"),
+            );
+        }
+        s.push_str("</section>\n");
+        s
+    }
+
+    /// The observers' glare ratings.
+    fn glare(&self) -> String {
+        let r = self.r();
+        let Some(observers) = r.pointer("/observers").and_then(Value::as_array).filter(|o| !o.is_empty()) else {
+            return String::new();
+        };
+        let mut s = String::from(
+            "<section class=\"page\" id=\"glare\">\n<h2>Discomfort glare (CIE 117)</h2>\n<table class=\"grid\">\n\
+             <thead><tr><th>observer</th><th>UGR</th><th>background (cd/m²)</th><th>from</th><th>luminaires seen</th></tr></thead>\n<tbody>\n",
+        );
+        for (i, o) in observers.iter().enumerate() {
+            let seen = o.get("luminaires_seen").and_then(Value::as_array).map_or(0, Vec::len);
+            let _ = writeln!(
+                s,
+                "<tr>{}{}{}{}<td>{seen}</td></tr>",
+                text_cell(o.get("name").and_then(Value::as_str).unwrap_or("")),
+                cell(r, &format!("/observers/{i}/ugr"), Shown::new(1, "")),
+                cell(r, &format!("/observers/{i}/background_luminance_cd_m2"), Shown::new(1, "")),
+                text_cell(o.get("background_from").and_then(Value::as_str).unwrap_or("")),
+            );
+        }
+        s.push_str(
+            "</tbody></table>\n<p>CIE 117's scale runs from 10 (no discomfort) to 30 (intolerable).</p>\n</section>\n",
+        );
+        s
+    }
+
+    /// The 3D view's section and the model it shows (base64 GLB): the room where there is one,
+    /// else the lamp.
+    fn model_view(&self) -> (String, Option<String>) {
+        let r = self.r();
+        let surfaces: Vec<String> = r
+            .pointer("/lamp/surfaces")
+            .and_then(Value::as_array)
+            .map(|a| a.iter().filter_map(Value::as_str).map(String::from).collect())
+            .unwrap_or_default();
+        let lamp = names::lamp_files(&surfaces);
+        let candidates = [
+            (names::ROOM_GLB, names::ROOM_PNG, "The room coloured by illuminance with interreflection."),
+            (lamp.glb.as_str(), lamp.self_interception_png.as_str(), "The lamp coloured by self-interception."),
+        ];
+        for (glb, png, caption) in candidates {
+            let Some(path) = (self.listed)(glb) else { continue };
+            let Ok(bytes) = std::fs::read(&path) else { continue };
+            let encoded = base64::engine::general_purpose::STANDARD.encode(bytes);
+            // On paper the view is the study's picture, which the printer can draw.
+            let picture = (self.listed)(png).and_then(|p| data_uri(&p, "image/png")).map_or(String::new(), |uri| {
+                format!("<img class=\"print-only\" src=\"{uri}\" alt=\"{}\">", escape(caption))
+            });
+            let section = format!(
+                "<section class=\"page\" id=\"model-view\">\n<h2>3D view</h2>\n<figure id=\"view\">\
+                 <canvas id=\"view3d\" width=\"800\" height=\"600\" class=\"screen-only\"></canvas>{picture}\
+                 <figcaption>{} Drag to turn, wheel to zoom, double-click to return. Model: {}.</figcaption></figure>\n</section>\n",
+                escape(caption),
+                escape(glb)
+            );
+            return (section, Some(encoded));
+        }
+        (String::new(), None)
+    }
+
+    /// How the figures were computed, and the files beside the page.
+    fn method(&self) -> String {
+        let r = self.r();
+        let mut s = String::from(
+            "<section class=\"page\" id=\"method\">\n<h2>Method and files</h2>\n<table class=\"figures\">\n",
+        );
+        let _ = writeln!(s, "<tr><th scope=\"row\">light</th>{}</tr>", text_cell(text(r, "/method/light")));
+        let _ = writeln!(
+            s,
+            "<tr><th scope=\"row\">illuminance method</th>{}</tr>",
+            text_cell(&format!(
+                "{} (used: {})",
+                text(r, "/method/illuminance"),
+                text(r, "/method/illuminance_used/method")
+            ))
+        );
+        s.push_str(&row("tolerance", r, "/method/tolerance", Shown::new(4, "")));
+        s.push_str(&row("seed", r, "/method/seed", Shown::new(0, "")));
+        let total: f64 =
+            r.get("timings_s").and_then(Value::as_object).map_or(0.0, |t| t.values().filter_map(Value::as_f64).sum());
+        let _ = writeln!(s, "<tr><th scope=\"row\">computing time</th><td>{} s</td></tr>", fixed(total, 1));
+        s.push_str("</table>\n<p>Files of the study beside this page:</p>\n<ul class=\"files\">\n");
+        for f in r.get("files").and_then(Value::as_array).into_iter().flatten().filter_map(Value::as_str) {
+            let _ = writeln!(s, "<li>{}</li>", escape(f));
+        }
+        s.push_str("</ul>\n</section>\n");
+        s
+    }
+}
+
+/// The intensity table in cd/klm of the lamp flux `flux`: γ every 10° down the rows, the C planes
+/// of the catalogues (0°, 45°, 90°, …) across.
+fn intensity_table(d: &lampyr::photometry::IntensityDistribution, flux: f64) -> String {
+    let cs = [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0];
+    let mut s = String::from(
+        "<table class=\"grid intensity\">\n<caption>Luminous intensity, cd/klm</caption>\n<thead><tr><th>γ</th>",
+    );
+    for c in cs {
+        let _ = write!(s, "<th>C{c}</th>");
+    }
+    s.push_str("</tr></thead>\n<tbody>\n");
+    for k in 0..=18 {
+        let gamma = 10.0 * k as f64;
+        let _ = write!(s, "<tr><th scope=\"row\">{gamma}°</th>");
+        for c in cs {
+            let _ = write!(s, "<td class=\"num\">{}</td>", fixed(1000.0 * d.intensity_at(c, gamma) / flux, 1));
+        }
+        s.push_str("</tr>\n");
+    }
+    s.push_str("</tbody></table>\n");
+    s
+}
