@@ -6,8 +6,8 @@ each folder's report.html from disk and checks that it loads without an error or
 anything outside the file, that its 3D view draws and turns, and that every number it shows
 under a `data-key` is the number at that JSON pointer in report.json, rounded as shown. Last,
 `lampyr report FOLDER --pdf` and the browser's own print must give a PDF that speaks of
-illuminance. The module skips itself where there is no binary, or the binary writes no
-report.html.
+illuminance, with a page for each of the report's sections. The module skips itself where there
+is no binary.
 """
 
 from __future__ import annotations
@@ -49,8 +49,8 @@ def studies(tmp_path_factory) -> dict[str, Path]:
                               timeout=STUDY_TIMEOUT_S)
         assert done.returncode == 0, f"lampyr {' '.join(args)} failed:\n{done.stderr[-4000:]}"
         folders[name] = folder
-    if not any((folder / "report.html").is_file() for folder in folders.values()):
-        pytest.skip(f"{CLI} writes no report.html yet")
+    for name, folder in folders.items():
+        assert (folder / "report.html").is_file(), f"lampyr {name} wrote no report.html"
     return folders
 
 
@@ -147,7 +147,7 @@ def test_numbers_shown_are_report_json(chromium, studies, name):
     report = json.loads((studies[name] / "report.json").read_text(encoding="utf-8"))
     elements = chromium.evaluate(
         "[...document.querySelectorAll('[data-key]')].map(e => ({key: e.getAttribute('data-key'),"
-        " value: e.getAttribute('data-value'), text: e.textContent}))"
+        " value: e.getAttribute('data-value'), scale: e.getAttribute('data-scale'), text: e.textContent}))"
     )
     assert len(elements) >= 5, f"only {len(elements)} elements with data-key"
     wrong = []
@@ -166,10 +166,11 @@ def test_numbers_shown_are_report_json(chromium, studies, name):
             continue
         if not math.isclose(float(value), expected, rel_tol=1e-12, abs_tol=0.0):
             wrong.append(f"{key}: data-value {value}, report.json has {expected!r}")
-        # The text is the value rounded to the decimals it shows; a percentage may show 100 x it.
-        shown, half_unit, unit = shown_number(text)
-        candidates = [expected, 100 * expected] if unit.startswith("%") else [expected]
-        if not any(abs(shown - c) <= half_unit * (1 + 1e-9) + 1e-12 * abs(c) for c in candidates):
+        # The text is the value (times its data-scale: 100 for a percentage) rounded to the
+        # decimals it shows.
+        shown, half_unit, _ = shown_number(text)
+        scaled = expected * float(element["scale"] or 1)
+        if abs(shown - scaled) > half_unit * (1 + 1e-9) + 1e-12 * abs(scaled):
             wrong.append(f"{key}: shows {text.strip()!r}, report.json has {expected!r}")
     assert not wrong, "\n".join(wrong)
 
@@ -191,16 +192,25 @@ needs_poppler = pytest.mark.skipif(shutil.which("pdfinfo") is None or shutil.whi
 
 
 @needs_poppler
-def test_lampyr_report_pdf(studies):
-    folder = studies["room"]
+@pytest.mark.parametrize("name", STUDIES)
+def test_lampyr_report_pdf_has_a_page_for_each_section(chromium, studies, name):
+    folder = studies[name]
+    env = dict(os.environ)
+    env.setdefault("LAMPYR_CHROMIUM", str(cdp.find_browser()))
     done = subprocess.run([str(CLI), "report", str(folder), "--pdf"], capture_output=True, text=True,
-                          timeout=STUDY_TIMEOUT_S)
-    if done.returncode != 0:
-        pytest.skip(f"lampyr report --pdf did not run here: {done.stderr.strip()[-500:]}")
+                          timeout=STUDY_TIMEOUT_S, env=env)
+    assert done.returncode == 0, f"lampyr report --pdf failed:\n{done.stderr[-2000:]}"
     pdf = folder / "report.pdf"
     assert pdf.is_file(), "lampyr report --pdf succeeded but wrote no report.pdf"
-    assert pdf_pages(pdf) >= 1
-    assert "illuminance" in pdf_text(pdf).lower()
+    assert not [p.name for p in folder.iterdir() if p.name.endswith(".partial")], "temporary files left"
+    open_report(chromium, studies, name)
+    sections = chromium.evaluate("document.querySelectorAll('section.page').length")
+    assert sections >= 3
+    # Each section starts a page; a long one may take more.
+    pages = pdf_pages(pdf)
+    assert sections <= pages <= 3 * sections, f"{pages} pages for {sections} sections"
+    text = pdf_text(pdf).lower()
+    assert "illuminance" in text and "summary" in text
 
 
 @needs_poppler

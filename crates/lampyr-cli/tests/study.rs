@@ -80,9 +80,27 @@ fn the_default_scene_writes_its_report_and_files() {
         "illuminance_work-plane.png",
         "intensity_polar.png",
         "lamp_self_interception.png",
+        "lamp.glb",
+        "illuminance_work-plane.svg",
+        "intensity_polar.svg",
+        "photometric_distance.png",
+        "photometric_distance.svg",
+        "report.html",
     ] {
         let bytes = std::fs::read(out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(!bytes.is_empty(), "{name}");
+    }
+    // The plots as SVG, their labels as text (Unicode, not ASCII stand-ins).
+    let polar = std::fs::read_to_string(out.join("intensity_polar.svg")).unwrap();
+    assert!(polar.starts_with("<?xml") && polar.contains(">C0 – C180</text>") && polar.contains(">90°</text>"));
+    assert!(polar.contains(">cd/klm</text>"));
+    let distance = std::fs::read_to_string(out.join("photometric_distance.svg")).unwrap();
+    assert!(distance.contains(">distance (m)</text>") && distance.contains("γ 45°"));
+    // The page holds the data sheet, the plots and the lamp as a model for the 3D view.
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    for part in ["id=\"luminaire\"", "Luminous intensity, cd/klm", "id=\"view3d\"", "id=\"model\"", ">C0 – C180</text>"]
+    {
+        assert!(page.contains(part), "{part}");
     }
     // Nothing half-written is left behind.
     for entry in std::fs::read_dir(&out).unwrap() {
@@ -380,4 +398,142 @@ photometric_distance = false
     let (left, right) = (mean(&|p| p.0 < x_mid), mean(&|p| p.0 > x_mid));
     assert!(top > bottom + 0.2, "the light comes from above: top {top}, bottom {bottom}");
     assert!(left > right + 0.1, "and from +y, on the left: left {left}, right {right}");
+}
+
+/// The square panel over a floor grid, with `requirement` on the floor.
+fn square_scene_with(requirement: &str) -> String {
+    format!(
+        r#"
+[[surface]]
+name = "panel"
+mesh = "square.obj"
+emit = {{ flux_lm = 1000 }}
+
+[[receiver]]
+name = "floor"
+kind = "grid"
+centre_m = [0.5, 0.5, 0]
+size_m = [2, 2]
+cells = [4, 4]
+{requirement}
+
+[analysis]
+self_interception = false
+photometric_distance = false
+maintenance_factor = 0.8
+"#
+    )
+}
+
+#[test]
+fn requirements_pass_or_fail_with_their_margin_in_the_report_the_summary_and_the_page() {
+    let dir = tempfile::tempdir().unwrap();
+    write_square(dir.path());
+    let scene = square_scene_with("requirement = { maintained_lx = 50, uniformity = 0.6 }");
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let stdout = ok(&lampyr(&["run", "scene.toml", "--out", "out"], dir.path()));
+    let out = dir.path().join("out");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let r = &report["receivers"][0];
+    let (mean, u0) = (r["illuminance_lx"]["mean"].as_f64().unwrap(), r["uniformity"].as_f64().unwrap());
+    let req = &r["requirement"];
+    // Maintained: 0.8 × Ē against 50 lx; the uniformity of a square 1 m over a 2 m floor is low.
+    let achieved = req["maintained_lx"]["achieved"].as_f64().unwrap();
+    assert!((achieved - 0.8 * mean).abs() < 1e-12 * mean);
+    assert_eq!(req["maintained_lx"]["pass"], serde_json::json!(0.8 * mean >= 50.0));
+    assert!((req["maintained_lx"]["margin"].as_f64().unwrap() - (achieved - 50.0)).abs() < 1e-9);
+    assert_eq!(req["uniformity"]["achieved"].as_f64().unwrap(), u0);
+    assert!(u0 < 0.6 && req["uniformity"]["pass"] == false && req["pass"] == false, "{req}");
+    assert_eq!(report["requirements"], serde_json::json!({"checked": 1, "pass": false, "failed": ["floor"]}));
+    assert!(stdout.contains("requirement floor") && stdout.contains("FAIL"), "{stdout}");
+    assert!(stdout.contains(&format!("U0 {u0:.2} against 0.60: FAIL")), "{stdout}");
+    // The page is written, self-contained, and every figure in it is report.json's.
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(page.contains("Content-Security-Policy") && page.contains("default-src 'none'"));
+    // Nothing is linked: the only URLs are the SVG name spaces.
+    for link in ["src=\"http", "href=\"http", "url(http", "src=\"//", "<link"] {
+        assert!(!page.contains(link), "{link}");
+    }
+    assert!(page.contains("<span class=\"fail\">fail</span>"));
+    let mut checked = 0;
+    for piece in page.split("data-key=\"").skip(1) {
+        let key = &piece[..piece.find('"').unwrap()];
+        let value = piece.split("data-value=\"").nth(1).map(|v| &v[..v.find('"').unwrap()]).unwrap();
+        let expected = report.pointer(key).unwrap_or_else(|| panic!("{key} is not in report.json"));
+        if value == "null" {
+            assert!(expected.is_null(), "{key}");
+        } else {
+            assert_eq!(value.parse::<f64>().unwrap(), expected.as_f64().unwrap(), "{key}");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 15, "{checked} figures");
+    // The plan is inlined as SVG, with its labels as text.
+    assert!(page.contains("<svg") && page.contains(">x (m)</text>"));
+    assert!(report["files"].as_array().unwrap().iter().any(|f| f == "illuminance_floor.svg"));
+    // `lampyr report` builds the same page again from the folder.
+    std::fs::remove_file(out.join("report.html")).unwrap();
+    ok(&lampyr(&["report", "out"], dir.path()));
+    let again = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let strip_date = |p: &str| p.replace(char::is_numeric, "");
+    assert_eq!(strip_date(&again), strip_date(&page));
+}
+
+#[test]
+fn bad_requirements_and_report_folders_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    write_square(dir.path());
+    let fails = |requirement: &str| -> String {
+        std::fs::write(dir.path().join("bad.toml"), square_scene_with(requirement)).unwrap();
+        let out = lampyr(&["run", "bad.toml", "--out", "bad"], dir.path());
+        assert!(!out.status.success(), "{requirement}");
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    let e = fails("requirement = { maintained_lx = -5 }");
+    assert!(
+        e.contains("bad.toml")
+            && e.contains("receiver[0].requirement.maintained_lx: must be a positive number, got -5"),
+        "{e}"
+    );
+    let e = fails("requirement = { uniformity = 1.5 }");
+    assert!(e.contains("receiver[0].requirement.uniformity: must lie in (0, 1]"), "{e}");
+    let e = fails("requirement = { maintained_lux = 500 }");
+    assert!(e.contains("bad.toml") && e.contains("maintained_lux"), "{e}");
+    let e = fails("requirement = { maintained_w_m2 = 5 }");
+    assert!(
+        e.contains("receiver[0].requirement.maintained_w_m2: does not apply to a photometric study: use maintained_lx"),
+        "{e}"
+    );
+    let e = fails("requirement = {}");
+    assert!(e.contains("receiver[0].requirement: asks for nothing"), "{e}");
+
+    // `lampyr report` on a folder without a report, and on a report of an older layout.
+    std::fs::create_dir(dir.path().join("empty")).unwrap();
+    let out = lampyr(&["report", "empty"], dir.path());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && e.contains("empty: no report.json here"), "{e}");
+    std::fs::write(dir.path().join("empty/report.json"), r#"{"lampyr_version": "0.0.9", "receivers": []}"#).unwrap();
+    let out = lampyr(&["report", "empty"], dir.path());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("report.json: key report_format: missing") && e.contains("0.0.9"), "{e}");
+    std::fs::write(dir.path().join("empty/report.json"), r#"{"report_format": 1}"#).unwrap();
+    let e = String::from_utf8_lossy(&lampyr(&["report", "empty"], dir.path()).stderr).to_string();
+    assert!(e.contains("report.json: key report_format: 1, while this lampyr"), "{e}");
+    std::fs::write(dir.path().join("empty/report.json"), "{ not json").unwrap();
+    let e = String::from_utf8_lossy(&lampyr(&["report", "empty"], dir.path()).stderr).to_string();
+    assert!(e.contains("report.json: not JSON"), "{e}");
+    assert!(!dir.path().join("empty/report.html").exists());
+    // --pdf without a browser says how to get one, after writing the page.
+    std::fs::write(dir.path().join("empty/report.json"), r#"{"report_format": 2, "files": []}"#).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_lampyr"))
+        .args(["report", "empty", "--pdf"])
+        .current_dir(dir.path())
+        .env("PATH", "/nonexistent")
+        .env_remove("LAMPYR_CHROMIUM")
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && e.contains("apt-get install chromium"), "{e}");
+    assert!(dir.path().join("empty/report.html").is_file());
 }

@@ -14,6 +14,7 @@ mod mesh;
 mod photometry;
 mod progress;
 mod rayfile;
+mod render;
 mod scene;
 mod study;
 mod sweep;
@@ -41,6 +42,7 @@ fn _lampyr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     lighting::register(m)?;
     photometry::register(m)?;
     rayfile::register(m)?;
+    render::register(m)?;
     scene::register(m)?;
     study::register(m)?;
     sweep::register(m)?;

@@ -127,3 +127,22 @@ def test_the_paper_experiment_runs_and_finds_the_paper_hemicube_low(tmp_path):
         assert "no plot" in out.stderr
     else:
         assert (tmp_path / "r.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_plots_take_the_colour_map_of_the_pictures(plt):
+    import lampyr.plot
+    from lampyr._lampyr import colour_map_table
+
+    table = np.asarray(colour_map_table())
+    assert table.shape == (256, 3) and table.dtype == np.uint8
+    cmap = lampyr.plot.colormap()
+    assert cmap.name == "lampyr" and cmap.N == 256
+    # The ends and the middle are the pictures' colours; lightness rises along the map.
+    for t in (0.0, 0.5, 1.0):
+        assert np.round(np.asarray(cmap(t)[:3]) * 255) == pytest.approx(table[round(t * 255)])
+    assert table[0].sum() < table[128].sum() < table[255].sum()
+    # The maps use it unless told otherwise.
+    ax = lampyr.plot.illuminance_map(np.arange(3.0), np.arange(2.0), np.arange(6.0).reshape(2, 3))
+    assert ax.collections[0].get_cmap().name == "lampyr"
+    ax = lampyr.plot.illuminance_map(np.arange(3.0), np.arange(2.0), np.arange(6.0).reshape(2, 3), cmap="magma")
+    assert ax.collections[0].get_cmap().name == "magma"

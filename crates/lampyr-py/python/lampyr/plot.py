@@ -1,6 +1,8 @@
 """Plots with matplotlib (install ``lampyr[plot]``): illuminance maps, polar intensity curves, meshes
 coloured by a value, near against far field. Each function draws into ``ax`` (a new figure when
-None) and returns the axes.
+None) and returns the axes. False colours are lampyr's own map by default (``colormap()``), the one
+of the command line's pictures and of ``report.html``, so a result looks the same in all of them;
+any matplotlib colour map can be given as ``cmap``.
 """
 
 from __future__ import annotations
@@ -16,7 +18,29 @@ def _pyplot():
     return plt
 
 
-def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
+_COLORMAP = None
+
+
+def colormap():
+    """lampyr's colour map as a matplotlib ``ListedColormap`` named "lampyr": the 256 colours of
+    the pictures (lightness rising linearly from violet through teal to yellow; NaN grey)."""
+    global _COLORMAP
+    if _COLORMAP is None:
+        _pyplot()
+        from matplotlib.colors import ListedColormap
+
+        from ._lampyr import colour_map_table
+
+        _COLORMAP = ListedColormap(np.asarray(colour_map_table(), dtype=float) / 255.0, name="lampyr")
+        _COLORMAP.set_bad((150 / 255.0,) * 3)
+    return _COLORMAP
+
+
+def _cmap(cmap):
+    return colormap() if cmap is None else cmap
+
+
+def mesh_values(mesh, values, ax=None, cmap=None, label=""):
     """Draws `mesh` in 3-D with one value per triangle (a colour bar labelled `label`), for
     example ``Interception.triangle_self_interception`` or a receiver mesh's illuminance."""
     plt = _pyplot()
@@ -29,6 +53,7 @@ def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
     if ax is None:
         ax = plt.figure().add_subplot(projection="3d")
     norm = plt.Normalize(values.min(), values.max())
+    cmap = _cmap(cmap)
     colours = plt.get_cmap(cmap)(norm(values))
     ax.add_collection3d(Poly3DCollection(tris, facecolors=colours, edgecolor="none"))
     lo, hi = mesh.bounds
@@ -44,7 +69,7 @@ def mesh_values(mesh, values, ax=None, cmap="viridis", label=""):
     return ax
 
 
-def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap="inferno"):
+def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap=None):
     """A false-colour map of illuminance on a grid with iso-lux lines and a colour bar in lx.
 
     Either ``illuminance_map(receiver)`` with a grid ``ReceiverReport`` of ``run()``, drawn as
@@ -65,7 +90,7 @@ def illuminance_map(x, y=None, lux=None, ax=None, levels=8, cmap="inferno"):
         raise ValueError(f"lux must be (len(y), len(x)) = ({len(y)}, {len(x)}), got {lux.shape}")
     if ax is None:
         ax = plt.figure().add_subplot()
-    mesh = ax.pcolormesh(x, y, lux, shading="auto", cmap=cmap)
+    mesh = ax.pcolormesh(x, y, lux, shading="auto", cmap=_cmap(cmap))
     if min(lux.shape) >= 2 and np.ptp(lux) > 0:
         lines = ax.contour(x, y, lux, levels=levels, colors="white", linewidths=0.6)
         ax.clabel(lines, fmt="%.0f")

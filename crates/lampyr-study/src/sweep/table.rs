@@ -1,6 +1,7 @@
 //! The study's table and plots, made from the variants' folders: `sweep.csv`, one row per variant
-//! in the study's order; `sweep_escape_efficiency_KEY.png` for each varied key with numbers; and,
-//! where exactly two keys vary over every combination, `sweep_escape_efficiency_map.png`.
+//! in the study's order; `sweep_escape_efficiency_KEY.png` (and `.svg`) for each varied key with
+//! numbers; and, where exactly two keys vary over every combination,
+//! `sweep_escape_efficiency_map.png` (and `.svg`).
 //!
 //! Numbers are written in the shortest form that reads back to the same bits, so the table is the
 //! same, byte for byte, however and wherever the variants ran.
@@ -10,13 +11,15 @@ use std::path::Path;
 
 use super::variant::{read_row, Row};
 use super::{Combine, Plan};
-use lampyr::render::{heat_map, line_chart, ChartOpts, Series};
+use lampyr::render::{heat_map, heat_map_svg, line_chart, line_chart_svg, ChartOpts, Series};
 use lampyr::{Error, Result};
 
 /// The study's table.
 pub const SWEEP_CSV: &str = "sweep.csv";
 /// The heat map over two keys.
 pub const MAP_PNG: &str = "sweep_escape_efficiency_map.png";
+/// The same as SVG.
+pub const MAP_SVG: &str = "sweep_escape_efficiency_map.svg";
 /// The table as Parquet (written by the Python package where pyarrow is installed).
 pub const SWEEP_PARQUET: &str = "sweep.parquet";
 
@@ -157,7 +160,10 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
         match line_chart(&series, &opts) {
             Ok(image) => {
                 image.save_png(out.join(&name))?;
+                let svg = name.replace(".png", ".svg");
+                line_chart_svg(&series, &opts)?.save(out.join(&svg))?;
                 files.push(name);
+                files.push(svg);
             }
             Err(Error::InvalidParameter(_)) => {}
             Err(e) => return Err(e),
@@ -183,7 +189,9 @@ fn write_plots(plan: &Plan, rows: &[Option<Row>], out: &Path) -> Result<Vec<Stri
             match heat_map(&values, &columns, &lines, "%", 2, &opts) {
                 Ok(image) => {
                     image.save_png(out.join(MAP_PNG))?;
+                    heat_map_svg(&values, &columns, &lines, "%", 2, &opts)?.save(out.join(MAP_SVG))?;
                     files.push(MAP_PNG.into());
+                    files.push(MAP_SVG.into());
                 }
                 // Too many cells for the picture: the line charts and the table say it all.
                 Err(Error::InvalidParameter(_)) => {}
@@ -205,7 +213,8 @@ fn remove_old_pictures(out: &Path) -> Result<()> {
     for entry in entries {
         let entry = entry.map_err(|e| Error::io(out, e))?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        let ours = (name.starts_with("sweep_escape_efficiency_") && name.ends_with(".png")) || name == SWEEP_PARQUET;
+        let picture = name.ends_with(".png") || name.ends_with(".svg");
+        let ours = (name.starts_with("sweep_escape_efficiency_") && picture) || name == SWEEP_PARQUET;
         if ours && entry.file_type().is_ok_and(|t| t.is_file()) {
             std::fs::remove_file(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
         }

@@ -138,7 +138,7 @@ mod tests {
             });
             let rows = (bottom - top + 1) as f64;
             assert!((rows - cap).abs() <= 1.0, "scale {scale}: {rows} rows for {cap}");
-            assert!(bottom <= 100 && bottom >= 98, "ink ends at the baseline: {bottom}");
+            assert!((98..=100).contains(&bottom), "ink ends at the baseline: {bottom}");
         }
     }
 

@@ -472,7 +472,7 @@ mod tests {
         let mut image = Image::new(60, 30, WHITE);
         image.draw_text(2, 3, "L1", BLACK, 2);
         // Ink only within the cap box (14 rows from y = 3) and the text's width, to a pixel.
-        let w = font::text_width("L1", 2) as usize;
+        let w = font::text_width("L1", 2);
         for (k, p) in image.pixels.iter().enumerate() {
             let (x, y) = (k % 60, k / 60);
             if *p != WHITE {

@@ -94,9 +94,9 @@ impl Page<'_> {
             title = escape(scene),
         );
         if let Some(glb) = model {
-            let _ = write!(
+            let _ = writeln!(
                 page,
-                "<script id=\"model\" type=\"application/octet-stream\" data-encoding=\"base64\">{glb}</script>\n"
+                "<script id=\"model\" type=\"application/octet-stream\" data-encoding=\"base64\">{glb}</script>"
             );
         }
         let _ = write!(page, "<script>\n{viewer}\n</script>\n</body>\n</html>\n");
@@ -108,9 +108,9 @@ impl Page<'_> {
         let r = self.r();
         let u = Units::of(r);
         let mut s = String::new();
-        let _ = write!(
+        let _ = writeln!(
             s,
-            "<section class=\"page\" id=\"summary\">\n<header><h1>Lighting report</h1>\n<p class=\"scene\">{}</p>\n\
+            "<section class=\"page\" id=\"summary\">\n<header><h1>Lighting report</h1>\n<p class=\"scene\">{}</p>\
              <p class=\"meta\">lampyr {} · {} units · page written {}</p></header>\n<h2>Summary</h2>\n",
             escape(text(r, "/scene")),
             escape(text(r, "/lampyr_version")),
@@ -125,9 +125,9 @@ impl Page<'_> {
                 .and_then(Value::as_array)
                 .map(|a| a.iter().filter_map(Value::as_str).collect())
                 .unwrap_or_default();
-            let _ = write!(
+            let _ = writeln!(
                 s,
-                "<p class=\"requirements\">Requirements (EN 12464-1): {} {}</p>\n",
+                "<p class=\"requirements\">Requirements (EN 12464-1): {} {}</p>",
                 verdict(pass),
                 if pass {
                     "every receiver reaches what it must.".to_string()
@@ -155,7 +155,7 @@ impl Page<'_> {
             ));
         }
         if has(r, "/energy") {
-            s.push_str(&row("Energy balance (relative)", r, "/energy/balance_relative_error", Shown::new(12, "")));
+            s.push_str(&row("Energy balance (relative)", r, "/energy/balance_relative_error", Shown::scientific(2)));
         }
         for (i, o) in r.pointer("/observers").and_then(Value::as_array).into_iter().flatten().enumerate() {
             let name = escape(o.get("name").and_then(Value::as_str).unwrap_or("observer"));
@@ -189,7 +189,7 @@ impl Page<'_> {
                 "Emitting area",
                 r,
                 "/lamp/emitting_area_m2",
-                Shown { decimals: 2, scale: 1e4, unit: "cm²" },
+                Shown { decimals: 2, scale: 1e4, unit: "cm²", scientific: false },
             ));
             s.push_str(&row("Mean luminance", r, "/lamp/mean_luminance_cd_m2", Shown::new(0, "cd/m²")));
             s.push_str(&row("Self-interception", r, "/lamp/self_interception", Shown::percent(2)));
@@ -259,12 +259,12 @@ impl Page<'_> {
             );
             let e = format!("/receivers/{i}/{}_{}", u.e_name, u.e_key);
             let m = format!("/receivers/{i}/maintained/{}_{}", u.e_name, u.e_key);
-            let _ = write!(
+            let _ = writeln!(
                 s,
                 "<table class=\"grid\">\n<thead><tr><th></th><th>Ē</th><th>E<sub>min</sub></th><th>E<sub>max</sub></th>\
                  <th>U<sub>0</sub> = E<sub>min</sub>/Ē</th><th>E<sub>min</sub>/E<sub>max</sub></th></tr></thead>\n<tbody>\n\
                  <tr><th scope=\"row\">new ({unit})</th>{}{}{}{}{}</tr>\n\
-                 <tr><th scope=\"row\">maintained, MF {} ({unit})</th>{}{}{}<td></td><td></td></tr>\n",
+                 <tr><th scope=\"row\">maintained, MF {} ({unit})</th>{}{}{}<td></td><td></td></tr>",
                 cell(r, &format!("{e}/mean"), Shown::new(1, "")),
                 cell(r, &format!("{e}/min"), Shown::new(1, "")),
                 cell(r, &format!("{e}/max"), Shown::new(1, "")),
@@ -278,9 +278,9 @@ impl Page<'_> {
             );
             if has(rec, "/direct") {
                 let d = format!("/receivers/{i}/direct/{}_{}", u.e_name, u.e_key);
-                let _ = write!(
+                let _ = writeln!(
                     s,
-                    "<tr><th scope=\"row\">direct light only ({})</th>{}{}{}{}<td></td></tr>\n",
+                    "<tr><th scope=\"row\">direct light only ({})</th>{}{}{}{}<td></td></tr>",
                     u.e,
                     cell(r, &format!("{d}/mean"), Shown::new(1, "")),
                     cell(r, &format!("{d}/min"), Shown::new(1, "")),
@@ -342,9 +342,9 @@ impl Page<'_> {
         ] {
             let Some(check) = req.get(key) else { continue };
             let p = format!("/receivers/{i}/requirement/{key}");
-            let _ = write!(
+            let _ = writeln!(
                 s,
-                "<tr><th scope=\"row\">{name}</th>{}{}{}<td>{}</td></tr>\n",
+                "<tr><th scope=\"row\">{name}</th>{}{}{}<td>{}</td></tr>",
                 cell(r, &format!("{p}/required"), shown),
                 cell(r, &format!("{p}/achieved"), shown),
                 cell(r, &format!("{p}/margin"), shown),
@@ -372,7 +372,7 @@ impl Page<'_> {
         {
             s.push_str(&row(name, r, &format!("/energy/{key}_{f}"), Shown::new(2, u.flux)));
         }
-        s.push_str(&row("relative error of the balance", r, "/energy/balance_relative_error", Shown::new(12, "")));
+        s.push_str(&row("relative error of the balance", r, "/energy/balance_relative_error", Shown::scientific(2)));
         let _ = write!(
             s,
             "</table>\n<table class=\"grid\">\n<thead><tr><th>surface</th><th>ρ</th><th>received ({fl})</th>\
@@ -401,7 +401,7 @@ impl Page<'_> {
                 "<p>Radiosity: {} patches, solver {}, residual {} after {} iterations.</p>",
                 figure(r, "/radiosity/patches", Shown::new(0, ""), "span"),
                 escape(text(r, "/radiosity/solver")),
-                figure(r, "/radiosity/residual", Shown::new(6, ""), "span"),
+                figure(r, "/radiosity/residual", Shown::scientific(2), "span"),
                 figure(r, "/radiosity/iterations", Shown::new(0, ""), "span"),
             );
         }
