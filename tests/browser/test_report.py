@@ -32,9 +32,32 @@ STUDY_TIMEOUT_S = 600
 if not (CLI.is_file() and os.access(CLI, os.X_OK)):
     pytest.skip(f"no lampyr binary at {CLI} (set LAMPYR_CLI)", allow_module_level=True)
 
+# A flat panel facing down, radiometric, over a floor with a requirement it meets: its page is in
+# W/m² and its 3D view is a one-sided lamp seen from above.
+PANEL_SCENE = """
+[[surface]]
+name = "panel"
+generator = { kind = "rectangle", width_m = 0.6, height_m = 0.6 }
+transform = { rotate_deg = [180, 0, 0], translate_m = [0, 0, 2] }
+emit = { flux_w = 20 }
+
+[[receiver]]
+name = "floor"
+kind = "grid"
+centre_m = [0, 0, 0]
+size_m = [2, 2]
+cells = [8, 8]
+requirement = { maintained_w_m2 = 0.5, uniformity = 0.1 }
+
+[analysis]
+self_interception = false
+photometric_distance = false
+"""
+
 STUDIES = {
     "run": ["run"],
     "room": ["room", "--patch-size", "0.5"],
+    "panel": ["run", "panel.toml"],
 }
 
 
@@ -42,11 +65,12 @@ STUDIES = {
 def studies(tmp_path_factory) -> dict[str, Path]:
     """Runs both studies once; skips the module where the binary writes no report.html."""
     base = tmp_path_factory.mktemp("studies")
+    (base / "panel.toml").write_text(PANEL_SCENE, encoding="utf-8")
     folders = {}
     for name, args in STUDIES.items():
         folder = base / name
         done = subprocess.run([str(CLI), *args, "-o", str(folder)], capture_output=True, text=True,
-                              timeout=STUDY_TIMEOUT_S)
+                              timeout=STUDY_TIMEOUT_S, cwd=base)
         assert done.returncode == 0, f"lampyr {' '.join(args)} failed:\n{done.stderr[-4000:]}"
         folders[name] = folder
     for name, folder in folders.items():
@@ -86,8 +110,6 @@ def test_report_loads_offline_without_errors(chromium, studies, name):
 @pytest.mark.parametrize("name", STUDIES)
 def test_3d_view_draws_and_turns(chromium, studies, name):
     open_report(chromium, studies, name)
-    if name == "run" and not chromium.evaluate("!!document.getElementById('view3d')"):
-        pytest.skip("this report has no 3D view")
     message = chromium.evaluate("(document.querySelector('p.view-message') || {}).textContent || null")
     assert message is None, f"the 3D view says: {message}"
     rect = chromium.rect("#view3d")
@@ -221,4 +243,15 @@ def test_browser_prints_the_room_report(chromium, studies, tmp_path):
     assert pdf.read_bytes().startswith(b"%PDF-")
     assert pdf_pages(pdf) >= 1
     assert "illuminance" in pdf_text(pdf).lower()
+    assert_clean(chromium)
+
+
+def test_a_radiometric_page_is_in_its_units_and_says_the_requirement_is_met(chromium, studies):
+    open_report(chromium, studies, "panel")
+    text = chromium.evaluate("document.body.innerText")
+    assert "W/m²" in text and " lx" not in text, text[:2000]
+    assert chromium.evaluate("document.querySelectorAll('.requirement .pass').length") == 2
+    assert chromium.evaluate("document.querySelectorAll('.fail').length") == 0
+    report = json.loads((studies["panel"] / "report.json").read_text(encoding="utf-8"))
+    assert report["requirements"] == {"checked": 1, "pass": True, "failed": []}
     assert_clean(chromium)

@@ -85,6 +85,16 @@ fn files(folder: &Path) -> BTreeMap<String, Vec<u8>> {
 /// `report.json` (which holds timings) the same JSON but for `timings_s`.
 fn is_complete(name: &str, bytes: &[u8], reference: &BTreeMap<String, Vec<u8>>) -> bool {
     let Some(want) = reference.get(name) else { return false };
+    if name == "report.html" {
+        // The page gives the computing time, which differs from run to run.
+        let without_time = |b: &[u8]| {
+            let text = String::from_utf8_lossy(b).to_string();
+            let at = text.find("computing time</th><td>")?;
+            let end = at + text[at..].find("</td>")?;
+            Some(format!("{}{}", &text[..at], &text[end..]))
+        };
+        return without_time(bytes).is_some() && without_time(bytes) == without_time(want);
+    }
     if name != "report.json" {
         return bytes == want;
     }
@@ -162,7 +172,7 @@ fn killed_runs_leave_only_complete_files_and_clearly_temporary_ones() {
     let status = start(dir.path(), "reference").wait().unwrap();
     assert!(status.success());
     let reference = files(&dir.path().join("reference"));
-    assert_eq!(reference.len(), 14, "{:?}", reference.keys());
+    assert_eq!(reference.len(), 20, "{:?}", reference.keys());
     assert!(reference.keys().all(|n| parse_temporary_name(n).is_none()));
 
     // Stop runs as their folders fill: after the first name appears, and further on; by kill and

@@ -476,7 +476,11 @@ fn requirements_pass_or_fail_with_their_margin_in_the_report_the_summary_and_the
     std::fs::remove_file(out.join("report.html")).unwrap();
     ok(&lampyr(&["report", "out"], dir.path()));
     let again = std::fs::read_to_string(out.join("report.html")).unwrap();
-    let strip_date = |p: &str| p.replace(char::is_numeric, "");
+    // The same page but for the day it was written.
+    let strip_date = |p: &str| {
+        let at = p.find("page written ").expect("the date") + "page written ".len();
+        format!("{}{}", &p[..at], &p[at + "YYYY-MM-DD".len()..])
+    };
     assert_eq!(strip_date(&again), strip_date(&page));
 }
 

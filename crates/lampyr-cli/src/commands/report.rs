@@ -39,7 +39,10 @@ pub fn run(args: Args) -> Result<()> {
     crate::outln!("wrote {}", page.display());
     if args.pdf {
         let browser = find_browser(args.browser.as_deref())?;
-        let pdf = print_pdf(&browser, &page, Duration::from_secs_f64(args.timeout))?;
+        let Ok(timeout) = Duration::try_from_secs_f64(args.timeout) else {
+            bail!("--timeout {} s is too long", args.timeout);
+        };
+        let pdf = print_pdf(&browser, &page, timeout)?;
         crate::outln!("wrote {} (printed by {})", pdf.display(), browser.display());
     }
     Ok(())
@@ -70,6 +73,20 @@ fn find_browser(given: Option<&Path>) -> Result<PathBuf> {
          Chrome) or give --browser PATH; report.html is written and opens in any browser",
         BROWSERS.join(", ")
     )
+}
+
+/// The `file://` URL of the absolute path `path`: every byte but the unreserved ones and '/'
+/// percent-encoded (RFC 3986), so that a folder named "room #3" or "50%" is the folder.
+fn file_url(path: &Path) -> String {
+    let mut url = String::from("file://");
+    for &b in path.as_os_str().as_encoded_bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
+            url.push(b as char);
+        } else {
+            url.push_str(&format!("%{b:02X}"));
+        }
+    }
+    url
 }
 
 /// Whether this process runs as root (Chromium's sandbox refuses root without --no-sandbox).
@@ -109,7 +126,7 @@ fn print_pdf(browser: &Path, page: &Path, timeout: Duration) -> Result<PathBuf> 
         .arg("--disable-background-networking")
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--print-to-pdf={}", partial.display()))
-        .arg(format!("file://{}", page.display()))
+        .arg(file_url(&page))
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::from(log_file));
@@ -119,8 +136,15 @@ fn print_pdf(browser: &Path, page: &Path, timeout: Duration) -> Result<PathBuf> 
     let mut child = command.spawn().with_context(|| format!("could not start {}", browser.display()))?;
     let started = Instant::now();
     let status = loop {
-        if let Some(status) = child.try_wait()? {
-            break status;
+        match child.try_wait() {
+            Ok(Some(status)) => break status,
+            Ok(None) => {}
+            Err(e) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                cleanup();
+                bail!("waiting for {}: {e}", browser.display());
+            }
         }
         if started.elapsed() > timeout {
             let _ = child.kill();
@@ -144,4 +168,15 @@ fn print_pdf(browser: &Path, page: &Path, timeout: Duration) -> Result<PathBuf> 
     std::fs::rename(&partial, &pdf).with_context(|| format!("{}", pdf.display()))?;
     cleanup();
     Ok(pdf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_urls_encode_what_a_url_reads_otherwise() {
+        assert_eq!(file_url(Path::new("/tmp/room #3/50%/report.html")), "file:///tmp/room%20%233/50%25/report.html");
+        assert_eq!(file_url(Path::new("/a/é.html")), "file:///a/%C3%A9.html");
+    }
 }

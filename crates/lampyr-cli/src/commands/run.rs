@@ -226,10 +226,9 @@ pub fn run_and_report(
     }
     // What the receivers must reach, and whether they do.
     let mf = study.setup.analysis.maintenance_factor;
-    let units = lampyr_study::study::report::Units::of(study.setup.radiometric);
     for (r, setup) in study.receivers.iter().zip(&study.setup.receivers) {
         let Some(req) = &setup.requirement else { continue };
-        let parts: Vec<String> = lampyr_study::study::requirement::checks(req, r, mf, &units)
+        let parts: Vec<String> = lampyr_study::study::requirement::checks(req, r, mf, study.setup.radiometric)
             .iter()
             .map(|c| {
                 let verdict = if c.pass() { "pass" } else { "FAIL" };

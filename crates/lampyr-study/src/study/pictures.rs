@@ -90,7 +90,10 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                     distance.photometric_distance_m.map_or("not reached".into(), |d| format!("{d:.2} m"))
                 ),
                 x_label: "distance (m)".into(),
-                y_label: format!("near field / far field (E d² / I), within {} %", 100.0 * distance.tolerance),
+                y_label: format!(
+                    "near field / far field (E d² / I), within {} %",
+                    lampyr::render::ticks::format_tick(100.0 * distance.tolerance, 100.0 * distance.tolerance)
+                ),
                 ..Default::default()
             };
             line_chart(&series, &opts)?.save_png(folder.join(names::DISTANCE_PNG))?;

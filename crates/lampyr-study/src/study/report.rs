@@ -266,7 +266,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             }
             v["requirement"] = match &setup.requirement {
                 Some(req) => {
-                    let checks = super::requirement::checks(req, r, mf, &u);
+                    let checks = super::requirement::checks(req, r, mf, study.setup.radiometric);
                     let mut o = Map::new();
                     o.insert("pass".into(), json!(checks.iter().all(|c| c.pass())));
                     for c in &checks {

@@ -4,7 +4,6 @@
 //!
 //! With interreflection the figures are those of all the light, as the standard asks.
 
-use super::report::Units;
 use super::ReceiverResult;
 use crate::scene_file::Requirement;
 
@@ -31,11 +30,12 @@ impl Check {
 }
 
 /// The checks of `requirement` on the figures `r` with maintenance factor `mf`, in the order
-/// maintained illuminance, uniformity.
-pub fn checks(requirement: &Requirement, r: &ReceiverResult, mf: f64, u: &Units) -> Vec<Check> {
+/// maintained illuminance (`maintained_w_m2` where the study is `radiometric`), uniformity.
+pub fn checks(requirement: &Requirement, r: &ReceiverResult, mf: f64, radiometric: bool) -> Vec<Check> {
     let mut out = Vec::new();
     if let Some(required) = requirement.maintained {
-        out.push(Check { key: format!("maintained_{}", u.illuminance), required, achieved: mf * r.mean });
+        let key = if radiometric { "maintained_w_m2" } else { "maintained_lx" };
+        out.push(Check { key: key.into(), required, achieved: mf * r.mean });
     }
     if let Some(required) = requirement.uniformity {
         out.push(Check { key: "uniformity".into(), required, achieved: r.uniformity });
@@ -68,16 +68,16 @@ mod tests {
     #[test]
     fn maintained_values_take_the_maintenance_factor_and_margins_their_sign() {
         let req = Requirement { maintained: Some(500.0), uniformity: Some(0.6) };
-        let c = checks(&req, &result(600.0, 0.55), 0.8, &Units::of(false));
+        let c = checks(&req, &result(600.0, 0.55), 0.8, false);
         assert_eq!(c.len(), 2);
         assert_eq!((c[0].key.as_str(), c[0].achieved), ("maintained_lx", 480.0));
         assert!(!c[0].pass() && (c[0].margin() + 20.0).abs() < 1e-12);
         assert_eq!(c[1].key, "uniformity");
         assert!(!c[1].pass() && (c[1].margin() + 0.05).abs() < 1e-12);
-        let c = checks(&req, &result(700.0, 0.6), 0.8, &Units::of(false));
+        let c = checks(&req, &result(700.0, 0.6), 0.8, false);
         assert!(c.iter().all(Check::pass), "{c:?}");
         let radiometric =
-            checks(&Requirement { maintained: Some(1.0), uniformity: None }, &result(2.0, 1.0), 1.0, &Units::of(true));
+            checks(&Requirement { maintained: Some(1.0), uniformity: None }, &result(2.0, 1.0), 1.0, true);
         assert_eq!(radiometric.len(), 1);
         assert_eq!(radiometric[0].key, "maintained_w_m2");
     }

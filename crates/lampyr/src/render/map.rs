@@ -120,6 +120,7 @@ impl Layout {
 /// values other than nx × ny, an extent that is not finite and increasing, bad options, or a
 /// picture too small for its plot.
 pub fn illuminance_map(values: &[f64], nx: usize, ny: usize, extent_m: [f64; 4], opts: &MapOpts) -> Result<Image> {
+    check_size(opts.width, opts.height, opts.font_scale, "illuminance map")?;
     let mut image = Image::new(opts.width, opts.height, WHITE);
     draw_illuminance_map(&mut image, values, nx, ny, extent_m, opts)?;
     Ok(image)

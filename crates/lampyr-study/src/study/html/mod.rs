@@ -32,7 +32,8 @@ const VIEWER_JS: &str = include_str!("viewer.js");
 const STYLE_CSS: &str = include_str!("style.css");
 
 /// Largest file the page inlines (a picture, a plot or the model), bytes; a larger one is left
-/// out with a note, so the page stays one that a mail or a browser takes.
+/// out of the page (its part is not shown; the file stays beside it), so the page stays one that a
+/// browser opens.
 pub const MAX_INLINE_BYTES: u64 = 64 << 20;
 
 /// Reads and checks `folder`'s `report.json`: it must exist, parse, and be of [`REPORT_FORMAT`].

@@ -24,19 +24,51 @@ struct Units {
     /// Key suffixes.
     flux_key: &'static str,
     e_key: &'static str,
+    i_key: &'static str,
+    l_key: &'static str,
     /// "illuminance" or "irradiance".
     e_name: &'static str,
+    /// "Luminous" or "Radiant" (intensity).
+    i_name: &'static str,
     /// As written.
     flux: &'static str,
     e: &'static str,
+    i: &'static str,
+    /// Intensity per 1000 of the lamp's flux, as catalogues give it.
+    i_per_k: &'static str,
+    l: &'static str,
 }
 
 impl Units {
     fn of(report: &Value) -> Units {
         if text(report, "/units") == "radiometric" {
-            Units { flux_key: "w", e_key: "w_m2", e_name: "irradiance", flux: "W", e: "W/m²" }
+            Units {
+                flux_key: "w",
+                e_key: "w_m2",
+                i_key: "w_sr",
+                l_key: "w_m2_sr",
+                e_name: "irradiance",
+                i_name: "Radiant",
+                flux: "W",
+                e: "W/m²",
+                i: "W/sr",
+                i_per_k: "W/sr/kW",
+                l: "W/(m² sr)",
+            }
         } else {
-            Units { flux_key: "lm", e_key: "lx", e_name: "illuminance", flux: "lm", e: "lx" }
+            Units {
+                flux_key: "lm",
+                e_key: "lx",
+                i_key: "cd",
+                l_key: "cd_m2",
+                e_name: "illuminance",
+                i_name: "Luminous",
+                flux: "lm",
+                e: "lx",
+                i: "cd",
+                i_per_k: "cd/klm",
+                l: "cd/m²",
+            }
         }
     }
 }
@@ -93,10 +125,11 @@ impl Page<'_> {
             version = env!("CARGO_PKG_VERSION"),
             title = escape(scene),
         );
-        if let Some(glb) = model {
+        if let Some((glb, cull)) = model {
+            let cull = if cull { " data-cull=\"back\"" } else { "" };
             let _ = writeln!(
                 page,
-                "<script id=\"model\" type=\"application/octet-stream\" data-encoding=\"base64\">{glb}</script>"
+                "<script id=\"model\" type=\"application/octet-stream\" data-encoding=\"base64\"{cull}>{glb}</script>"
             );
         }
         let _ = write!(page, "<script>\n{viewer}\n</script>\n</body>\n</html>\n");
@@ -191,7 +224,7 @@ impl Page<'_> {
                 "/lamp/emitting_area_m2",
                 Shown { decimals: 2, scale: 1e4, unit: "cm²", scientific: false },
             ));
-            s.push_str(&row("Mean luminance", r, "/lamp/mean_luminance_cd_m2", Shown::new(0, "cd/m²")));
+            s.push_str(&row("Mean luminance", r, &format!("/lamp/mean_luminance_{}", u.l_key), Shown::new(0, u.l)));
             s.push_str(&row("Self-interception", r, "/lamp/self_interception", Shown::percent(2)));
             s.push_str(&row("Escape efficiency", r, "/lamp/escape_efficiency", Shown::percent(2)));
             s.push_str(&row(
@@ -203,8 +236,8 @@ impl Page<'_> {
             s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.flux_key), Shown::new(1, u.flux)));
         }
         if has(r, "/intensity") {
-            s.push_str(&row("Largest intensity", r, "/intensity/max_cd", Shown::new(1, "cd")));
-            s.push_str(&row("Intensity at nadir", r, "/intensity/nadir_cd", Shown::new(1, "cd")));
+            s.push_str(&row("Largest intensity", r, &format!("/intensity/max_{}", u.i_key), Shown::new(1, u.i)));
+            s.push_str(&row("Intensity at nadir", r, &format!("/intensity/nadir_{}", u.i_key), Shown::new(1, u.i)));
             s.push_str(&row("∮ I dω", r, &format!("/intensity/flux_{}", u.flux_key), Shown::new(1, u.flux)));
             s.push_str(&row("Downward fraction", r, "/intensity/downward_fraction", Shown::percent(1)));
         }
@@ -213,7 +246,11 @@ impl Page<'_> {
         }
         s.push_str("</table>\n");
         if let Some(svg) = (self.listed)(names::POLAR_SVG).and_then(|p| inline_svg(&p)) {
-            let _ = writeln!(s, "<figure class=\"plot polar\">{svg}<figcaption>Intensity distribution, cd/klm of the lamp flux.</figcaption></figure>");
+            let _ = writeln!(
+                s,
+                "<figure class=\"plot polar\">{svg}<figcaption>Intensity distribution, {} of the lamp flux.</figcaption></figure>",
+                u.i_per_k
+            );
         }
         s.push_str("</div>\n");
         // The intensity table, read back from the IES file the study wrote.
@@ -221,7 +258,7 @@ impl Page<'_> {
         if let Some(ies) = (self.listed)(&lamp_files.ies) {
             let flux = r.pointer(&format!("/lamp/flux_{}", u.flux_key)).and_then(Value::as_f64).unwrap_or(0.0);
             if let (Ok(d), true) = (read_luminaire(&ies), flux > 0.0) {
-                s.push_str(&intensity_table(&d, flux));
+                s.push_str(&intensity_table(&d, flux, &u));
             }
         }
         if let Some(svg) = (self.listed)(names::DISTANCE_SVG).and_then(|p| inline_svg(&p)) {
@@ -249,7 +286,7 @@ impl Page<'_> {
                 "<section class=\"page receiver\" id=\"receiver-{i}\">\n<h2>{}: {}</h2>\n<p>{} {} points, {}.</p>\n",
                 escape(name),
                 escape(&heading),
-                rec.get("kind").and_then(Value::as_str).unwrap_or(""),
+                escape(rec.get("kind").and_then(Value::as_str).unwrap_or("")),
                 figure(r, &format!("/receivers/{i}/points"), Shown::new(0, ""), "span"),
                 if rec.get("interreflection").and_then(Value::as_bool) == Some(true) {
                     "direct light and interreflection"
@@ -436,9 +473,9 @@ impl Page<'_> {
         s
     }
 
-    /// The 3D view's section and the model it shows (base64 GLB): the room where there is one,
-    /// else the lamp.
-    fn model_view(&self) -> (String, Option<String>) {
+    /// The 3D view's section and the model it shows (base64 GLB, and whether faces are seen from
+    /// their front only): the room where there is one, else the lamp.
+    fn model_view(&self) -> (String, Option<(String, bool)>) {
         let r = self.r();
         let surfaces: Vec<String> = r
             .pointer("/lamp/surfaces")
@@ -465,7 +502,8 @@ impl Page<'_> {
                 escape(caption),
                 escape(glb)
             );
-            return (section, Some(encoded));
+            // A room is seen from inside its faces: cull their backs for a cut-away from outside.
+            return (section, Some((encoded, glb == names::ROOM_GLB)));
         }
         (String::new(), None)
     }
@@ -486,8 +524,10 @@ impl Page<'_> {
                 text(r, "/method/illuminance_used/method")
             ))
         );
-        s.push_str(&row("tolerance", r, "/method/tolerance", Shown::new(4, "")));
-        s.push_str(&row("seed", r, "/method/seed", Shown::new(0, "")));
+        s.push_str(&row("tolerance", r, "/method/tolerance", Shown::scientific(1)));
+        // A seed is a whole number up to 2⁶⁴, written as it is.
+        let seed = r.pointer("/method/seed").map_or(String::new(), Value::to_string);
+        let _ = writeln!(s, "<tr><th scope=\"row\">seed</th>{}</tr>", text_cell(&seed));
         let total: f64 =
             r.get("timings_s").and_then(Value::as_object).map_or(0.0, |t| t.values().filter_map(Value::as_f64).sum());
         let _ = writeln!(s, "<tr><th scope=\"row\">computing time</th><td>{} s</td></tr>", fixed(total, 1));
@@ -500,12 +540,13 @@ impl Page<'_> {
     }
 }
 
-/// The intensity table in cd/klm of the lamp flux `flux`: γ every 10° down the rows, the C planes
+/// The intensity table in cd/klm (W/sr/kW) of the lamp flux `flux`: γ every 10° down the rows, the C planes
 /// of the catalogues (0°, 45°, 90°, …) across.
-fn intensity_table(d: &lampyr::photometry::IntensityDistribution, flux: f64) -> String {
+fn intensity_table(d: &lampyr::photometry::IntensityDistribution, flux: f64, u: &Units) -> String {
     let cs = [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0];
-    let mut s = String::from(
-        "<table class=\"grid intensity\">\n<caption>Luminous intensity, cd/klm</caption>\n<thead><tr><th>γ</th>",
+    let mut s = format!(
+        "<table class=\"grid intensity\">\n<caption>{} intensity, {}</caption>\n<thead><tr><th>γ</th>",
+        u.i_name, u.i_per_k
     );
     for c in cs {
         let _ = write!(s, "<th>C{c}</th>");

@@ -229,12 +229,16 @@
     const viewProjection = gl.getUniformLocation(program, 'viewProjection');
     const eyeLocation = gl.getUniformLocation(program, 'eye');
     gl.enable(gl.DEPTH_TEST);
-    // Faces are seen from their front only (glTF's counter-clockwise winding): a room's surfaces
-    // face inwards, so from outside the near walls drop away and the view is a cut-away, as in
-    // room.png; a lamp's tube faces outwards and is seen whole.
-    gl.enable(gl.CULL_FACE);
-    gl.cullFace(gl.BACK);
-    gl.frontFace(gl.CCW);
+    // A room's surfaces face inwards: seen from their front only (glTF's counter-clockwise
+    // winding), the near walls drop away from outside and the view is a cut-away, as in room.png.
+    // Everything else (a lamp, a flat panel seen from above) is drawn from both sides.
+    if (model.cullBack) {
+      gl.enable(gl.CULL_FACE);
+      gl.cullFace(gl.BACK);
+      gl.frontFace(gl.CCW);
+    } else {
+      gl.disable(gl.CULL_FACE);
+    }
     gl.clearColor(BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 1);
 
     return function draw(camera) {
@@ -310,6 +314,8 @@
       const encoding = script.getAttribute('data-encoding');
       if (encoding && encoding !== 'base64') fail('the model is encoded as ' + encoding + ', not base64');
       model = readModel(decodeBase64(script.textContent));
+      // data-cull="back": faces are seen from their front only (a room's, which face inwards).
+      model.cullBack = script.getAttribute('data-cull') === 'back';
     } catch (error) {
       return showMessage(figure, canvas, 'The 3D model could not be read: ' + error.message + '.');
     }
