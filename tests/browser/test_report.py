@@ -255,3 +255,39 @@ def test_a_radiometric_page_is_in_its_units_and_says_the_requirement_is_met(chro
     report = json.loads((studies["panel"] / "report.json").read_text(encoding="utf-8"))
     assert report["requirements"] == {"checked": 1, "pass": True, "failed": []}
     assert_clean(chromium)
+
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_svgs_parse_as_xml_and_hold_their_labels_as_text(studies, name):
+    import xml.etree.ElementTree as ElementTree
+
+    svgs = sorted(studies[name].glob("*.svg"))
+    assert svgs, "no SVG written"
+    for svg in svgs:
+        root = ElementTree.parse(svg).getroot()
+        assert root.tag == SVG + "svg", svg.name
+        texts = [t.text for t in root.iter(SVG + "text")]
+        assert texts, f"{svg.name} has no text element"
+        if svg.name.startswith(("illuminance_", "irradiance_")):
+            assert "x (m)" in texts and ("lx" in texts or "W/m²" in texts), (svg.name, texts)
+            assert any(t.endswith(" m") for t in texts), f"{svg.name}: no scale bar"
+        if svg.name == "intensity_polar.svg":
+            assert "C0 – C180" in texts and "90°" in texts, texts
+
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_png_text_is_anti_aliased(studies, name):
+    # The title of a receiver's map: its box holds more than two grey levels (a bitmap font or
+    # text drawn without anti-aliasing has black and white only).
+    png = next(studies[name].glob("i*_floor.png"), None) or next(studies[name].glob("illuminance_*.png"))
+    image = cdp.decode_png(png.read_bytes())
+    greys = set()
+    for y in range(0, 40):
+        for x in range(image.width):
+            r, g, b = image.pixel(x, y)[:3]
+            if r == g == b and 0 < r < 255:
+                greys.add(r)
+    assert len(greys) > 2, f"{png.name}: {len(greys)} grey levels in the title"

@@ -461,6 +461,12 @@ def write_photometry(
 ) -> None: ...
 def ies_required_keywords() -> list[str]: ...
 
+# Pictures ----------------------------------------------------------------------------------------
+
+def colour_map_table() -> npt.NDArray[np.uint8]:
+    """The colour map of lampyr's pictures: (256, 3) sRGB, 0 to 255, low end first
+    (``lampyr.plot.colormap()`` makes it a matplotlib colour map)."""
+
 # Glare -------------------------------------------------------------------------------------------
 
 def ugr_table(path: _Path, spacing_to_height: float = 0.25) -> dict:

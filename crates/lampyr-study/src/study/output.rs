@@ -12,8 +12,8 @@
 //! - `lamp.glb` (named as `lamp.ies`): the lamp coloured by self-interception, for the page's 3D
 //!   view and for glTF viewers;
 //! - PNG and SVG pictures ([`lampyr::render`]);
-//! - `report.html` ([`super::html`]), after `report.json`, from the folder's files, where
-//!   `[output] html` and `report` are on.
+//! - `report.html` ([`super::html`]), from the report and the folder's files, where `[output]
+//!   html` and `report` are on; written just before `report.json`, which lists it.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -136,15 +136,17 @@ pub fn write_outputs(study: &Study, folder: &Path) -> Result<Vec<String>> {
         files.extend(super::pictures::write_pictures(study, folder)?);
     }
     if out.report {
-        files.push(names::REPORT.into());
-        let text = serde_json::to_string_pretty(&report(study, &files))
-            .map_err(|e| Error::InvalidParameter(format!("report: {e}")))?;
-        write_atomically(&folder.join(names::REPORT), (text + "\n").as_bytes())?;
-        // The page is built from the folder, as `lampyr report DIR` builds it.
+        // The page first, from the report as it will be written; report.json last, listing both.
         if out.html {
-            super::html::write_report_html(folder)?;
             files.push(names::REPORT_HTML.into());
         }
+        files.push(names::REPORT.into());
+        let value = report(study, &files);
+        if out.html {
+            super::html::write_report_html_from(&value, folder)?;
+        }
+        let text = serde_json::to_string_pretty(&value).map_err(|e| Error::InvalidParameter(format!("report: {e}")))?;
+        write_atomically(&folder.join(names::REPORT), (text + "\n").as_bytes())?;
     }
     Ok(files)
 }

@@ -83,18 +83,23 @@ fn listed(report: &Value, folder: &Path, name: &str) -> Option<PathBuf> {
     (path.is_file() && size <= MAX_INLINE_BYTES).then_some(path)
 }
 
-/// The page of the study in `folder` (see the module's notes).
-pub fn report_page(folder: &Path) -> Result<String> {
-    let report = read_report(folder)?;
-    let page = sections::Page { report: &report, listed: &|name| listed(&report, folder, name) };
+/// The page of the study whose report is `report` and whose files are in `folder` (see the
+/// module's notes).
+pub fn report_page(report: &Value, folder: &Path) -> Result<String> {
+    let page = sections::Page { report, listed: &|name| listed(report, folder, name) };
     page.html(STYLE_CSS, VIEWER_JS)
 }
 
-/// Writes `report.html` into `folder` from its `report.json` and files, atomically; returns its
-/// path.
-pub fn write_report_html(folder: &Path) -> Result<PathBuf> {
-    let html = report_page(folder)?;
+/// Writes `report.html` into `folder` from the study's `report` (what `report.json` holds or will
+/// hold) and the files it lists, atomically; returns its path.
+pub fn write_report_html_from(report: &Value, folder: &Path) -> Result<PathBuf> {
+    let html = report_page(report, folder)?;
     let path = folder.join(names::REPORT_HTML);
     write_atomically(&path, html.as_bytes())?;
     Ok(path)
+}
+
+/// Writes `report.html` into `folder` from its `report.json` ([`read_report`]) and files.
+pub fn write_report_html(folder: &Path) -> Result<PathBuf> {
+    write_report_html_from(&read_report(folder)?, folder)
 }
