@@ -243,3 +243,23 @@ fn an_observer_in_a_room_is_rated_for_glare_against_the_rooms_interreflected_lig
     let out = lampyr(&["room", "--observer", "1", "NaN", "1", "--print-scene"], dir.path());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--observer takes three finite numbers"));
 }
+
+#[test]
+fn the_work_plane_takes_a_requirement_from_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lampyr(&["room", "--maintained-lx", "500", "--uniformity", "0.6", "--print-scene"], dir.path());
+    assert!(out.status.success());
+    let scene = String::from_utf8_lossy(&out.stdout);
+    assert!(scene.contains("size_m = [4, 4]\nrequirement = { maintained_lx = 500, uniformity = 0.6 }\n"), "{scene}");
+    let out = lampyr(&["room", "--uniformity", "0.6", "--print-scene"], dir.path());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("requirement = { uniformity = 0.6 }"));
+    let out = lampyr(&["room", "--print-scene"], dir.path());
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("requirement"));
+    for (flag, value, says) in [
+        ("--maintained-lx", "-1", "--maintained-lx must be a positive illuminance, got -1"),
+        ("--uniformity", "1.5", "--uniformity must lie in (0, 1]"),
+    ] {
+        let out = lampyr(&["room", flag, value, "--print-scene"], dir.path());
+        assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(says), "{flag}");
+    }
+}

@@ -55,6 +55,12 @@ pub struct Args {
     /// Height of the work plane, m.
     #[arg(long, default_value_t = 0.75)]
     pub work_plane: f64,
+    /// What the work plane must reach: the least maintained mean illuminance, lx (EN 12464-1's Ē_m).
+    #[arg(long)]
+    pub maintained_lx: Option<f64>,
+    /// What the work plane must reach: the least uniformity U0 = Emin / Ē (0 to 1).
+    #[arg(long)]
+    pub uniformity: Option<f64>,
     /// Maintenance factor (0 to 1): the report's maintained illuminance is this times the new one.
     #[arg(long, default_value_t = 1.0)]
     pub maintenance_factor: f64,
@@ -204,7 +210,7 @@ kind = "grid"
 centre_m = [{cx}, {cy}, {wp}]
 normal = [0, 0, 1]
 size_m = [{l}, {w}]
-{observer}
+{requirement}{observer}
 [analysis]
 intensity = false
 maintenance_factor = {mf}
@@ -228,7 +234,24 @@ device = "{device}"
         res = args.resolution,
         mf = args.maintenance_factor,
         device = args.device,
+        requirement = requirement_toml(&args),
     ))
+}
+
+/// The work plane's `requirement = { ... }` line from --maintained-lx and --uniformity, or "".
+fn requirement_toml(args: &Args) -> String {
+    let mut parts = Vec::new();
+    if let Some(v) = args.maintained_lx {
+        parts.push(format!("maintained_lx = {v}"));
+    }
+    if let Some(v) = args.uniformity {
+        parts.push(format!("uniformity = {v}"));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!("requirement = {{ {} }}\n", parts.join(", "))
+    }
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -237,6 +260,12 @@ pub fn run(args: Args) -> Result<()> {
         anyhow::ensure!((0.0..=1.0).contains(&value), "{option} is a reflectance between 0 and 1, got {value}");
     }
     anyhow::ensure!(args.flux.is_finite() && args.flux > 0.0, "--flux must be positive, got {} lm", args.flux);
+    if let Some(v) = args.maintained_lx {
+        anyhow::ensure!(v.is_finite() && v > 0.0, "--maintained-lx must be a positive illuminance, got {v}");
+    }
+    if let Some(v) = args.uniformity {
+        anyhow::ensure!(v > 0.0 && v <= 1.0, "--uniformity must lie in (0, 1] (U0 = Emin / Emean), got {v}");
+    }
     match &args.observer {
         Some(eye) => {
             for (option, v) in [("--observer", eye), ("--sight", &args.sight)] {

@@ -1,5 +1,5 @@
 //! Vector pictures: the [`Canvas`] operations as SVG 1.1 elements, text as `<text>` in
-//! [`font::FAMILY`](super::font::FAMILY) (any sans-serif where a viewer lacks it) so that labels
+//! [`font::FAMILY`] (any sans-serif where a viewer lacks it) so that labels
 //! stay searchable and sharp, value fields as embedded PNG images. The picture is one
 //! self-contained file: nothing is linked.
 
