@@ -248,6 +248,17 @@ impl PyReceiverReport {
     fn estimated_error(&self) -> Option<(f64, f64)> {
         self.result().direct_light_error()
     }
+    /// What the receiver must reach (the scene file's `requirement`), checked as report.json gives
+    /// it: a dict with `pass` and, per figure asked for (`maintained_lx`, `uniformity`), its
+    /// `required`, `achieved` (Ē_m = MF × Ē; U0), `margin` and `pass`; None where nothing is asked.
+    #[getter]
+    fn requirement<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let Some(req) = &self.setup().requirement else { return Ok(None) };
+        let mf = self.study.setup.analysis.maintenance_factor;
+        let checks = lampyr_study::study::requirement::checks(req, self.result(), mf, self.study.setup.radiometric);
+        let text = lampyr_study::study::requirement::to_json(&checks).to_string();
+        py.import("json")?.call_method1("loads", (text,)).map(Some)
+    }
     /// Flux received, Σ E A, lm (None where the points measure other than their plane's
     /// illuminance: a cylindrical or vertical quantity receives no flux of the receiver's area).
     #[getter]

@@ -96,6 +96,16 @@ def test_a_scene_file_gives_the_closed_form_illuminance_of_a_square(tmp_path):
     assert report.intensity_flux_lm == pytest.approx(1000.0, rel=0.05)
     d = report.to_dict()
     assert d["receivers"][0]["illuminance_lx"]["max"] == floor.max_lx and report.photometric_distance is None
+    assert floor.requirement is None and d["receivers"][0]["requirement"] is None
+    # A requirement, checked: the maintained mean (MF × Ē) and U0, with their margins.
+    text = SQUARE_SCENE.replace('cells = [2, 2]', 'cells = [2, 2]\nrequirement = { maintained_lx = 50, uniformity = 0.9 }')
+    assert text != SQUARE_SCENE
+    checked = lampyr.parse_scene(text, path=tmp_path / "scene.toml").run().receiver("floor")
+    req = checked.requirement
+    assert req["maintained_lx"]["achieved"] == pytest.approx(floor.mean_lx) and req["maintained_lx"]["pass"]
+    assert req["maintained_lx"]["margin"] == pytest.approx(floor.mean_lx - 50)
+    assert req["uniformity"]["achieved"] == pytest.approx(floor.uniformity) and not req["uniformity"]["pass"]
+    assert req["pass"] is False
 
 
 def test_python_and_the_command_line_report_the_same_numbers(cli, tmp_path, monkeypatch):

@@ -234,7 +234,7 @@ device = "{device}"
         res = args.resolution,
         mf = args.maintenance_factor,
         device = args.device,
-        requirement = requirement_toml(&args),
+        requirement = requirement_toml(args),
     ))
 }
 

@@ -649,6 +649,9 @@ class ReceiverReport:
     @property
     def estimated_error(self) -> Optional[Tuple[float, float]]: ...
     @property
+    def requirement(self) -> Optional[dict]:
+        """The scene file's `requirement`, checked as report.json gives it; None where none."""
+    @property
     def flux_lm(self) -> Optional[float]: ...
     @property
     def utilisation(self) -> Optional[float]: ...

@@ -266,21 +266,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             }
             v["requirement"] = match &setup.requirement {
                 Some(req) => {
-                    let checks = super::requirement::checks(req, r, mf, study.setup.radiometric);
-                    let mut o = Map::new();
-                    o.insert("pass".into(), json!(checks.iter().all(|c| c.pass())));
-                    for c in &checks {
-                        o.insert(
-                            c.key.clone(),
-                            json!({
-                                "required": num(c.required),
-                                "achieved": num(c.achieved),
-                                "margin": num(c.margin()),
-                                "pass": c.pass(),
-                            }),
-                        );
-                    }
-                    Value::Object(o)
+                    super::requirement::to_json(&super::requirement::checks(req, r, mf, study.setup.radiometric))
                 }
                 None => Value::Null,
             };

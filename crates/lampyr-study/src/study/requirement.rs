@@ -4,6 +4,8 @@
 //!
 //! With interreflection the figures are those of all the light, as the standard asks.
 
+use serde_json::{json, Map, Value};
+
 use super::ReceiverResult;
 use crate::scene_file::Requirement;
 
@@ -41,6 +43,20 @@ pub fn checks(requirement: &Requirement, r: &ReceiverResult, mf: f64, radiometri
         out.push(Check { key: "uniformity".into(), required, achieved: r.uniformity });
     }
     out
+}
+
+/// The checks as `report.json` gives them: `{"pass": all pass, KEY: {"required", "achieved",
+/// "margin", "pass"}, ...}`.
+pub fn to_json(checks: &[Check]) -> Value {
+    let mut o = Map::new();
+    o.insert("pass".into(), json!(checks.iter().all(Check::pass)));
+    for c in checks {
+        o.insert(
+            c.key.clone(),
+            json!({ "required": c.required, "achieved": c.achieved, "margin": c.margin(), "pass": c.pass() }),
+        );
+    }
+    Value::Object(o)
 }
 
 #[cfg(test)]
