@@ -25,6 +25,8 @@ pub mod colormap;
 mod colour_bar;
 pub mod contour;
 pub mod font;
+#[cfg(test)]
+mod golden;
 pub mod image;
 pub mod map;
 pub mod mesh_view;
