@@ -524,6 +524,23 @@ fn bad_requirements_and_report_folders_are_named() {
     std::fs::write(dir.path().join("empty/report.json"), r#"{"report_format": 1}"#).unwrap();
     let e = String::from_utf8_lossy(&lampyr(&["report", "empty"], dir.path()).stderr).to_string();
     assert!(e.contains("report.json: key report_format: 1, while this lampyr"), "{e}");
+    std::fs::write(dir.path().join("empty/report.json"), r#"{"report_format": 3}"#).unwrap();
+    let e = String::from_utf8_lossy(&lampyr(&["report", "empty"], dir.path()).stderr).to_string();
+    assert!(e.contains("key report_format: 3, written by a newer lampyr") && e.contains("upgrade lampyr"), "{e}");
+    // Files the report lists but the folder lacks: a warning, and the page says so; the report's own
+    // path names its folder.
+    std::fs::write(
+        dir.path().join("empty/report.json"),
+        r#"{"report_format": 2, "files": ["gone.svg", "report.json"]}"#,
+    )
+    .unwrap();
+    let out = lampyr(&["report", "empty/report.json"], dir.path());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && e.contains("warning: report.json lists gone.svg, which is not in empty"), "{e}");
+    let page = std::fs::read_to_string(dir.path().join("empty/report.html")).unwrap();
+    assert!(page.contains("were not beside it when this page was written") && page.contains(": gone.svg."));
+    assert!(!page.contains("<li>gone.svg</li>") && page.contains("<li>report.json</li>"));
+    std::fs::remove_file(dir.path().join("empty/report.html")).unwrap();
     std::fs::write(dir.path().join("empty/report.json"), "{ not json").unwrap();
     let e = String::from_utf8_lossy(&lampyr(&["report", "empty"], dir.path()).stderr).to_string();
     assert!(e.contains("report.json: not JSON"), "{e}");
@@ -539,5 +556,8 @@ fn bad_requirements_and_report_folders_are_named() {
         .unwrap();
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && e.contains("apt-get install chromium"), "{e}");
+    let out = lampyr(&["report", "empty", "--pdf", "--browser", "."], dir.path());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("--browser names ., which is a folder, not the browser's program"), "{e}");
     assert!(dir.path().join("empty/report.html").is_file());
 }

@@ -33,17 +33,32 @@ pub fn run(args: Args) -> Result<()> {
     if !(args.timeout.is_finite() && args.timeout > 0.0) {
         bail!("--timeout must be a positive number of seconds, got {}", args.timeout);
     }
-    remove_stale_temporaries(&args.folder)?;
-    crate::interrupt::writing_into(&args.folder);
-    let page = write_report_html(&args.folder)?;
+    // The report's own path names its folder.
+    let folder = if args.folder.file_name().is_some_and(|n| n == names::REPORT) && args.folder.is_file() {
+        args.folder.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    } else {
+        args.folder.clone()
+    };
+    let folder = if folder.as_os_str().is_empty() { PathBuf::from(".") } else { folder };
+    remove_stale_temporaries(&folder)?;
+    crate::interrupt::writing_into(&folder);
+    let written = write_report_html(&folder)?;
+    let page = written.path;
+    for name in &written.missing {
+        eprintln!(
+            "lampyr: warning: {} lists {name}, which is not in {}: the page goes without it",
+            names::REPORT,
+            folder.display()
+        );
+    }
     crate::outln!("wrote {}", page.display());
     if args.pdf {
         let browser = find_browser(args.browser.as_deref())?;
         let Ok(timeout) = Duration::try_from_secs_f64(args.timeout) else {
             bail!("--timeout {} s is too long", args.timeout);
         };
-        let pdf = print_pdf(&browser, &page, timeout)?;
-        crate::outln!("wrote {} (printed by {})", pdf.display(), browser.display());
+        print_pdf(&browser, &page, timeout)?;
+        crate::outln!("wrote {} (printed by {})", folder.join(names::REPORT_PDF).display(), browser.display());
     }
     Ok(())
 }
@@ -51,12 +66,16 @@ pub fn run(args: Args) -> Result<()> {
 /// The browser to print with: the one given, else $LAMPYR_CHROMIUM, else the first of
 /// [`BROWSERS`] on the PATH; an error that says how to install one.
 fn find_browser(given: Option<&Path>) -> Result<PathBuf> {
-    if let Some(path) = given.map(Path::to_path_buf).or_else(|| std::env::var_os("LAMPYR_CHROMIUM").map(PathBuf::from))
-    {
+    let named = match given {
+        Some(path) => Some((path.to_path_buf(), "--browser")),
+        None => std::env::var_os("LAMPYR_CHROMIUM").map(|p| (PathBuf::from(p), "$LAMPYR_CHROMIUM")),
+    };
+    if let Some((path, by)) = named {
         if path.is_file() {
             return Ok(path);
         }
-        bail!("the browser {} does not exist", path.display());
+        let what = if path.is_dir() { "is a folder, not the browser's program" } else { "does not exist" };
+        bail!("{by} names {}, which {what}: give the path of chromium or google-chrome", path.display());
     }
     let path = std::env::var_os("PATH").unwrap_or_default();
     for name in BROWSERS {
@@ -104,6 +123,10 @@ fn print_pdf(browser: &Path, page: &Path, timeout: Duration) -> Result<PathBuf> 
     let page = page.canonicalize().with_context(|| format!("{}", page.display()))?;
     let folder = page.parent().context("the page has no folder")?.to_path_buf();
     let pdf = folder.join(names::REPORT_PDF);
+    // A PDF of an earlier page goes first: a failed print must not leave it to be sent by mistake.
+    if pdf.is_file() {
+        std::fs::remove_file(&pdf).with_context(|| format!("{}", pdf.display()))?;
+    }
     // Temporary names that a later run removes should this one be killed.
     let partial = temporary_path(&pdf)?;
     let log = temporary_path(&folder.join("chromium.log"))?;

@@ -32,7 +32,10 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             title: format!(
                 "{}: {} (mean {:.1} {e_unit}, U0 {:.2})",
                 r.name,
-                u.illuminance_name(),
+                match setup.quantity {
+                    lampyr::lighting::Quantity::Planar => u.illuminance_name().to_string(),
+                    q => format!("{} {}", q.name(), u.illuminance_name()),
+                },
                 r.mean,
                 r.uniformity
             ),
@@ -75,7 +78,10 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
             .iter()
             .filter(|c| !c.dark)
             .map(|c| Series {
-                label: format!("C {}°, γ {}°", c.c_deg, c.gamma_deg),
+                label: match c.photometric_distance_m {
+                    Some(d) => format!("C {}°, γ {}°: {d:.2} m", c.c_deg, c.gamma_deg),
+                    None => format!("C {}°, γ {}°: not reached", c.c_deg, c.gamma_deg),
+                },
                 points: (c.distance_m.iter().zip(c.near_field_lx.iter().zip(&c.far_field_lx)))
                     .filter(|(_, (_, &far))| far > 0.0)
                     .map(|(&d, (&near, &far))| (d, near / far))

@@ -139,10 +139,19 @@ pub fn report(study: &Study, files: &[String]) -> Value {
             })
         })
         .collect();
-    root.insert(
-        "inputs".into(),
-        json!({ "surfaces": surfaces, "point_sources": point_sources, "ray_sources": ray_sources }),
-    );
+    let mut inputs = json!({ "surfaces": surfaces, "point_sources": point_sources, "ray_sources": ray_sources });
+    if let Some(r) = &study.setup.room {
+        let room = &r.room;
+        inputs["room"] = json!({
+            "size_m": [num(room.length), num(room.width), num(room.height)],
+            "origin_m": r.origin.to_array().map(num),
+            "ceiling_reflectance": num(room.ceiling_reflectance),
+            "wall_reflectance": num(room.wall_reflectance),
+            "floor_reflectance": num(room.floor_reflectance),
+            "openings": room.openings.len(),
+        });
+    }
+    root.insert("inputs".into(), inputs);
 
     // The lamp.
     if let Some(lamp) = &study.lamp {
@@ -243,6 +252,13 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 "quantity": setup.quantity.name(),
                 "facing": setup.quantity.facing().map(|f| f.to_array().map(num)),
                 "points": r.illuminance.len(),
+                // Where a grid lies: its centre, its sides along u and v, its cells and normal.
+                "grid": setup.grid.as_ref().map(|g| json!({
+                    "centre_m": g.centre.to_array().map(num),
+                    "size_m": g.size_m.map(num),
+                    "cells": [g.nx, g.ny],
+                    "normal": g.normal().to_array().map(num),
+                })),
                 "area_m2": num(r.areas.iter().sum()),
                 k("flux", u.flux): num(r.flux),
                 k(u.illuminance_name(), u.illuminance): { "min": num(r.min), "mean": num(r.mean), "max": num(r.max) },
@@ -372,7 +388,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
                 k("escaped", u.flux): num(r.escaped_lm),
                 k("unshot", u.flux): num(r.unshot_lm),
                 "balance_relative_error": num(balance),
-                "note": "emitted = absorbed + escaped (through openings) + unshot (received, not yet passed on when the solve stopped)",
+                "note": "emitted = absorbed + escaped + unshot (received, not yet passed on when the solve stopped), as booked; escaped is the light that lands on no surface: through openings, and in a closed room only the discretisation error of the form factors and of the point sources' light on the patches (which may make it slightly negative)",
                 "surfaces": surfaces,
             }),
         );

@@ -63,6 +63,12 @@ pub fn read_report(folder: &Path) -> Result<Value> {
             report.get("lampyr_version").and_then(Value::as_str).unwrap_or("version unknown")
         ))),
         Some(v) if v.as_u64() == Some(REPORT_FORMAT) => Ok(report),
+        Some(v) if v.as_u64().is_some_and(|n| n > REPORT_FORMAT) => Err(Error::InvalidParameter(format!(
+            "{}: key report_format: {v}, written by a newer lampyr than this one ({}, which reads {REPORT_FORMAT}): \
+             upgrade lampyr",
+            path.display(),
+            env!("CARGO_PKG_VERSION")
+        ))),
         Some(v) => Err(Error::InvalidParameter(format!(
             "{}: key report_format: {v}, while this lampyr ({}) reads {REPORT_FORMAT}: run the study again",
             path.display(),
@@ -83,23 +89,43 @@ fn listed(report: &Value, folder: &Path, name: &str) -> Option<PathBuf> {
     (path.is_file() && size <= MAX_INLINE_BYTES).then_some(path)
 }
 
+/// The files `report` lists that are not in `folder` (the report and the page aside, which are
+/// written last).
+pub fn missing_files(report: &Value, folder: &Path) -> Vec<String> {
+    let files = report.get("files").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+    files
+        .iter()
+        .filter_map(Value::as_str)
+        .filter(|&f| f != names::REPORT && f != names::REPORT_HTML && !folder.join(f).is_file())
+        .map(String::from)
+        .collect()
+}
+
 /// The page of the study whose report is `report` and whose files are in `folder` (see the
-/// module's notes).
+/// module's notes). The files missing from the folder are left out of it and named in it.
 pub fn report_page(report: &Value, folder: &Path) -> Result<String> {
-    let page = sections::Page { report, listed: &|name| listed(report, folder, name) };
+    let missing = missing_files(report, folder);
+    let page = sections::Page { report, listed: &|name| listed(report, folder, name), missing: &missing };
     page.html(STYLE_CSS, VIEWER_JS)
 }
 
+/// The page written, and the files the report lists that were not there to show.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WrittenPage {
+    pub path: PathBuf,
+    pub missing: Vec<String>,
+}
+
 /// Writes `report.html` into `folder` from the study's `report` (what `report.json` holds or will
-/// hold) and the files it lists, atomically; returns its path.
-pub fn write_report_html_from(report: &Value, folder: &Path) -> Result<PathBuf> {
+/// hold) and the files it lists, atomically.
+pub fn write_report_html_from(report: &Value, folder: &Path) -> Result<WrittenPage> {
     let html = report_page(report, folder)?;
     let path = folder.join(names::REPORT_HTML);
     write_atomically(&path, html.as_bytes())?;
-    Ok(path)
+    Ok(WrittenPage { path, missing: missing_files(report, folder) })
 }
 
 /// Writes `report.html` into `folder` from its `report.json` ([`read_report`]) and files.
-pub fn write_report_html(folder: &Path) -> Result<PathBuf> {
+pub fn write_report_html(folder: &Path) -> Result<WrittenPage> {
     write_report_html_from(&read_report(folder)?, folder)
 }

@@ -1,5 +1,6 @@
-//! The sections of `report.html`, each a printed page: the summary, the luminaire data sheet, one
-//! for each receiver, the energy balance, glare, the 3D view, and how the figures were computed.
+//! The sections of `report.html`: the summary and the installation, the luminaire data sheet, one
+//! for each receiver, the energy balance and glare, the 3D view and how the figures were computed.
+//! A `page` section starts a printed page; a `part` follows the one before it on its page.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -17,6 +18,8 @@ pub struct Page<'a> {
     pub report: &'a Value,
     /// The path of a file the report lists, where it can be inlined.
     pub listed: &'a dyn Fn(&str) -> Option<PathBuf>,
+    /// The files the report lists that the folder lacks.
+    pub missing: &'a [String],
 }
 
 /// The unit names of a photometric or a radiometric study.
@@ -86,6 +89,15 @@ fn inline_svg(path: &Path) -> Option<String> {
     Some(text[start..].to_string())
 }
 
+/// "illuminance", or "cylindrical illuminance" and the like for a receiver's `quantity`.
+fn quantity_name(quantity: &str, u: &Units) -> String {
+    if quantity == "planar" {
+        u.e_name.to_string()
+    } else {
+        format!("{quantity} {}", u.e_name)
+    }
+}
+
 /// A pass or a fail, as a badge.
 fn verdict(pass: bool) -> &'static str {
     if pass {
@@ -106,6 +118,7 @@ impl Page<'_> {
         let scene = text(r, "/scene");
         let mut body = String::new();
         body.push_str(&self.summary());
+        body.push_str(&self.installation());
         body.push_str(&self.luminaire()?);
         body.push_str(&self.receivers());
         body.push_str(&self.energy());
@@ -163,9 +176,9 @@ impl Page<'_> {
                 "<p class=\"requirements\">Requirements (EN 12464-1): {} {}</p>",
                 verdict(pass),
                 if pass {
-                    "every receiver reaches what it must.".to_string()
+                    "met by every receiver.".to_string()
                 } else {
-                    format!("not reached by {}.", escape(&failed.join(", ")))
+                    format!("not met by {}.", escape(&failed.join(", ")))
                 }
             );
         }
@@ -178,8 +191,19 @@ impl Page<'_> {
         }
         for (i, rec) in r.pointer("/receivers").and_then(Value::as_array).into_iter().flatten().enumerate() {
             let name = escape(rec.get("name").and_then(Value::as_str).unwrap_or("receiver"));
+            let quantity = quantity_name(rec.get("quantity").and_then(Value::as_str).unwrap_or("planar"), &u);
             let key = format!("/receivers/{i}/{}_{}/mean", u.e_name, u.e_key);
-            s.push_str(&row(&format!("{name}: mean {}", u.e_name), r, &key, Shown::new(1, u.e)));
+            s.push_str(&row(&format!("{name}: mean {quantity}"), r, &key, Shown::new(1, u.e)));
+            let mf = rec.pointer("/maintained/maintenance_factor").and_then(Value::as_f64).unwrap_or(1.0);
+            if mf < 1.0 {
+                let key = format!("/receivers/{i}/maintained/{}_{}/mean", u.e_name, u.e_key);
+                s.push_str(&row(
+                    &format!("{name}: maintained mean Ē<sub>m</sub> (MF {mf})"),
+                    r,
+                    &key,
+                    Shown::new(1, u.e),
+                ));
+            }
             s.push_str(&row(
                 &format!("{name}: uniformity U<sub>0</sub>"),
                 r,
@@ -195,6 +219,125 @@ impl Page<'_> {
             s.push_str(&row(&format!("UGR at {name}"), r, &format!("/observers/{i}/ugr"), Shown::new(1, "")));
         }
         s.push_str("</table>\n</section>\n");
+        s
+    }
+
+    /// What was designed: the room, the luminaires and emitting surfaces, the calculation surfaces
+    /// and the observers, with where they are.
+    fn installation(&self) -> String {
+        let r = self.r();
+        let u = Units::of(r);
+        let mut s = String::from("<section class=\"part\" id=\"installation\">\n<h2>Installation</h2>\n");
+        if has(r, "/inputs/room") {
+            let _ = writeln!(
+                s,
+                "<p>Room {} × {} × {} m (length × width × height); reflectances: ceiling {}, walls {}, floor {}; {} opening(s).</p>",
+                figure(r, "/inputs/room/size_m/0", Shown::new(2, ""), "span"),
+                figure(r, "/inputs/room/size_m/1", Shown::new(2, ""), "span"),
+                figure(r, "/inputs/room/size_m/2", Shown::new(2, ""), "span"),
+                figure(r, "/inputs/room/ceiling_reflectance", Shown::new(2, ""), "span"),
+                figure(r, "/inputs/room/wall_reflectance", Shown::new(2, ""), "span"),
+                figure(r, "/inputs/room/floor_reflectance", Shown::new(2, ""), "span"),
+                figure(r, "/inputs/room/openings", Shown::new(0, ""), "span"),
+            );
+        }
+        let sources = r.pointer("/inputs/point_sources").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+        if !sources.is_empty() {
+            let _ = write!(
+                s,
+                "<table class=\"grid\">\n<caption>Luminaires (photometric files and point sources): {}</caption>\n\
+                 <thead><tr><th>name</th><th>x (m)</th><th>y (m)</th><th>z (m)</th><th>flux ({fl})</th><th>largest intensity ({i})</th></tr></thead>\n<tbody>\n",
+                sources.len(),
+                fl = u.flux,
+                i = u.i
+            );
+            for (k, p) in sources.iter().enumerate() {
+                let at = format!("/inputs/point_sources/{k}");
+                let _ = writeln!(
+                    s,
+                    "<tr>{}{}{}{}{}{}</tr>",
+                    text_cell(p.get("name").and_then(Value::as_str).unwrap_or("")),
+                    cell(r, &format!("{at}/position_m/0"), Shown::new(2, "")),
+                    cell(r, &format!("{at}/position_m/1"), Shown::new(2, "")),
+                    cell(r, &format!("{at}/position_m/2"), Shown::new(2, "")),
+                    cell(r, &format!("{at}/flux_{}", u.flux_key), Shown::new(1, "")),
+                    cell(r, &format!("{at}/max_intensity_{}", u.i_key), Shown::new(1, "")),
+                );
+            }
+            s.push_str("</tbody></table>\n");
+        }
+        let surfaces = r.pointer("/inputs/surfaces").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+        if !surfaces.is_empty() {
+            s.push_str(
+                "<table class=\"grid\">\n<caption>Surfaces</caption>\n<thead><tr><th>name</th><th>emits</th>\
+                 <th>triangles</th><th>area (m²)</th><th>mean reflectance</th><th>mean transmittance</th></tr></thead>\n<tbody>\n",
+            );
+            for (k, surface) in surfaces.iter().enumerate() {
+                let at = format!("/inputs/surfaces/{k}");
+                let emits = match surface.get("emit").and_then(Value::as_object).and_then(|e| e.iter().next()) {
+                    Some((key, value)) => format!("{key} = {value}"),
+                    None => "no".to_string(),
+                };
+                let _ = writeln!(
+                    s,
+                    "<tr>{}{}{}{}{}{}</tr>",
+                    text_cell(surface.get("name").and_then(Value::as_str).unwrap_or("")),
+                    text_cell(&emits),
+                    cell(r, &format!("{at}/triangles"), Shown::new(0, "")),
+                    cell(r, &format!("{at}/area_m2"), Shown::new(3, "")),
+                    cell(r, &format!("{at}/reflectance_mean"), Shown::new(2, "")),
+                    cell(r, &format!("{at}/transmittance_mean"), Shown::new(2, "")),
+                );
+            }
+            s.push_str("</tbody></table>\n");
+        }
+        let receivers = r.pointer("/receivers").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+        if receivers.iter().any(|rec| has(rec, "/grid")) {
+            s.push_str(
+                "<table class=\"grid\">\n<caption>Calculation surfaces (grids)</caption>\n<thead><tr><th>name</th>\
+                 <th>measures</th><th>centre x, y, z (m)</th><th>size (m)</th><th>cells</th></tr></thead>\n<tbody>\n",
+            );
+            for (k, rec) in receivers.iter().enumerate().filter(|(_, rec)| has(rec, "/grid")) {
+                let g = format!("/receivers/{k}/grid");
+                let _ = writeln!(
+                    s,
+                    "<tr>{}{}<td class=\"num\">{}, {}, {}</td><td class=\"num\">{} × {}</td><td class=\"num\">{} × {}</td></tr>",
+                    text_cell(rec.get("name").and_then(Value::as_str).unwrap_or("")),
+                    text_cell(&quantity_name(rec.get("quantity").and_then(Value::as_str).unwrap_or("planar"), &u)),
+                    figure(r, &format!("{g}/centre_m/0"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{g}/centre_m/1"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{g}/centre_m/2"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{g}/size_m/0"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{g}/size_m/1"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{g}/cells/0"), Shown::new(0, ""), "span"),
+                    figure(r, &format!("{g}/cells/1"), Shown::new(0, ""), "span"),
+                );
+            }
+            s.push_str("</tbody></table>\n");
+        }
+        let observers = r.pointer("/observers").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+        if !observers.is_empty() {
+            s.push_str(
+                "<table class=\"grid\">\n<caption>Observers</caption>\n<thead><tr><th>name</th><th>eye x, y, z (m)</th>\
+                 <th>line of sight</th></tr></thead>\n<tbody>\n",
+            );
+            for (k, o) in observers.iter().enumerate() {
+                let at = format!("/observers/{k}");
+                let _ = writeln!(
+                    s,
+                    "<tr>{}<td class=\"num\">{}, {}, {}</td><td class=\"num\">{}, {}, {}</td></tr>",
+                    text_cell(o.get("name").and_then(Value::as_str).unwrap_or("")),
+                    figure(r, &format!("{at}/position_m/0"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{at}/position_m/1"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{at}/position_m/2"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{at}/line_of_sight/0"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{at}/line_of_sight/1"), Shown::new(2, ""), "span"),
+                    figure(r, &format!("{at}/line_of_sight/2"), Shown::new(2, ""), "span"),
+                );
+            }
+            s.push_str("</tbody></table>\n");
+        }
+        s.push_str("</section>\n");
         s
     }
 
@@ -265,7 +408,9 @@ impl Page<'_> {
             let _ = writeln!(
                 s,
                 "<figure class=\"plot\">{svg}<figcaption>Near field over far field against distance: the lamp acts as a \
-                 point source (E = I / d²) where a line stays within the tolerance of 1.</figcaption></figure>"
+                 point source (E = I / d²) where its line stays within the tolerance of 1. Close to a lamp the near field differs \
+                 from the far field; the largest distance over the directions (often along the axis of a coil, which hides \
+                 its own turns) is the photometric distance.</figcaption></figure>"
             );
         }
         s.push_str("</section>\n");
@@ -280,7 +425,7 @@ impl Page<'_> {
         for (i, rec) in r.pointer("/receivers").and_then(Value::as_array).into_iter().flatten().enumerate() {
             let name = rec.get("name").and_then(Value::as_str).unwrap_or("receiver");
             let quantity = rec.get("quantity").and_then(Value::as_str).unwrap_or("planar");
-            let heading = if quantity == "planar" { u.e_name.to_string() } else { format!("{quantity} {}", u.e_name) };
+            let heading = quantity_name(quantity, &u);
             let _ = write!(
                 s,
                 "<section class=\"page receiver\" id=\"receiver-{i}\">\n<h2>{}: {}</h2>\n<p>{} {} points, {}.</p>\n",
@@ -339,7 +484,14 @@ impl Page<'_> {
                     figure(r, &format!("/receivers/{i}/utilisation"), Shown::new(4, ""), "span")
                 );
             }
-            if has(rec, "/estimated_error") {
+            let exact = rec.pointer("/estimated_error/largest").and_then(Value::as_f64) == Some(0.0);
+            if exact {
+                let _ = write!(
+                    facts,
+                    "{}the direct light is exact (point sources and surfaces in full view)",
+                    if facts.is_empty() { "" } else { "; " }
+                );
+            } else if has(rec, "/estimated_error") {
                 let _ = write!(
                     facts,
                     "{}estimated error of the direct light at most {}",
@@ -453,7 +605,7 @@ impl Page<'_> {
             return String::new();
         };
         let mut s = String::from(
-            "<section class=\"page\" id=\"glare\">\n<h2>Discomfort glare (CIE 117)</h2>\n<table class=\"grid\">\n\
+            "<section class=\"part\" id=\"glare\">\n<h2>Discomfort glare (CIE 117)</h2>\n<table class=\"grid\">\n\
              <thead><tr><th>observer</th><th>UGR</th><th>background (cd/m²)</th><th>from</th><th>luminaires seen</th></tr></thead>\n<tbody>\n",
         );
         for (i, o) in observers.iter().enumerate() {
@@ -498,7 +650,7 @@ impl Page<'_> {
             let section = format!(
                 "<section class=\"page\" id=\"model-view\">\n<h2>3D view</h2>\n<figure id=\"view\">\
                  <canvas id=\"view3d\" width=\"800\" height=\"600\" class=\"screen-only\"></canvas>{picture}\
-                 <figcaption>{} Drag to turn, wheel to zoom, double-click to return. Model: {}.</figcaption></figure>\n</section>\n",
+                 <figcaption>{} <span class=\"screen-only\">Drag to turn, wheel to zoom, double-click to return. Model: {}.</span></figcaption></figure>\n</section>\n",
                 escape(caption),
                 escape(glb)
             );
@@ -512,7 +664,7 @@ impl Page<'_> {
     fn method(&self) -> String {
         let r = self.r();
         let mut s = String::from(
-            "<section class=\"page\" id=\"method\">\n<h2>Method and files</h2>\n<table class=\"figures\">\n",
+            "<section class=\"part\" id=\"method\">\n<h2>Method and files</h2>\n<table class=\"figures\">\n",
         );
         let _ = writeln!(s, "<tr><th scope=\"row\">light</th>{}</tr>", text_cell(text(r, "/method/light")));
         let _ = writeln!(
@@ -532,10 +684,20 @@ impl Page<'_> {
             r.get("timings_s").and_then(Value::as_object).map_or(0.0, |t| t.values().filter_map(Value::as_f64).sum());
         let _ = writeln!(s, "<tr><th scope=\"row\">computing time</th><td>{} s</td></tr>", fixed(total, 1));
         s.push_str("</table>\n<p>Files of the study beside this page:</p>\n<ul class=\"files\">\n");
-        for f in r.get("files").and_then(Value::as_array).into_iter().flatten().filter_map(Value::as_str) {
+        let files = r.get("files").and_then(Value::as_array).into_iter().flatten().filter_map(Value::as_str);
+        for f in files.filter(|f| !self.missing.iter().any(|m| m == f)) {
             let _ = writeln!(s, "<li>{}</li>", escape(f));
         }
-        s.push_str("</ul>\n</section>\n");
+        s.push_str("</ul>\n");
+        if !self.missing.is_empty() {
+            let _ = writeln!(
+                s,
+                "<p class=\"missing\">The report lists files that were not beside it when this page was written, so \
+                 their parts are left out: {}.</p>",
+                escape(&self.missing.join(", "))
+            );
+        }
+        s.push_str("</section>\n");
         s
     }
 }
