@@ -118,9 +118,16 @@ impl PyScene {
     fn output<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let o = &self.setup.output;
         let d = PyDict::new(py);
-        for (k, v) in
-            [("report", o.report), ("ies", o.ies), ("ldt", o.ldt), ("png", o.png), ("csv", o.csv), ("ply", o.ply)]
-        {
+        let keys = [
+            ("report", o.report),
+            ("ies", o.ies),
+            ("ldt", o.ldt),
+            ("png", o.png),
+            ("csv", o.csv),
+            ("ply", o.ply),
+            ("html", o.html),
+        ];
+        for (k, v) in keys {
             d.set_item(k, v)?;
         }
         Ok(d)
@@ -203,7 +210,7 @@ impl PyScene {
     }
 
     /// A copy with the output options given changed (the keys of a scene file's `[output]`).
-    #[pyo3(signature = (*, report = None, ies = None, ldt = None, png = None, csv = None, ply = None))]
+    #[pyo3(signature = (*, report = None, ies = None, ldt = None, png = None, csv = None, ply = None, html = None))]
     #[allow(clippy::too_many_arguments)]
     fn with_output(
         &self,
@@ -213,6 +220,7 @@ impl PyScene {
         png: Option<bool>,
         csv: Option<bool>,
         ply: Option<bool>,
+        html: Option<bool>,
     ) -> Self {
         let mut setup = self.setup.clone();
         let o = &mut setup.output;
@@ -223,6 +231,7 @@ impl PyScene {
             (&mut o.png, png),
             (&mut o.csv, csv),
             (&mut o.ply, ply),
+            (&mut o.html, html),
         ] {
             if let Some(v) = value {
                 *slot = v;

@@ -114,6 +114,7 @@ def test_python_and_the_command_line_report_the_same_numbers(cli, tmp_path, monk
     cli("run", "scene.toml", "--out", "cli", cwd=tmp_path)
     report = lampyr.run("scene.toml", out="py")
     assert report.files == sorted(os.listdir("py"), key=report.files.index)
+    assert "report.html" in report.files and "report.html" in os.listdir("cli")
     ours, theirs = report.to_dict(), json.loads((tmp_path / "cli" / "report.json").read_text())
     ours.pop("timings_s"), theirs.pop("timings_s")
     assert ours == theirs
@@ -149,6 +150,7 @@ def test_the_default_scene_is_the_built_in_toml():
     quick = scene.with_analysis(resolution=16, rays_per_patch=8, photometric_distance=False)
     assert quick.analysis["resolution"] == 16 and scene.analysis["resolution"] == 384
     assert quick.with_output(png=False).output["png"] is False
+    assert scene.output["html"] is True and quick.with_output(html=False).output["html"] is False
 
 
 def test_scene_errors_name_the_file_line_and_key(tmp_path):

@@ -585,6 +585,7 @@ class Scene:
         png: Optional[bool] = None,
         csv: Optional[bool] = None,
         ply: Optional[bool] = None,
+        html: Optional[bool] = None,
     ) -> "Scene": ...
     def run(self, out: Optional[_Path] = None, progress: _Progress = None) -> "Report": ...
 

@@ -4,20 +4,10 @@
 
 use serde_json::Value;
 
-/// `text` with HTML's special characters escaped (for text and attribute values).
+/// `text` with HTML's special characters escaped (for text and attribute values): XML's escapes,
+/// which HTML reads alike.
 pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
+    lampyr::render::svg::escape(text)
 }
 
 /// `value` with `decimals` decimals, a minus as '-', never "-0".
@@ -139,6 +129,6 @@ mod tests {
         assert_eq!(fixed(-0.0001, 2), "0.00");
         assert_eq!(Shown::scientific(2).number(-1.171248283545387e-15), "-1.17e-15");
         assert_eq!(Shown::scientific(1).number(-0.0), "0.0e0");
-        assert_eq!(escape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
+        assert_eq!(escape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&apos;");
     }
 }
