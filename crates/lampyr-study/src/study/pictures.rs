@@ -3,7 +3,8 @@
 //! the interreflected light, the luminaires marked on plans; the polar intensity diagram (C0–C180
 //! and C90–C270, cd/klm); these as PNG and as SVG. As PNG: a view of the lamp coloured by the
 //! self-interception of its emitting triangles (in %, smoothed between triangles, the others grey);
-//! with interreflection, a cut-away view of the room coloured by illuminance.
+//! with interreflection, a cut-away view of the room coloured by illuminance (smoothed within each
+//! surface).
 
 use std::path::Path;
 
@@ -111,21 +112,33 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
 
     if let Some(inter) = &study.interreflection {
         // A cut-away view: the triangles that face the eye (the far walls, the floor, the lamp).
+        // Corners are shared within a face of a surface (same surface, same normal to 1e-6), so the
+        // view is smoothed across its patches but not across the edge between two faces.
         let system = &inter.system;
         let view = DVec3::new(1.0, -1.3, 0.9);
         let mut mesh = Mesh { name: "room".into(), ..Default::default() };
         let mut values = Vec::new();
-        for (t, tri) in system.scene().triangles.iter().enumerate() {
-            if system.scene().normals[t].dot(view) <= 0.0 {
-                continue;
+        let mut corner_of: std::collections::HashMap<(usize, [i64; 3], [u64; 3]), u32> =
+            std::collections::HashMap::new();
+        for (k, surface) in system.surfaces().iter().enumerate() {
+            for t in surface.triangles.start as usize..surface.triangles.end as usize {
+                if system.scene().normals[t].dot(view) <= 0.0 {
+                    continue;
+                }
+                let tri = system.scene().triangles[t];
+                let facing = system.scene().normals[t].to_array().map(|c| (c * 1e6).round() as i64);
+                let corners = tri.map(|p| {
+                    *corner_of.entry((k, facing, p.to_array().map(f64::to_bits))).or_insert_with(|| {
+                        mesh.vertices.push(p);
+                        (mesh.vertices.len() - 1) as u32
+                    })
+                });
+                mesh.triangles.push(corners);
+                mesh.triangle_face.push(mesh.triangle_face.len() as u32);
+                mesh.triangle_object.push(0);
+                mesh.triangle_material.push(lampyr::mesh::NO_MATERIAL);
+                values.push(inter.solution.irradiance[2 * system.triangle_patches()[t] as usize]);
             }
-            let v0 = mesh.vertices.len() as u32;
-            mesh.vertices.extend(tri);
-            mesh.triangles.push([v0, v0 + 1, v0 + 2]);
-            mesh.triangle_face.push(mesh.triangle_face.len() as u32);
-            mesh.triangle_object.push(0);
-            mesh.triangle_material.push(lampyr::mesh::NO_MATERIAL);
-            values.push(inter.solution.irradiance[2 * system.triangle_patches()[t] as usize]);
         }
         mesh.objects.push(lampyr::mesh::Object { name: "room".into() });
         if !mesh.is_empty() {
@@ -136,6 +149,7 @@ pub fn write_pictures(study: &Study, folder: &Path) -> Result<Vec<String>> {
                 range: Some((0.0, high)),
                 view_direction: view,
                 projection: Projection::Perspective { field_of_view_deg: 50.0 },
+                smooth: true,
                 ..Default::default()
             };
             mesh_view(&mesh, &values, &opts)?.save_png(folder.join(names::ROOM_PNG))?;
