@@ -57,7 +57,8 @@ enum Command {
     /// View factor F from one mesh to another, with blockers (front sides; every triangle occludes).
     #[command(allow_negative_numbers = true)]
     ViewFactor(commands::view_factor::Args),
-    /// The view-factor matrix between all patches, or between surfaces, to CSV or NPY.
+    /// The view-factor matrix between all patches, or between surfaces, to CSV or NPY, or sparse
+    /// to Matrix Market.
     #[command(allow_negative_numbers = true)]
     ViewFactorMatrix(commands::matrix::Args),
     /// Runs the closed-form catalogue with every method and prints value, reference and error.

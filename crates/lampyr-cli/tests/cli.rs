@@ -457,3 +457,60 @@ fn ugr_prints_a_luminaires_table_and_writes_it_as_csv() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("spacing-to-height ratio 0.3 must divide every standard room"), "{err}");
 }
+
+#[test]
+fn a_sparse_matrix_keeps_the_entries_above_its_threshold_and_says_what_each_row_lost() {
+    let dir = tempfile::tempdir().unwrap();
+    let cube = inward_cube(dir.path());
+    let (cube, csv, mtx) = (cube.to_str().unwrap(), dir.path().join("f.csv"), dir.path().join("f.mtx"));
+    let dense = lampyr(&["view-factor-matrix", cube, "--patch-size", "0.5", "-o", csv.to_str().unwrap()]);
+    assert!(dense.status.success());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let f: Vec<Vec<f64>> =
+        text.lines().skip(1).map(|l| l.split(',').skip(3).map(|v| v.parse().unwrap()).collect()).collect();
+    let out = lampyr(&[
+        "view-factor-matrix",
+        cube,
+        "--patch-size",
+        "0.5",
+        "--threshold",
+        "0.05",
+        "-o",
+        mtx.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&mtx).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('%'));
+    assert!(text.starts_with("%%MatrixMarket matrix coordinate real general\n"));
+    let size: Vec<usize> = lines.next().unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+    let entries: Vec<(usize, usize, f64)> = lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(' ').collect();
+            (v[0].parse().unwrap(), v[1].parse().unwrap(), v[2].parse().unwrap())
+        })
+        .collect();
+    let above = f.iter().flatten().filter(|&&v| v > 0.05).count();
+    assert_eq!(size, vec![24, 24, above]);
+    assert_eq!(entries.len(), above);
+    for &(i, j, v) in &entries {
+        assert_eq!(v, f[i - 1][j - 1], "({i}, {j})");
+    }
+    // The rows: sum 1 in a closed cube, no sky, and what was left out is the rest of the dense row.
+    let rows = std::fs::read_to_string(dir.path().join("f_rows.csv")).unwrap();
+    assert!(rows.starts_with("index,surface,area_m2,row_sum,sky_view_factor,dropped\n"));
+    for (i, line) in rows.lines().skip(1).enumerate() {
+        let v: Vec<f64> = line.split(',').skip(2).map(|v| v.parse().unwrap()).collect();
+        let dropped: f64 = f[i].iter().filter(|&&x| x <= 0.05).sum();
+        assert!((v[1] - 1.0).abs() < 1e-9 && v[2] < 1e-9 && (v[3] - dropped).abs() < 1e-12, "{line}");
+    }
+    // Bad thresholds, and a threshold for a dense file.
+    for (threshold, file, says) in [
+        ("1.5", "g.mtx", "--threshold 1.5 must lie in [0, 1)"),
+        ("-0.1", "g.mtx", "--threshold -0.1 must lie in [0, 1)"),
+        ("0.1", "g.csv", "--threshold leaves entries out of a sparse matrix: write a .mtx file"),
+    ] {
+        let file = dir.path().join(file);
+        let out = lampyr(&["view-factor-matrix", cube, "--threshold", threshold, "-o", file.to_str().unwrap()]);
+        assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(says), "{threshold} {file:?}");
+    }
+}

@@ -78,3 +78,20 @@ def test_validate_catalogue_through_python():
     assert len(rows) >= 10
     for r in rows:
         assert abs(r["relative_error"]) < 1e-6, r
+
+
+def test_the_sparse_matrix_reads_back_in_scipy(cli, tmp_path):
+    # Matrix Market as an independent reader (scipy.io.mmread) takes it: the dense matrix's
+    # entries above the threshold, and none of the others.
+    mmread = pytest.importorskip("scipy.io").mmread
+    box = lampyr.box_mesh((1.0, 2.0, 1.5), (2, 3, 2), inward=True)
+    box.save(tmp_path / "box.obj")
+    cli("view-factor-matrix", tmp_path / "box.obj", "-o", tmp_path / "f.csv")
+    cli("view-factor-matrix", tmp_path / "box.obj", "--threshold", "0.02", "-o", tmp_path / "f.mtx")
+    dense = np.loadtxt(tmp_path / "f.csv", delimiter=",", skiprows=1, usecols=None, dtype=str)[:, 3:].astype(float)
+    sparse = mmread(tmp_path / "f.mtx").toarray()
+    assert sparse.shape == dense.shape and dense.shape[0] > 20
+    assert np.array_equal(sparse, np.where(dense > 0.02, dense, 0.0))
+    rows = np.loadtxt(tmp_path / "f_rows.csv", delimiter=",", skiprows=1, dtype=str)
+    dropped = rows[:, 5].astype(float)
+    assert np.allclose(sparse.sum(axis=1) + dropped, 1.0, atol=1e-9)

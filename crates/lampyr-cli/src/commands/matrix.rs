@@ -1,4 +1,4 @@
-//! `lampyr view-factor-matrix MESH... -o FILE.csv|FILE.npy`.
+//! `lampyr view-factor-matrix MESH... -o FILE.csv|FILE.npy|FILE.mtx`.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -33,9 +33,15 @@ pub struct Args {
     #[arg(long, default_value = "cpu")]
     pub device: lampyr::device::Device,
     /// Output: .csv (a row a patch: index, surface, area, then F to every patch) or .npy (the
-    /// matrix; the areas go to NAME_areas.npy beside it).
+    /// matrix; the areas go to NAME_areas.npy beside it) or .mtx (Matrix Market, sparse: the
+    /// entries above --threshold; NAME_rows.csv beside it gives each row's area, sum, sky view
+    /// factor and what the threshold left out).
     #[arg(long, short = 'o')]
     pub output: PathBuf,
+    /// With .mtx: leave out the entries F_ij at or below this (0 to 1, default 0: every entry that
+    /// is not zero).
+    #[arg(long, default_value_t = 0.0)]
+    pub threshold: f64,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -44,8 +50,14 @@ pub fn run(args: Args) -> Result<()> {
         eprintln!("lampyr: warning: {w}");
     }
     let ext = args.output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if ext != "csv" && ext != "npy" {
-        bail!("{}: the output must end in .csv or .npy", args.output.display());
+    if ext != "csv" && ext != "npy" && ext != "mtx" {
+        bail!("{}: the output must end in .csv, .npy or .mtx", args.output.display());
+    }
+    if !(0.0..1.0).contains(&args.threshold) {
+        bail!("--threshold {} must lie in [0, 1): a view factor is at most 1", args.threshold);
+    }
+    if args.threshold > 0.0 && ext != "mtx" {
+        bail!("--threshold leaves entries out of a sparse matrix: write a .mtx file");
     }
     super::check_output_file(&args.output)?;
     // Only the hemicube and the cubic tetrahedron are rendered on a device.
@@ -111,6 +123,18 @@ pub fn run(args: Args) -> Result<()> {
     );
     match ext.as_str() {
         "csv" => write_csv(&args.output, &matrix, &labels)?,
+        "mtx" => {
+            let rows = args
+                .output
+                .with_file_name(format!("{}_rows.csv", args.output.file_stem().unwrap_or_default().to_string_lossy()));
+            let (kept, largest_dropped) = write_mtx(&args.output, &rows, &matrix, &labels, args.threshold)?;
+            eprintln!(
+                "lampyr: {kept} of {} entries above {} kept; the most a row lost is {largest_dropped:.3e} (in {})",
+                matrix.n * matrix.n,
+                args.threshold,
+                rows.display()
+            );
+        }
         _ => {
             write_npy(&args.output, &matrix.values, &[matrix.n, matrix.n])?;
             let areas = args
@@ -147,6 +171,48 @@ fn write_csv(path: &Path, m: &ViewFactorMatrix, labels: &[String]) -> Result<()>
         }
         Ok(())
     })
+}
+
+/// Matrix Market (coordinate real general, 1-based) of the entries above `threshold`, and beside it
+/// a CSV a row: index, surface, area, the row's sum, its sky view factor 1 − Σ_j F_ij (what the
+/// patch sees of no surface: the sky of an open scene, 0 in a closed one) and the sum of the entries
+/// left out. Returns the entries kept and the largest sum left out of a row.
+fn write_mtx(
+    path: &Path,
+    rows: &Path,
+    m: &ViewFactorMatrix,
+    labels: &[String],
+    threshold: f64,
+) -> Result<(usize, f64)> {
+    let kept: usize = (0..m.n).map(|i| m.row(i).iter().filter(|&&v| v > threshold && v != 0.0).count()).sum();
+    write_atomic(path, |w| {
+        writeln!(w, "%%MatrixMarket matrix coordinate real general")?;
+        writeln!(w, "% lampyr view-factor matrix: entry (i, j) is F_ij from patch i to patch j (1-based)")?;
+        writeln!(w, "% entries at or below {threshold} left out; areas and rows in the _rows.csv beside this file")?;
+        writeln!(w, "{} {} {kept}", m.n, m.n)?;
+        for i in 0..m.n {
+            for (j, &v) in m.row(i).iter().enumerate() {
+                if v > threshold && v != 0.0 {
+                    writeln!(w, "{} {} {v:e}", i + 1, j + 1)?;
+                }
+            }
+        }
+        Ok(())
+    })?;
+    let mut largest = 0.0f64;
+    write_atomic(rows, |w| {
+        writeln!(w, "index,surface,area_m2,row_sum,sky_view_factor,dropped")?;
+        for (i, label) in labels.iter().enumerate() {
+            let row = m.row(i);
+            let sum: f64 = row.iter().sum();
+            let dropped: f64 = row.iter().filter(|&&v| v <= threshold).sum();
+            largest = largest.max(dropped);
+            let sky = (1.0 - sum).max(0.0);
+            writeln!(w, "{i},{},{:e},{sum:e},{sky:e},{dropped:e}", label.replace(',', ";"), m.areas[i])?;
+        }
+        Ok(())
+    })?;
+    Ok((kept, largest))
 }
 
 /// NumPy .npy version 1.0, little-endian f64, C order.
