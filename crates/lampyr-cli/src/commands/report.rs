@@ -34,10 +34,10 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--timeout must be a positive number of seconds, got {}", args.timeout);
     }
     // The report's own path names its folder.
-    let folder = if args.folder.file_name().is_some_and(|n| n == names::REPORT) && args.folder.is_file() {
-        args.folder.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
-    } else {
-        args.folder.clone()
+    let given_report = args.folder.file_name().is_some_and(|n| n == names::REPORT) && args.folder.is_file();
+    let folder = match args.folder.parent() {
+        Some(parent) if given_report => parent.to_path_buf(),
+        _ => args.folder.clone(),
     };
     let folder = if folder.as_os_str().is_empty() { PathBuf::from(".") } else { folder };
     remove_stale_temporaries(&folder)?;

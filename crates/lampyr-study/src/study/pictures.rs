@@ -189,10 +189,7 @@ fn luminaire_marks(study: &Study, grid: &crate::scene_file::GridShape, view: &Gr
         return Vec::new();
     }
     let point_sources = study.setup.point_sources.iter().map(|p| p.position);
-    let surfaces = study.setup.surfaces.iter().filter(|s| s.emission.is_some() && !s.mesh.is_empty()).map(|s| {
-        let (lo, hi) =
-            s.mesh.vertices.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        0.5 * (lo + hi)
-    });
+    let surfaces = study.setup.surfaces.iter().filter(|s| s.emission.is_some() && !s.mesh.is_empty());
+    let surfaces = surfaces.map(|s| s.mesh.bounds().center());
     point_sources.chain(surfaces).map(|p| [p.dot(view.right), p.dot(view.up)]).collect()
 }

@@ -6,6 +6,10 @@ use serde_json::{json, Map, Value};
 
 use super::Study;
 
+/// The version of this file's layout, in its key `report_format`: what `report.html` is built
+/// from (`lampyr report DIR`) checks it.
+pub const REPORT_FORMAT: u64 = 2;
+
 /// Unit suffixes of a study's keys.
 #[derive(Clone, Copy, Debug)]
 pub struct Units {
@@ -58,7 +62,7 @@ pub fn report(study: &Study, files: &[String]) -> Value {
     let mut root = Map::new();
     root.insert("lampyr_version".into(), json!(env!("CARGO_PKG_VERSION")));
     // The layout of this file, which `report.html` is built from (lampyr report DIR).
-    root.insert("report_format".into(), json!(super::html::REPORT_FORMAT));
+    root.insert("report_format".into(), json!(REPORT_FORMAT));
     root.insert(
         "scene".into(),
         json!(study.setup.source.as_ref().map_or("built-in default scene".to_string(), |p| p.display().to_string())),

@@ -10,8 +10,6 @@ use super::image::{HAlign, Image, LineStyle, Point, Rgb, VAlign};
 
 /// The drawing operations of the plots.
 pub trait Canvas {
-    /// Width and height of the picture, pixels.
-    fn size(&self) -> (usize, usize);
     /// Fills the rectangle x in [x, x + w), y in [y, y + h).
     fn fill_rect(&mut self, x: i64, y: i64, w: i64, h: i64, colour: Rgb);
     /// Draws the one-pixel outline of the rectangle x in [x, x + w), y in [y, y + h).
@@ -22,8 +20,6 @@ pub trait Canvas {
     fn draw_segments(&mut self, segments: &[[Point; 2]], style: &LineStyle);
     /// Draws the circle of `radius` pixels about `centre`.
     fn draw_circle(&mut self, centre: Point, radius: f64, style: &LineStyle);
-    /// Fills the disc of `radius` pixels about `centre`.
-    fn fill_circle(&mut self, centre: Point, radius: f64, colour: Rgb);
     /// Draws `text` with the point of its cap box given by the alignments at (x, y), capitals
     /// [`CAP_HEIGHT`](super::font::CAP_HEIGHT) × `scale` pixels high; returns the box it took
     /// (x, y, w, h), descenders excluded.
@@ -46,9 +42,6 @@ pub trait Canvas {
 }
 
 impl Canvas for Image {
-    fn size(&self) -> (usize, usize) {
-        (self.width, self.height)
-    }
     fn fill_rect(&mut self, x: i64, y: i64, w: i64, h: i64, colour: Rgb) {
         Image::fill_rect(self, x, y, w, h, colour)
     }
@@ -63,10 +56,6 @@ impl Canvas for Image {
     }
     fn draw_circle(&mut self, centre: Point, radius: f64, style: &LineStyle) {
         Image::draw_circle(self, centre, radius, style)
-    }
-    fn fill_circle(&mut self, centre: Point, radius: f64, colour: Rgb) {
-        // A disc is a capsule of zero length as wide as the disc.
-        Image::draw_polyline(self, &[centre], &LineStyle::solid(colour, 2.0 * radius));
     }
     fn draw_text_aligned(
         &mut self,

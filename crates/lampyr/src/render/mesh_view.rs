@@ -164,24 +164,12 @@ pub fn mesh_view(mesh: &Mesh, triangle_values: &[f64], opts: &MeshViewOpts) -> R
 }
 
 /// Each vertex's value: the area-weighted mean of the finite values of the triangles around it (NaN
-/// where none is finite).
+/// where none is finite): [`Mesh::vertex_means`] of the finite values over that of their indicator.
 fn corner_values(mesh: &Mesh, triangle_values: &[f64]) -> Vec<f64> {
-    let mut sum = vec![0.0; mesh.vertices.len()];
-    let mut weight = vec![0.0; mesh.vertices.len()];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let value = triangle_values[t];
-        if !value.is_finite() {
-            continue;
-        }
-        let [a, b, c] = mesh.triangle(t);
-        let area = 0.5 * (b - a).cross(c - a).length();
-        let area = if area > 0.0 { area } else { 1e-300 };
-        for &v in tri {
-            sum[v as usize] += area * value;
-            weight[v as usize] += area;
-        }
-    }
-    sum.iter().zip(&weight).map(|(s, w)| if *w > 0.0 { s / w } else { f64::NAN }).collect()
+    let finite: Vec<f64> = triangle_values.iter().map(|v| if v.is_finite() { *v } else { 0.0 }).collect();
+    let counted: Vec<f64> = triangle_values.iter().map(|v| f64::from(u8::from(v.is_finite()))).collect();
+    let (sums, shares) = (mesh.vertex_means(&finite), mesh.vertex_means(&counted));
+    sums.iter().zip(&shares).map(|(s, w)| if *w > 0.0 { s / w } else { f64::NAN }).collect()
 }
 
 /// How a triangle's pixels are coloured.

@@ -76,12 +76,6 @@ impl Svg {
         )
     }
 
-    /// The document without its XML declaration, for inlining in an HTML page.
-    pub fn to_inline(&self) -> String {
-        let text = self.to_text();
-        text.split_once('\n').map_or(text.clone(), |(_, rest)| rest.to_string())
-    }
-
     /// Writes the picture at `path`, atomically ([`crate::io::write_atomically`]).
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
         crate::io::write_atomically(path.as_ref(), self.to_text().as_bytes())
@@ -105,9 +99,6 @@ fn finite(p: &Point) -> bool {
 }
 
 impl Canvas for Svg {
-    fn size(&self) -> (usize, usize) {
-        (self.width, self.height)
-    }
     fn fill_rect(&mut self, x: i64, y: i64, w: i64, h: i64, colour: Rgb) {
         if w > 0 && h > 0 {
             let _ = writeln!(
@@ -158,18 +149,6 @@ impl Canvas for Svg {
                 n(centre.1),
                 n(radius),
                 Svg::stroke_attributes(style)
-            );
-        }
-    }
-    fn fill_circle(&mut self, centre: Point, radius: f64, colour: Rgb) {
-        if finite(&centre) && radius > 0.0 {
-            let _ = writeln!(
-                self.body,
-                "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{}\"/>",
-                n(centre.0),
-                n(centre.1),
-                n(radius),
-                hex(colour)
             );
         }
     }
@@ -232,7 +211,7 @@ mod tests {
         assert!(text.contains("points=\"0,0 10,5.5\"") && text.contains("stroke-dasharray=\"4 2\""));
         assert!(text.contains("data:image/png;base64,iVBORw0KGgo"));
         assert_eq!(text.matches('<').count(), text.matches('>').count());
-        assert!(text.trim_end().ends_with("</svg>") && !svg.to_inline().starts_with("<?xml"));
+        assert!(text.trim_end().ends_with("</svg>"));
     }
 
     #[test]

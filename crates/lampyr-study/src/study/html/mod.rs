@@ -20,11 +20,9 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use super::names;
+use super::report::REPORT_FORMAT;
 use lampyr::io::write_atomically;
 use lampyr::{Error, Result};
-
-/// The version of `report.json`'s layout that this page reads, written in its key `report_format`.
-pub const REPORT_FORMAT: u64 = 2;
 
 /// The viewer's script, inlined into the page.
 const VIEWER_JS: &str = include_str!("viewer.js");
@@ -102,10 +100,9 @@ pub fn missing_files(report: &Value, folder: &Path) -> Vec<String> {
 }
 
 /// The page of the study whose report is `report` and whose files are in `folder` (see the
-/// module's notes). The files missing from the folder are left out of it and named in it.
-pub fn report_page(report: &Value, folder: &Path) -> Result<String> {
-    let missing = missing_files(report, folder);
-    let page = sections::Page { report, listed: &|name| listed(report, folder, name), missing: &missing };
+/// module's notes). The `missing` files ([`missing_files`]) are left out of it and named in it.
+pub fn report_page(report: &Value, folder: &Path, missing: &[String]) -> Result<String> {
+    let page = sections::Page { report, listed: &|name| listed(report, folder, name), missing };
     page.html(STYLE_CSS, VIEWER_JS)
 }
 
@@ -119,10 +116,11 @@ pub struct WrittenPage {
 /// Writes `report.html` into `folder` from the study's `report` (what `report.json` holds or will
 /// hold) and the files it lists, atomically.
 pub fn write_report_html_from(report: &Value, folder: &Path) -> Result<WrittenPage> {
-    let html = report_page(report, folder)?;
+    let missing = missing_files(report, folder);
+    let html = report_page(report, folder, &missing)?;
     let path = folder.join(names::REPORT_HTML);
     write_atomically(&path, html.as_bytes())?;
-    Ok(WrittenPage { path, missing: missing_files(report, folder) })
+    Ok(WrittenPage { path, missing })
 }
 
 /// Writes `report.html` into `folder` from its `report.json` ([`read_report`]) and files.

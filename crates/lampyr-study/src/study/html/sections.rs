@@ -22,18 +22,12 @@ pub struct Page<'a> {
     pub missing: &'a [String],
 }
 
-/// The unit names of a photometric or a radiometric study.
+/// The units of a photometric or a radiometric study: the report's key suffixes, and the units
+/// as written.
 struct Units {
-    /// Key suffixes.
-    flux_key: &'static str,
-    e_key: &'static str,
-    i_key: &'static str,
-    l_key: &'static str,
-    /// "illuminance" or "irradiance".
-    e_name: &'static str,
+    keys: crate::study::report::Units,
     /// "Luminous" or "Radiant" (intensity).
     i_name: &'static str,
-    /// As written.
     flux: &'static str,
     e: &'static str,
     i: &'static str,
@@ -44,34 +38,12 @@ struct Units {
 
 impl Units {
     fn of(report: &Value) -> Units {
-        if text(report, "/units") == "radiometric" {
-            Units {
-                flux_key: "w",
-                e_key: "w_m2",
-                i_key: "w_sr",
-                l_key: "w_m2_sr",
-                e_name: "irradiance",
-                i_name: "Radiant",
-                flux: "W",
-                e: "W/m²",
-                i: "W/sr",
-                i_per_k: "W/sr/kW",
-                l: "W/(m² sr)",
-            }
+        let radiometric = text(report, "/units") == "radiometric";
+        let keys = crate::study::report::Units::of(radiometric);
+        if radiometric {
+            Units { keys, i_name: "Radiant", flux: "W", e: "W/m²", i: "W/sr", i_per_k: "W/sr/kW", l: "W/(m² sr)" }
         } else {
-            Units {
-                flux_key: "lm",
-                e_key: "lx",
-                i_key: "cd",
-                l_key: "cd_m2",
-                e_name: "illuminance",
-                i_name: "Luminous",
-                flux: "lm",
-                e: "lx",
-                i: "cd",
-                i_per_k: "cd/klm",
-                l: "cd/m²",
-            }
+            Units { keys, i_name: "Luminous", flux: "lm", e: "lx", i: "cd", i_per_k: "cd/klm", l: "cd/m²" }
         }
     }
 }
@@ -92,10 +64,16 @@ fn inline_svg(path: &Path) -> Option<String> {
 /// "illuminance", or "cylindrical illuminance" and the like for a receiver's `quantity`.
 fn quantity_name(quantity: &str, u: &Units) -> String {
     if quantity == "planar" {
-        u.e_name.to_string()
+        u.keys.illuminance_name().to_string()
     } else {
-        format!("{quantity} {}", u.e_name)
+        format!("{quantity} {}", u.keys.illuminance_name())
     }
+}
+
+/// The names of the lamp's emitting surfaces (none without a lamp).
+fn lamp_surfaces(report: &Value) -> Vec<String> {
+    let names = report.pointer("/lamp/surfaces").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+    names.iter().filter_map(Value::as_str).map(String::from).collect()
 }
 
 /// A pass or a fail, as a badge.
@@ -184,19 +162,20 @@ impl Page<'_> {
         }
         s.push_str("<table class=\"figures\">\n");
         if has(r, "/lamp") {
-            s.push_str(&row("Lamp flux", r, &format!("/lamp/flux_{}", u.flux_key), Shown::new(1, u.flux)));
-            s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row("Lamp flux", r, &format!("/lamp/flux_{}", u.keys.flux), Shown::new(1, u.flux)));
+            s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.keys.flux), Shown::new(1, u.flux)));
             s.push_str(&row("Escape efficiency", r, "/lamp/escape_efficiency", Shown::percent(2)));
             s.push_str(&row("Self-interception", r, "/lamp/self_interception", Shown::percent(2)));
         }
         for (i, rec) in r.pointer("/receivers").and_then(Value::as_array).into_iter().flatten().enumerate() {
             let name = escape(rec.get("name").and_then(Value::as_str).unwrap_or("receiver"));
             let quantity = quantity_name(rec.get("quantity").and_then(Value::as_str).unwrap_or("planar"), &u);
-            let key = format!("/receivers/{i}/{}_{}/mean", u.e_name, u.e_key);
+            let key = format!("/receivers/{i}/{}_{}/mean", u.keys.illuminance_name(), u.keys.illuminance);
             s.push_str(&row(&format!("{name}: mean {quantity}"), r, &key, Shown::new(1, u.e)));
             let mf = rec.pointer("/maintained/maintenance_factor").and_then(Value::as_f64).unwrap_or(1.0);
             if mf < 1.0 {
-                let key = format!("/receivers/{i}/maintained/{}_{}/mean", u.e_name, u.e_key);
+                let key =
+                    format!("/receivers/{i}/maintained/{}_{}/mean", u.keys.illuminance_name(), u.keys.illuminance);
                 s.push_str(&row(
                     &format!("{name}: maintained mean Ē<sub>m</sub> (MF {mf})"),
                     r,
@@ -260,8 +239,8 @@ impl Page<'_> {
                     cell(r, &format!("{at}/position_m/0"), Shown::new(2, "")),
                     cell(r, &format!("{at}/position_m/1"), Shown::new(2, "")),
                     cell(r, &format!("{at}/position_m/2"), Shown::new(2, "")),
-                    cell(r, &format!("{at}/flux_{}", u.flux_key), Shown::new(1, "")),
-                    cell(r, &format!("{at}/max_intensity_{}", u.i_key), Shown::new(1, "")),
+                    cell(r, &format!("{at}/flux_{}", u.keys.flux), Shown::new(1, "")),
+                    cell(r, &format!("{at}/max_intensity_{}", u.keys.intensity), Shown::new(1, "")),
                 );
             }
             s.push_str("</tbody></table>\n");
@@ -350,24 +329,25 @@ impl Page<'_> {
         }
         let u = Units::of(r);
         let mut s = String::from("<section class=\"page\" id=\"luminaire\">\n<h2>Luminaire data sheet</h2>\n");
-        let surfaces: Vec<String> = r
-            .pointer("/lamp/surfaces")
-            .and_then(Value::as_array)
-            .map(|a| a.iter().filter_map(Value::as_str).map(String::from).collect())
-            .unwrap_or_default();
+        let surfaces = lamp_surfaces(r);
         if !surfaces.is_empty() {
             let _ = writeln!(s, "<p>Emitting surfaces: {}.</p>", escape(&surfaces.join(", ")));
         }
         s.push_str("<div class=\"columns\"><table class=\"figures\">\n");
         if has(r, "/lamp") {
-            s.push_str(&row("Lamp flux", r, &format!("/lamp/flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row("Lamp flux", r, &format!("/lamp/flux_{}", u.keys.flux), Shown::new(1, u.flux)));
             s.push_str(&row(
                 "Emitting area",
                 r,
                 "/lamp/emitting_area_m2",
                 Shown { decimals: 2, scale: 1e4, unit: "cm²", scientific: false },
             ));
-            s.push_str(&row("Mean luminance", r, &format!("/lamp/mean_luminance_{}", u.l_key), Shown::new(0, u.l)));
+            s.push_str(&row(
+                "Mean luminance",
+                r,
+                &format!("/lamp/mean_luminance_{}", u.keys.luminance),
+                Shown::new(0, u.l),
+            ));
             s.push_str(&row("Self-interception", r, "/lamp/self_interception", Shown::percent(2)));
             s.push_str(&row("Escape efficiency", r, "/lamp/escape_efficiency", Shown::percent(2)));
             s.push_str(&row(
@@ -376,12 +356,22 @@ impl Page<'_> {
                 "/lamp/geometric_escape_efficiency",
                 Shown::percent(2),
             ));
-            s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row("Escaped flux", r, &format!("/lamp/escaped_flux_{}", u.keys.flux), Shown::new(1, u.flux)));
         }
         if has(r, "/intensity") {
-            s.push_str(&row("Largest intensity", r, &format!("/intensity/max_{}", u.i_key), Shown::new(1, u.i)));
-            s.push_str(&row("Intensity at nadir", r, &format!("/intensity/nadir_{}", u.i_key), Shown::new(1, u.i)));
-            s.push_str(&row("∮ I dω", r, &format!("/intensity/flux_{}", u.flux_key), Shown::new(1, u.flux)));
+            s.push_str(&row(
+                "Largest intensity",
+                r,
+                &format!("/intensity/max_{}", u.keys.intensity),
+                Shown::new(1, u.i),
+            ));
+            s.push_str(&row(
+                "Intensity at nadir",
+                r,
+                &format!("/intensity/nadir_{}", u.keys.intensity),
+                Shown::new(1, u.i),
+            ));
+            s.push_str(&row("∮ I dω", r, &format!("/intensity/flux_{}", u.keys.flux), Shown::new(1, u.flux)));
             s.push_str(&row("Downward fraction", r, "/intensity/downward_fraction", Shown::percent(1)));
         }
         if has(r, "/photometric_distance") {
@@ -399,7 +389,7 @@ impl Page<'_> {
         // The intensity table, read back from the IES file the study wrote.
         let lamp_files = names::lamp_files(&surfaces);
         if let Some(ies) = (self.listed)(&lamp_files.ies) {
-            let flux = r.pointer(&format!("/lamp/flux_{}", u.flux_key)).and_then(Value::as_f64).unwrap_or(0.0);
+            let flux = r.pointer(&format!("/lamp/flux_{}", u.keys.flux)).and_then(Value::as_f64).unwrap_or(0.0);
             if let (Ok(d), true) = (read_luminaire(&ies), flux > 0.0) {
                 s.push_str(&intensity_table(&d, flux, &u));
             }
@@ -439,8 +429,8 @@ impl Page<'_> {
                     "direct light only"
                 },
             );
-            let e = format!("/receivers/{i}/{}_{}", u.e_name, u.e_key);
-            let m = format!("/receivers/{i}/maintained/{}_{}", u.e_name, u.e_key);
+            let e = format!("/receivers/{i}/{}_{}", u.keys.illuminance_name(), u.keys.illuminance);
+            let m = format!("/receivers/{i}/maintained/{}_{}", u.keys.illuminance_name(), u.keys.illuminance);
             let _ = writeln!(
                 s,
                 "<table class=\"grid\">\n<thead><tr><th></th><th>Ē</th><th>E<sub>min</sub></th><th>E<sub>max</sub></th>\
@@ -459,7 +449,7 @@ impl Page<'_> {
                 unit = u.e,
             );
             if has(rec, "/direct") {
-                let d = format!("/receivers/{i}/direct/{}_{}", u.e_name, u.e_key);
+                let d = format!("/receivers/{i}/direct/{}_{}", u.keys.illuminance_name(), u.keys.illuminance);
                 let _ = writeln!(
                     s,
                     "<tr><th scope=\"row\">direct light only ({})</th>{}{}{}{}<td></td></tr>",
@@ -472,11 +462,11 @@ impl Page<'_> {
             }
             s.push_str("</tbody></table>\n");
             let mut facts = String::new();
-            if has(rec, &format!("/flux_{}", u.flux_key)) {
+            if has(rec, &format!("/flux_{}", u.keys.flux)) {
                 let _ = write!(
                     facts,
                     "flux received {}",
-                    figure(r, &format!("/receivers/{i}/flux_{}", u.flux_key), Shown::new(2, u.flux), "span")
+                    figure(r, &format!("/receivers/{i}/flux_{}", u.keys.flux), Shown::new(2, u.flux), "span")
                 );
                 let _ = write!(
                     facts,
@@ -507,7 +497,7 @@ impl Page<'_> {
                 );
             }
             s.push_str(&self.requirement(i, rec, &u));
-            let stem = format!("{}_{}", u.e_name, names::file_stem(name));
+            let stem = names::receiver_stem(u.keys.illuminance_name(), name);
             if let Some(svg) = (self.listed)(&format!("{stem}.svg")).and_then(|p| inline_svg(&p)) {
                 let _ = writeln!(s, "<figure class=\"plot plan\">{svg}</figure>");
             }
@@ -524,7 +514,7 @@ impl Page<'_> {
             "<table class=\"requirement\">\n<thead><tr><th>requirement</th><th>required</th><th>achieved</th>\
              <th>margin</th><th></th></tr></thead>\n<tbody>\n",
         );
-        let maintained = format!("maintained_{}", u.e_key);
+        let maintained = format!("maintained_{}", u.keys.illuminance);
         for (key, name, shown) in [
             (maintained.as_str(), "Ē<sub>m</sub>, maintained mean", Shown::new(1, u.e)),
             ("uniformity", "U<sub>0</sub>", Shown::new(3, "")),
@@ -551,7 +541,7 @@ impl Page<'_> {
             return String::new();
         }
         let u = Units::of(r);
-        let f = u.flux_key;
+        let f = u.keys.flux;
         let mut s = format!(
             "<section class=\"page\" id=\"energy\">\n<h2>Energy balance</h2>\n<p>{}</p>\n<table class=\"figures\">\n",
             escape(text(r, "/energy/note"))
@@ -567,7 +557,7 @@ impl Page<'_> {
             "</table>\n<table class=\"grid\">\n<thead><tr><th>surface</th><th>ρ</th><th>received ({fl})</th>\
              <th>absorbed ({fl})</th><th>mean {en} ({e})</th><th>direct ({e})</th></tr></thead>\n<tbody>\n",
             fl = u.flux,
-            en = u.e_name,
+            en = u.keys.illuminance_name(),
             e = u.e
         );
         for (k, surface) in r.pointer("/energy/surfaces").and_then(Value::as_array).into_iter().flatten().enumerate() {
@@ -579,8 +569,12 @@ impl Page<'_> {
                 cell(r, &format!("{p}/reflectance"), Shown::new(2, "")),
                 cell(r, &format!("{p}/received_{f}"), Shown::new(2, "")),
                 cell(r, &format!("{p}/absorbed_{f}"), Shown::new(2, "")),
-                cell(r, &format!("{p}/mean_{}_{}", u.e_name, u.e_key), Shown::new(1, "")),
-                cell(r, &format!("{p}/mean_direct_{}_{}", u.e_name, u.e_key), Shown::new(1, "")),
+                cell(r, &format!("{p}/mean_{}_{}", u.keys.illuminance_name(), u.keys.illuminance), Shown::new(1, "")),
+                cell(
+                    r,
+                    &format!("{p}/mean_direct_{}_{}", u.keys.illuminance_name(), u.keys.illuminance),
+                    Shown::new(1, "")
+                ),
             );
         }
         s.push_str("</tbody></table>\n");
@@ -629,11 +623,7 @@ impl Page<'_> {
     /// their front only): the room where there is one, else the lamp.
     fn model_view(&self) -> (String, Option<(String, bool)>) {
         let r = self.r();
-        let surfaces: Vec<String> = r
-            .pointer("/lamp/surfaces")
-            .and_then(Value::as_array)
-            .map(|a| a.iter().filter_map(Value::as_str).map(String::from).collect())
-            .unwrap_or_default();
+        let surfaces = lamp_surfaces(r);
         let lamp = names::lamp_files(&surfaces);
         let candidates = [
             (names::ROOM_GLB, names::ROOM_PNG, "The room coloured by illuminance with interreflection."),
