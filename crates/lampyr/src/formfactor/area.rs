@@ -110,6 +110,7 @@ pub fn polygon_pair_analytic(
 pub enum Subdivision {
     AsChosen,
     Halved,
+    Doubled,
 }
 
 impl Subdivision {
@@ -117,6 +118,7 @@ impl Subdivision {
         match self {
             Subdivision::AsChosen => m,
             Subdivision::Halved => m.div_ceil(2),
+            Subdivision::Doubled => 2 * m,
         }
     }
 }
@@ -232,6 +234,18 @@ pub fn patch_pair_analytic(
     j_ids: &[u32],
     subdivision: Option<usize>,
 ) -> f64 {
+    patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::AsChosen, &mut Quadrature::default())
+}
+
+fn patch_pair_with(
+    occluders: &Occluders,
+    i: &Patch,
+    j: &Patch,
+    j_ids: &[u32],
+    subdivision: Option<usize>,
+    refine: Subdivision,
+    tally: &mut Quadrature,
+) -> f64 {
     let mut sum = 0.0;
     let split_i = i.polygons.len() > 1;
     let split_j = j.polygons.len() > 1;
@@ -245,10 +259,35 @@ pub fn patch_pair_analytic(
             };
             let from = PolygonSide { outline: pa, normal: i.normal, triangles: tris_a, ids: &[] };
             let to = PolygonSide { outline: qb, normal: j.normal, triangles: tris_b, ids: ids_b };
-            sum += polygon_pair_analytic(occluders, from, to, subdivision);
+            sum += pair_analytic(occluders, from, to, subdivision, refine, tally);
         }
     }
     sum
+}
+
+/// [`patch_pair_analytic`] with an estimate of its error, m²: where something shades the pair,
+/// the change when the source's subdivision is halved, or doubled where it is 1 already (the
+/// quadrature's error falls with the subdivision: the change bounds the finer one's); where
+/// nothing does, the contour integral's
+/// ([`super::pair_rule::CONTOUR_ERROR`]).
+pub fn patch_pair_analytic_estimated(
+    occluders: &Occluders,
+    i: &Patch,
+    j: &Patch,
+    j_ids: &[u32],
+    subdivision: Option<usize>,
+) -> (f64, f64) {
+    let mut tally = Quadrature::default();
+    let value = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::AsChosen, &mut tally);
+    if tally.shaded_pairs == 0 {
+        return (value, super::pair_rule::CONTOUR_ERROR * value);
+    }
+    if tally.subdivision.1 <= 1 {
+        let fine = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Doubled, &mut Quadrature::default());
+        return (fine, (value - fine).abs());
+    }
+    let coarse = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Halved, &mut Quadrature::default());
+    (value, (value - coarse).abs())
 }
 
 /// Σ over quadrature points x on `source` of w(x) F_{dA(x)→t}, accumulated per target index:

@@ -1,98 +1,29 @@
 //! The view-factor matrix between all patches of a scene, F_ij (row i: from patch i), with
 //! reciprocity A_i F_ij = A_j F_ji built in and row sums Σ_j F_ij = 1 in closed enclosures.
 //!
-//! By the analytic method each pair of patches that see each other whole gets the exact contour
-//! integral. Pairs whose geometry repeats up to a translation (the cells of a regular grid) are
-//! computed once: patch outlines and their relative offsets are keyed on a fine lattice, and
-//! pairs with the same key share one evaluation.
+//! By the analytic method each pair of patches that see each other whole gets the cheapest
+//! treatment within the tolerance: a Gauss product rule where they are far apart for their size,
+//! the exact contour integral where they are not ([`super::pair_rule`]). Where outlines repeat
+//! up to a translation (the cells of a regular grid), pairs are computed once: outlines and their
+//! relative offsets are keyed on a fine lattice, and pairs with the same key share one
+//! evaluation. Pairs that something may shade get beam clipping. Rows are computed in blocks and
+//! kept sparse, the entries at or below a threshold left out as they are found.
+
+use std::sync::Mutex;
 
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
-use super::area::{patch_pair_analytic, sampled_area_factors, AreaParams};
+use super::area::{patch_pair_analytic_estimated, sampled_area_factors, AreaParams};
 use super::contour::polygon_area_factor;
 use super::occlusion::Occluders;
+use super::pair_rule::{PatchRules, Rule, CONTOUR_ERROR};
+pub use super::view_factors::{MatrixOptions, MatrixStats, SparseViewFactors, ViewFactorMatrix, DEFAULT_TOLERANCE};
 use super::Method;
 use crate::geometry::{Aabb, DVec3};
 use crate::patch::Patch;
 use crate::progress::{Progress, Silent};
 use crate::Scene;
-
-/// A dense view-factor matrix with the patch areas.
-#[derive(Clone, Debug)]
-pub struct ViewFactorMatrix {
-    /// Number of patches.
-    pub n: usize,
-    /// F_ij in row-major order (row i is from patch i), dimensionless.
-    pub values: Vec<f64>,
-    /// Patch areas, m².
-    pub areas: Vec<f64>,
-    /// How the pairs were computed.
-    pub stats: MatrixStats,
-}
-
-/// How the pairs of a matrix were computed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct MatrixStats {
-    /// Unordered pairs that cannot see each other (coplanar, or behind each other's planes).
-    pub pairs_facing_away: usize,
-    /// Pairs in full view of each other, by the contour integral.
-    pub pairs_unshaded: usize,
-    /// Distinct contour integrals among those (pairs equal up to a translation share one).
-    pub distinct_contours: usize,
-    /// Pairs clipped by each other's planes or possibly shaded, integrated on their own.
-    pub pairs_direct: usize,
-}
-
-impl ViewFactorMatrix {
-    /// F_ij.
-    pub fn get(&self, i: usize, j: usize) -> f64 {
-        self.values[i * self.n + j]
-    }
-    /// Row i.
-    pub fn row(&self, i: usize) -> &[f64] {
-        &self.values[i * self.n..(i + 1) * self.n]
-    }
-    /// Σ_j F_ij for each row.
-    pub fn row_sums(&self) -> Vec<f64> {
-        (0..self.n).map(|i| self.row(i).iter().sum()).collect()
-    }
-    /// The largest |A_i F_ij − A_j F_ji| / max(A_i F_ij, A_j F_ji) over all pairs.
-    pub fn reciprocity_error(&self) -> f64 {
-        let mut worst: f64 = 0.0;
-        for i in 0..self.n {
-            for j in i + 1..self.n {
-                let a = self.areas[i] * self.get(i, j);
-                let b = self.areas[j] * self.get(j, i);
-                let m = a.abs().max(b.abs());
-                if m > 0.0 {
-                    worst = worst.max((a - b).abs() / m);
-                }
-            }
-        }
-        worst
-    }
-    /// Groups patches: F_IJ = Σ_{i∈I, j∈J} A_i F_ij / A_I, with `group[i]` the group of patch i.
-    pub fn grouped(&self, group: &[u32], groups: usize) -> ViewFactorMatrix {
-        let mut area = vec![0.0; groups];
-        let mut sum = vec![0.0; groups * groups];
-        for i in 0..self.n {
-            let gi = group[i] as usize;
-            area[gi] += self.areas[i];
-            for j in 0..self.n {
-                sum[gi * groups + group[j] as usize] += self.areas[i] * self.get(i, j);
-            }
-        }
-        for gi in 0..groups {
-            for gj in 0..groups {
-                if area[gi] > 0.0 {
-                    sum[gi * groups + gj] /= area[gi];
-                }
-            }
-        }
-        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats }
-    }
-}
 
 /// Key of a pair of polygons up to a common translation.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
@@ -105,7 +36,8 @@ struct PairKey {
 /// What a pair of patches needs.
 enum PairWork {
     Zero,
-    Keyed(PairKey),
+    /// In full view of each other, with the key it shares with its translates where outlines repeat.
+    Unshaded(Option<PairKey>),
     Direct,
 }
 
@@ -117,29 +49,78 @@ pub fn view_factor_matrix(scene: &Scene, patches: &[Patch], params: &AreaParams)
 
 /// [`view_factor_matrix`], reporting to `progress` and stopping when it asks
 /// ([`crate::Error::Cancelled`]). The sampling methods have one stage, a unit a row; the analytic
-/// method three: sorting the pairs (a unit a row), the distinct contour integrals between pairs in
-/// full view, and the pairs something may shade (a unit a pair each).
+/// method one, a unit a pair ([`view_factor_matrix_sparse`] at the default tolerance).
 pub fn view_factor_matrix_with(
     scene: &Scene,
     patches: &[Patch],
     params: &AreaParams,
     progress: &dyn Progress,
 ) -> crate::Result<ViewFactorMatrix> {
-    let n = patches.len();
-    let areas: Vec<f64> = patches.iter().map(|p| p.area).collect();
-    let mut values = vec![0.0; n * n];
-    let stats = match params.method {
-        Method::Analytic => analytic_matrix(scene, patches, params, &mut values, progress)?,
-        _ => {
-            sampled_matrix(scene, patches, params, &mut values, progress)?;
-            MatrixStats::default()
-        }
-    };
-    Ok(ViewFactorMatrix { n, values, areas, stats })
+    match params.method {
+        Method::Analytic => Ok(analytic_blocks(scene, patches, params, &MatrixOptions::default(), progress)?.dense()),
+        _ => sampled_dense(scene, patches, params, progress),
+    }
 }
 
-/// Work items between two looks at `progress`: few enough locks, often enough to stop soon.
-const BATCH: usize = 256;
+/// The matrix as [`SparseViewFactors`], never dense with the analytic method: each pair in full
+/// view by the cheapest treatment within `options.tolerance` ([`super::pair_rule`]), each pair
+/// something may shade by beam clipping (its error estimated by halving the source's
+/// subdivision), the entries at or below `options.threshold` left out as they are found. The
+/// sampling methods compute the dense matrix and keep its entries above the threshold.
+pub fn view_factor_matrix_sparse(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    options: &MatrixOptions,
+    progress: &dyn Progress,
+) -> crate::Result<SparseViewFactors> {
+    options.check()?;
+    match params.method {
+        Method::Analytic => analytic_sparse(scene, patches, params, options, progress),
+        _ => Ok(SparseViewFactors::from_dense(&sampled_dense(scene, patches, params, progress)?, *options)),
+    }
+}
+
+/// About how many bytes [`view_factor_matrix_sparse`] needs at its peak for `patches` with the
+/// analytic method: the pairs that face each other (counted on a sample of pairs) stored once
+/// while they are computed and twice in the result.
+pub fn sparse_matrix_bytes(patches: &[Patch]) -> f64 {
+    let n = patches.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let pairs = (n * (n - 1) / 2) as f64;
+    let facing = |i: usize, j: usize| {
+        let (p, q) = (&patches[i], &patches[j]);
+        let front = |a: &Patch, b: &Patch| a.polygons.iter().flatten().any(|v| b.normal.dot(*v - b.centroid) > 0.0);
+        front(p, q) && front(q, p)
+    };
+    let mut rng = crate::rng::Pcg32::from_key(n as u64);
+    let samples = 20_000.min(n * (n - 1) / 2);
+    let mut seen = 0usize;
+    for _ in 0..samples {
+        let i = rng.next_u32() as usize % n;
+        let mut j = rng.next_u32() as usize % (n - 1);
+        if j >= i {
+            j += 1;
+        }
+        seen += facing(i, j) as usize;
+    }
+    let nonzero = pairs * seen as f64 / samples as f64;
+    nonzero * 36.0 + (CHUNKS * n * 16 + n * 64) as f64
+}
+
+fn sampled_dense(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    progress: &dyn Progress,
+) -> crate::Result<ViewFactorMatrix> {
+    let n = patches.len();
+    let mut values = vec![0.0; n * n];
+    sampled_matrix(scene, patches, params, &mut values, progress)?;
+    Ok(ViewFactorMatrix { n, values, areas: patches.iter().map(|p| p.area).collect(), stats: MatrixStats::default() })
+}
 
 /// Err(Cancelled) when `progress` asks to stop.
 fn go_on(progress: &dyn Progress) -> crate::Result<()> {
@@ -186,21 +167,89 @@ fn sampled_matrix(
     })
 }
 
-/// What the analytic method needs of each patch, precomputed.
-struct PatchInfo {
-    /// Shape id of the single outline, if the patch has one.
-    shape: Option<u32>,
-    /// First corner of the outline, m.
-    origin: DVec3,
+/// Blocks of rows computed apart, each on one thread, in a fixed number whatever the threads so
+/// that every sum is taken in one order.
+const CHUNKS: usize = 8;
+
+/// Shards of the table of shared pairs, each behind its own lock.
+const SHARDS: usize = 64;
+
+/// What one block of rows found: each row's pairs j > i above the threshold (A_i F_ij), and the
+/// sums of the estimated errors and of the pairs left out, on the rows' side and on the columns'.
+struct Block {
+    first: usize,
+    starts: Vec<usize>,
+    cols: Vec<u32>,
+    area_factors: Vec<f64>,
+    row_error: Vec<f64>,
+    row_dropped: Vec<f64>,
+    col_error: Vec<f64>,
+    col_dropped: Vec<f64>,
+    stats: MatrixStats,
 }
 
-fn analytic_matrix(
+/// The pairs of every block of rows, with the patch areas.
+struct Blocks {
+    blocks: Vec<Block>,
+    areas: Vec<f64>,
+}
+
+impl Blocks {
+    fn stats(&self) -> MatrixStats {
+        self.blocks.iter().fold(MatrixStats::default(), |a, b| MatrixStats {
+            pairs_facing_away: a.pairs_facing_away + b.stats.pairs_facing_away,
+            pairs_unshaded: a.pairs_unshaded + b.stats.pairs_unshaded,
+            distinct_contours: a.distinct_contours + b.stats.distinct_contours,
+            rules: a.rules + b.stats.rules,
+            pairs_direct: a.pairs_direct + b.stats.pairs_direct,
+        })
+    }
+
+    /// Calls `f(i, j, A_i F_ij)` for every pair i < j kept, in row order.
+    fn for_each_pair(&self, mut f: impl FnMut(usize, usize, f64)) {
+        for block in &self.blocks {
+            for (r, w) in block.starts.windows(2).enumerate() {
+                for k in w[0]..w[1] {
+                    f(block.first + r, block.cols[k] as usize, block.area_factors[k]);
+                }
+            }
+        }
+    }
+
+    /// The dense matrix.
+    fn dense(&self) -> ViewFactorMatrix {
+        let n = self.areas.len();
+        let mut values = vec![0.0; n * n];
+        let areas = &self.areas;
+        self.for_each_pair(|i, j, a_f| {
+            if areas[i] > 0.0 {
+                values[i * n + j] = a_f / areas[i];
+            }
+            if areas[j] > 0.0 {
+                values[j * n + i] = a_f / areas[j];
+            }
+        });
+        ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats() }
+    }
+}
+
+fn analytic_sparse(
     scene: &Scene,
     patches: &[Patch],
     params: &AreaParams,
-    values: &mut [f64],
+    options: &MatrixOptions,
     progress: &dyn Progress,
-) -> crate::Result<MatrixStats> {
+) -> crate::Result<SparseViewFactors> {
+    Ok(analytic_blocks(scene, patches, params, options, progress)?.sparse(options))
+}
+
+fn analytic_blocks(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    options: &MatrixOptions,
+    progress: &dyn Progress,
+) -> crate::Result<Blocks> {
     let n = patches.len();
     let occluders = Occluders::new(scene);
     let bounds = Aabb::from_points(patches.iter().flat_map(|p| p.triangles.iter().flatten().copied()));
@@ -225,6 +274,20 @@ fn analytic_matrix(
             PatchInfo { shape, origin: poly[0] }
         })
         .collect();
+    // Pairs are shared only where outlines repeat (walls cut into grids); a mesh of outlines all
+    // different (a jittered or organic mesh) has no translates to share.
+    let share = shapes.len() * 4 <= n;
+    // The first patch of each shape: a shared pair is evaluated on these two outlines, the second
+    // moved to the key's offset, so that its value is the key's whichever pair comes first.
+    let mut first_of_shape = vec![usize::MAX; shapes.len()];
+    for (p, inf) in info.iter().enumerate() {
+        if let Some(s) = inf.shape {
+            if first_of_shape[s as usize] == usize::MAX {
+                first_of_shape[s as usize] = p;
+            }
+        }
+    }
+    let rules = PatchRules::new(patches);
     let eps = 1e-12 * size;
 
     // Patches on one plane form a class; when there are few classes (walls cut into grids), the
@@ -259,8 +322,9 @@ fn analytic_matrix(
         (*count, table)
     });
 
-    // What pair i < j needs: nothing (they cannot see each other), a keyed contour, or a direct
-    // evaluation (clipped by each other's planes, several outlines, or possibly shaded).
+    // What pair i < j needs: nothing (they cannot see each other), the treatment of a pair in
+    // full view, or a direct evaluation (clipped by each other's planes, several outlines, or
+    // possibly shaded).
     let classify = |i: usize, j: usize| -> PairWork {
         let (pi, pj) = (&patches[i], &patches[j]);
         let (j_side, i_side) = match (&class_sides, &classes) {
@@ -283,18 +347,55 @@ fn analytic_matrix(
             if !occluders.may_block(&pi.polygons[0], pi.normal, &pj.polygons[0], pj.normal) {
                 // Quantise the difference, not the corners: a difference of grid points is
                 // reproduced to an ulp wherever the pair sits, a rounded corner is not.
-                let offset = quantize(info[j].origin - info[i].origin);
-                return PairWork::Keyed(PairKey { shape_from: si, shape_to: sj, offset });
+                let key = share.then(|| PairKey {
+                    shape_from: si,
+                    shape_to: sj,
+                    offset: quantize(info[j].origin - info[i].origin),
+                });
+                return PairWork::Unshaded(key);
             }
         }
         PairWork::Direct
     };
 
-    // The pairs i < j in a packed upper triangle: row i starts at i n − i (i + 1) / 2.
+    // A pair in full view: (A_i F_ij, its estimated error, whether by contour).
+    let tolerance = options.tolerance;
+    let unshaded = |i: usize, j: usize| -> (f64, f64, bool) {
+        let (pi, pj) = (&patches[i], &patches[j]);
+        if let (Rule::Gauss(m), e) = rules.choose_for(i, j, DVec3::ZERO, tolerance) {
+            let v = rules.area_factor(i, pi.normal, j, pj.normal, DVec3::ZERO, m);
+            return (v, e * v, false);
+        }
+        let v = polygon_area_factor(&pi.polygons[0], &pj.polygons[0]).max(0.0);
+        (v, CONTOUR_ERROR * v, true)
+    };
+    // A shared pair, on the outlines of its shapes' first patches.
+    let keyed = |key: &PairKey| -> (f64, f64, bool) {
+        let (i, j) = (first_of_shape[key.shape_from as usize], first_of_shape[key.shape_to as usize]);
+        let (a, b) = (&patches[i], &patches[j]);
+        let offset = DVec3::new(key.offset[0] as f64, key.offset[1] as f64, key.offset[2] as f64) * step;
+        let shift = a.polygons[0][0] + offset - b.polygons[0][0];
+        if let (Rule::Gauss(m), e) = rules.choose_for(i, j, shift, tolerance) {
+            let v = rules.area_factor(i, a.normal, j, b.normal, shift, m);
+            return (v, e * v, false);
+        }
+        let to: Vec<DVec3> = b.polygons[0].iter().map(|&v| v + shift).collect();
+        let v = polygon_area_factor(&a.polygons[0], &to).max(0.0);
+        (v, CONTOUR_ERROR * v, true)
+    };
+    let shared: Vec<Mutex<FxHashMap<PairKey, (f64, f64)>>> =
+        (0..SHARDS).map(|_| Mutex::new(FxHashMap::default())).collect();
+    let shard_of = |key: &PairKey| {
+        use std::hash::{BuildHasher, Hash, Hasher};
+        let mut h = rustc_hash::FxBuildHasher.build_hasher();
+        key.hash(&mut h);
+        (h.finish() >> 58) as usize % SHARDS
+    };
+
+    // The pairs i < j: row i has n − i − 1. Blocks of rows with about equal numbers of pairs.
     let row_start = |i: usize| i * n - i * (i + 1) / 2;
     let pair_count = row_start(n);
-    // Contiguous blocks of rows with about equal numbers of pairs, one a thread.
-    let blocks = rayon::current_num_threads().max(1);
+    let blocks = CHUNKS.min(n.max(1));
     let mut bounds_rows = vec![0usize];
     for b in 1..blocks {
         let target = pair_count * b / blocks;
@@ -302,158 +403,179 @@ fn analytic_matrix(
         bounds_rows.push(row);
     }
     bounds_rows.push(n);
+    let threshold = options.threshold;
+    let areas: Vec<f64> = patches.iter().map(|p| p.area).collect();
 
-    // Pass 1, per block: classify each pair; give each distinct key a local slot; list direct pairs.
-    progress.stage("sorting pairs (rows)", n as u64);
-    let mut slots = vec![ZERO_SLOT; pair_count];
-    let mut chunks: Vec<&mut [u32]> = Vec::with_capacity(blocks);
-    let mut rest: &mut [u32] = &mut slots;
-    for b in 0..blocks {
-        let len = row_start(bounds_rows[b + 1]) - row_start(bounds_rows[b]);
-        let (head, tail) = rest.split_at_mut(len);
-        chunks.push(head);
-        rest = tail;
-    }
-    struct BlockKeys {
-        local: Vec<(PairKey, (u32, u32))>,
-        direct: Vec<(u32, u32)>,
-        keyed_pairs: usize,
-    }
-    let found: Vec<BlockKeys> = chunks
+    progress.stage("view-factor pairs", pair_count as u64);
+    let found: Vec<Block> = (0..blocks)
         .into_par_iter()
-        .enumerate()
-        .map(|(b, chunk)| -> crate::Result<BlockKeys> {
-            let mut map: FxHashMap<PairKey, u32> = FxHashMap::default();
-            let mut local = Vec::new();
-            let mut direct = Vec::new();
-            let mut keyed_pairs = 0;
-            let first = row_start(bounds_rows[b]);
-            for i in bounds_rows[b]..bounds_rows[b + 1] {
+        .map(|b| -> crate::Result<Block> {
+            let rows = bounds_rows[b]..bounds_rows[b + 1];
+            let mut block = Block {
+                first: rows.start,
+                starts: vec![0],
+                cols: Vec::new(),
+                area_factors: Vec::new(),
+                row_error: vec![0.0; rows.len()],
+                row_dropped: vec![0.0; rows.len()],
+                col_error: vec![0.0; n],
+                col_dropped: vec![0.0; n],
+                stats: MatrixStats::default(),
+            };
+            // The block's own table of shared pairs, in front of the locked one.
+            let mut local: FxHashMap<PairKey, (f64, f64)> = FxHashMap::default();
+            for i in rows.clone() {
                 go_on(progress)?;
+                let r = i - rows.start;
                 for j in i + 1..n {
-                    let at = row_start(i) + (j - i - 1) - first;
-                    chunk[at] = match classify(i, j) {
-                        PairWork::Keyed(k) => {
-                            keyed_pairs += 1;
-                            *map.entry(k).or_insert_with(|| {
-                                local.push((k, (i as u32, j as u32)));
-                                (local.len() - 1) as u32
-                            })
+                    let (a_f, error) = match classify(i, j) {
+                        PairWork::Zero => {
+                            block.stats.pairs_facing_away += 1;
+                            continue;
+                        }
+                        PairWork::Unshaded(key) => {
+                            block.stats.pairs_unshaded += 1;
+                            let evaluated = |stats: &mut MatrixStats, (v, e, contour): (f64, f64, bool)| {
+                                if contour {
+                                    stats.distinct_contours += 1;
+                                } else {
+                                    stats.rules += 1;
+                                }
+                                (v, e)
+                            };
+                            match key {
+                                None => evaluated(&mut block.stats, unshaded(i, j)),
+                                Some(key) => match local.entry(key) {
+                                    std::collections::hash_map::Entry::Occupied(e) => *e.get(),
+                                    std::collections::hash_map::Entry::Vacant(slot) => {
+                                        let shard = &shared[shard_of(&key)];
+                                        let known = shard.lock().expect("no panics under the lock").get(&key).copied();
+                                        let v = known.unwrap_or_else(|| {
+                                            // Another thread may evaluate the key meanwhile: the
+                                            // same value (it is the key's), counted once.
+                                            let (v, e, contour) = keyed(&key);
+                                            let mut table = shard.lock().expect("no panics under the lock");
+                                            if table.insert(key, (v, e)).is_none() {
+                                                evaluated(&mut block.stats, (v, e, contour));
+                                            }
+                                            (v, e)
+                                        });
+                                        *slot.insert(v)
+                                    }
+                                },
+                            }
                         }
                         PairWork::Direct => {
-                            direct.push((i as u32, j as u32));
-                            DIRECT_SLOT
+                            block.stats.pairs_direct += 1;
+                            let pj = &patches[j];
+                            patch_pair_analytic_estimated(
+                                &occluders,
+                                &patches[i],
+                                pj,
+                                &pj.triangle_indices,
+                                params.source_subdivision,
+                            )
                         }
-                        PairWork::Zero => ZERO_SLOT,
                     };
+                    block.row_error[r] += error;
+                    block.col_error[j] += error;
+                    if a_f <= 0.0 {
+                        continue;
+                    }
+                    // Left out when both of its entries are at or below the threshold.
+                    let above = |area: f64| area > 0.0 && a_f / area > threshold;
+                    if above(areas[i]) || above(areas[j]) {
+                        block.cols.push(j as u32);
+                        block.area_factors.push(a_f);
+                    } else {
+                        block.row_dropped[r] += a_f;
+                        block.col_dropped[j] += a_f;
+                    }
                 }
-                progress.advance(1);
+                block.starts.push(block.cols.len());
+                progress.advance((n - i - 1) as u64);
             }
-            Ok(BlockKeys { local, direct, keyed_pairs })
+            Ok(block)
         })
         .collect::<crate::Result<_>>()?;
 
-    // Merge the blocks' keys into global slots.
-    let mut global: FxHashMap<PairKey, u32> = FxHashMap::default();
-    let mut representatives: Vec<(u32, u32)> = Vec::new();
-    let remaps: Vec<Vec<u32>> = found
-        .iter()
-        .map(|block| {
-            block
-                .local
-                .iter()
-                .map(|(k, pair)| {
-                    *global.entry(*k).or_insert_with(|| {
-                        representatives.push(*pair);
-                        (representatives.len() - 1) as u32
-                    })
-                })
-                .collect()
-        })
-        .collect();
+    Ok(Blocks { blocks: found, areas })
+}
 
-    // Pass 2: each distinct key once, and each direct pair.
-    progress.stage("contour integrals (pairs in full view)", representatives.len() as u64);
-    let keyed_values: Vec<f64> = representatives
-        .par_chunks(BATCH)
-        .map(|batch| -> crate::Result<Vec<f64>> {
-            go_on(progress)?;
-            let area_factor = |&(i, j): &(u32, u32)| {
-                polygon_area_factor(&patches[i as usize].polygons[0], &patches[j as usize].polygons[0]).max(0.0)
-            };
-            let values = batch.iter().map(area_factor).collect();
-            progress.advance(batch.len() as u64);
-            Ok(values)
-        })
-        .collect::<crate::Result<Vec<_>>>()?
-        .concat();
-    let direct: Vec<(u32, u32)> = found.iter().flat_map(|b| b.direct.iter().copied()).collect();
-    progress.stage("shaded or clipped pairs", direct.len() as u64);
-    let direct_values: FxHashMap<(u32, u32), f64> = direct
-        .par_iter()
-        .map(|&(i, j)| -> crate::Result<((u32, u32), f64)> {
-            go_on(progress)?;
-            let pj = &patches[j as usize];
-            let a_f = patch_pair_analytic(
-                &occluders,
-                &patches[i as usize],
-                pj,
-                &pj.triangle_indices,
-                params.source_subdivision,
-            );
-            progress.advance(1);
-            Ok(((i, j), a_f))
-        })
-        .collect::<crate::Result<Vec<_>>>()?
-        .into_iter()
-        .collect();
-
-    // Pass 3: A_i F_ij of every pair i < j, packed, block by block.
-    let mut area_factors = vec![0.0f64; pair_count];
-    let mut out_chunks: Vec<&mut [f64]> = Vec::with_capacity(blocks);
-    let mut rest: &mut [f64] = &mut area_factors;
-    for b in 0..blocks {
-        let (head, tail) = rest.split_at_mut(row_start(bounds_rows[b + 1]) - row_start(bounds_rows[b]));
-        out_chunks.push(head);
-        rest = tail;
-    }
-    out_chunks.into_par_iter().enumerate().for_each(|(b, out)| {
-        let first = row_start(bounds_rows[b]);
-        let remap = &remaps[b];
-        for i in bounds_rows[b]..bounds_rows[b + 1] {
-            let row = row_start(i) - first;
-            for j in i + 1..n {
-                let at = row + (j - i - 1);
-                out[at] = match slots[first + at] {
-                    ZERO_SLOT => 0.0,
-                    DIRECT_SLOT => direct_values[&(i as u32, j as u32)],
-                    local => keyed_values[remap[local as usize] as usize],
-                };
+impl Blocks {
+    /// The compressed rows of both halves, the entries at or below the threshold left out.
+    fn sparse(self, options: &MatrixOptions) -> SparseViewFactors {
+        let (n, threshold) = (self.areas.len(), options.threshold);
+        let areas = &self.areas;
+        let keeps = |a_f: f64, area: f64| area > 0.0 && a_f / area > threshold;
+        let mut count = vec![0usize; n];
+        self.for_each_pair(|i, j, a_f| {
+            count[i] += keeps(a_f, areas[i]) as usize;
+            count[j] += keeps(a_f, areas[j]) as usize;
+        });
+        let mut indptr = Vec::with_capacity(n + 1);
+        indptr.push(0usize);
+        for c in &count {
+            indptr.push(indptr.last().copied().unwrap_or(0) + c);
+        }
+        let nnz = indptr[n];
+        let mut indices = vec![0u32; nnz];
+        let mut values = vec![0.0f64; nnz];
+        let mut next: Vec<usize> = indptr[..n].to_vec();
+        // Per row in A_i F units: what it keeps, what it loses to the threshold, its error.
+        let mut kept = vec![0.0f64; n];
+        let mut dropped = vec![0.0f64; n];
+        let mut error = vec![0.0f64; n];
+        // Row i's entries from earlier rows (columns below i) come in row order, then its own
+        // (columns above i), so columns ascend.
+        self.for_each_pair(|i, j, a_f| {
+            for (row, col) in [(i, j), (j, i)] {
+                if keeps(a_f, areas[row]) {
+                    indices[next[row]] = col as u32;
+                    values[next[row]] = a_f / areas[row];
+                    next[row] += 1;
+                    kept[row] += a_f;
+                } else {
+                    dropped[row] += a_f;
+                }
+            }
+        });
+        for block in &self.blocks {
+            for r in 0..block.row_error.len() {
+                dropped[block.first + r] += block.row_dropped[r];
+                error[block.first + r] += block.row_error[r];
             }
         }
-    });
-    // Pass 4: F_ij = A_i F_ij / A_i on both sides of the diagonal (reciprocity by construction).
-    values.par_chunks_mut(n).enumerate().for_each(|(i, row)| {
-        let area = patches[i].area;
-        if area <= 0.0 {
-            return;
+        for block in &self.blocks {
+            for j in 0..n {
+                dropped[j] += block.col_dropped[j];
+                error[j] += block.col_error[j];
+            }
         }
-        for (j, v) in row.iter_mut().enumerate() {
-            let area_factor = match j.cmp(&i) {
-                std::cmp::Ordering::Less => area_factors[row_start(j) + (i - j - 1)],
-                std::cmp::Ordering::Greater => area_factors[row_start(i) + (j - i - 1)],
-                std::cmp::Ordering::Equal => 0.0,
-            };
-            *v = area_factor / area;
+        let per_area =
+            |v: &[f64]| -> Vec<f64> { v.iter().zip(areas).map(|(x, &a)| if a > 0.0 { x / a } else { 0.0 }).collect() };
+        let sums: Vec<f64> = kept.iter().zip(&dropped).map(|(k, d)| k + d).collect();
+        SparseViewFactors {
+            n,
+            row_sums: per_area(&sums),
+            dropped: per_area(&dropped),
+            row_errors: Some(per_area(&error)),
+            stats: self.stats(),
+            areas: self.areas.clone(),
+            indptr,
+            indices,
+            values,
+            options: *options,
         }
-    });
-    let pairs_unshaded = found.iter().map(|b| b.keyed_pairs).sum();
-    Ok(MatrixStats {
-        pairs_facing_away: pair_count - pairs_unshaded - direct.len(),
-        pairs_unshaded,
-        distinct_contours: representatives.len(),
-        pairs_direct: direct.len(),
-    })
+    }
+}
+
+/// What the analytic method needs of each patch, precomputed.
+struct PatchInfo {
+    /// Shape id of the single outline, if the patch has one.
+    shape: Option<u32>,
+    /// First corner of the outline, m.
+    origin: DVec3,
 }
 
 /// Where a set of points lies against a plane: some strictly in front, all weakly in front.
@@ -493,10 +615,6 @@ fn plane_classes(patches: &[Patch], size: f64) -> Option<(usize, Vec<u32>)> {
     Some((ids.len(), class_of))
 }
 
-/// Slot of a pair that contributes nothing.
-const ZERO_SLOT: u32 = u32::MAX;
-/// Slot of a pair evaluated on its own.
-const DIRECT_SLOT: u32 = u32::MAX - 1;
 
 #[cfg(test)]
 mod tests {
@@ -519,7 +637,8 @@ mod tests {
         // adjacent ones.
         assert_eq!(m.stats.pairs_facing_away, 6 * 120);
         assert_eq!(m.stats.pairs_unshaded, 96 * 95 / 2 - 720);
-        assert_eq!(m.stats.distinct_contours, 3 * 49 + 12 * 7 * 16);
+        assert_eq!(m.stats.distinct_contours + m.stats.rules, 3 * 49 + 12 * 7 * 16);
+        assert!(m.stats.rules > 0 && m.stats.distinct_contours > 0, "{:?}", m.stats);
         assert_eq!(m.stats.pairs_direct, 0);
     }
 
@@ -567,10 +686,10 @@ mod tests {
         let analytic = Stages::default();
         let m = view_factor_matrix_with(&scene, &patches, &AreaParams::default(), &analytic).unwrap();
         let seen = analytic.seen.lock().unwrap().clone();
-        assert_eq!(seen.len(), 3, "{seen:?}");
-        assert_eq!(seen[0].1, n);
-        assert_eq!(seen[1].1, m.stats.distinct_contours as u64);
-        assert_eq!(seen[2].1, m.stats.pairs_direct as u64);
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        assert_eq!(seen[0].1, n * (n - 1) / 2);
+        let st = m.stats;
+        assert_eq!(seen[0].1 as usize, st.pairs_facing_away + st.pairs_unshaded + st.pairs_direct);
         assert!(seen.iter().all(|(name, total, done)| total == done && !name.is_empty()), "{seen:?}");
         let sampled = Stages::default();
         let params = AreaParams { method: Method::Hemisphere, ..Default::default() };

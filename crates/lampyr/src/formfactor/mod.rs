@@ -13,12 +13,14 @@ pub mod hemisphere;
 pub mod matrix;
 pub mod methods;
 pub mod occlusion;
+pub mod pair_rule;
 pub mod point;
 pub mod quadrature;
 pub(crate) mod raster;
 #[cfg(test)]
 pub(crate) mod test_scenes;
 pub mod tetrahedron;
+pub mod view_factors;
 
 pub use hemicube::{Hemicube, Weighting};
 pub use hemisphere::Hemisphere;

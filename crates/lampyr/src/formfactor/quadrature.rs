@@ -108,6 +108,47 @@ pub const GAUSS_LEGENDRE_8: [(f64, f64); 8] = {
     ]
 };
 
+/// Most points of [`gauss_legendre_nodes`].
+pub const GAUSS_LEGENDRE_MAX: usize = 16;
+
+/// Gauss–Legendre nodes and weights on [0, 1] with `m` points (1 to [`GAUSS_LEGENDRE_MAX`]),
+/// exact to degree 2m − 1: the roots of P_m by Newton's method from Tricomi's estimate.
+pub fn gauss_legendre_nodes(m: usize) -> &'static [(f64, f64)] {
+    static NODES: OnceLock<Vec<Vec<(f64, f64)>>> = OnceLock::new();
+    let all = NODES.get_or_init(|| {
+        (1..=GAUSS_LEGENDRE_MAX)
+            .map(|m| {
+                let mut nodes: Vec<(f64, f64)> = (1..=m)
+                    .map(|k| {
+                        let mut x = (std::f64::consts::PI * (k as f64 - 0.25) / (m as f64 + 0.5)).cos();
+                        let mut derivative = 1.0;
+                        for _ in 0..100 {
+                            // P_m(x) and P_m'(x) by the three-term recurrence.
+                            let (mut p0, mut p1) = (1.0, x);
+                            for j in 2..=m {
+                                let p2 = ((2 * j - 1) as f64 * x * p1 - (j - 1) as f64 * p0) / j as f64;
+                                p0 = p1;
+                                p1 = p2;
+                            }
+                            derivative = m as f64 * (x * p1 - p0) / (x * x - 1.0);
+                            let step = p1 / derivative;
+                            x -= step;
+                            if step.abs() < 1e-16 {
+                                break;
+                            }
+                        }
+                        let w = 2.0 / ((1.0 - x * x) * derivative * derivative);
+                        (0.5 * (1.0 - x), 0.5 * w)
+                    })
+                    .collect();
+                nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
+                nodes
+            })
+            .collect()
+    });
+    &all[m.clamp(1, GAUSS_LEGENDRE_MAX) - 1]
+}
+
 /// ∫_a^b f(x) dx by 8-point Gauss–Legendre (for smooth integrands).
 pub fn gauss_legendre_8(a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
     let len = b - a;
@@ -142,6 +183,23 @@ mod tests {
         assert!((tanh_sinh(0.0, 1.0, |x| x * x.ln()) + 0.25).abs() < 1e-12);
         let v = tanh_sinh(0.0, 2.0, |x| (2.0 - x).ln());
         assert!((v - (2.0 * 2f64.ln() - 2.0)).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn gauss_legendre_nodes_of_every_order_are_exact_to_their_degree() {
+        for m in 1..=GAUSS_LEGENDRE_MAX {
+            let nodes = gauss_legendre_nodes(m);
+            assert_eq!(nodes.len(), m);
+            for degree in 0..2 * m {
+                let v: f64 = nodes.iter().map(|&(x, w)| w * x.powi(degree as i32)).sum();
+                let exact = 1.0 / (degree + 1) as f64;
+                assert!((v - exact).abs() < 1e-14, "m = {m}, degree {degree}: {v} vs {exact}");
+            }
+        }
+        let eight: Vec<(f64, f64)> = GAUSS_LEGENDRE_8.to_vec();
+        for (a, b) in gauss_legendre_nodes(8).iter().zip(&eight) {
+            assert!((a.0 - b.0).abs() < 1e-15 && (a.1 - b.1).abs() < 1e-15);
+        }
     }
 
     #[test]

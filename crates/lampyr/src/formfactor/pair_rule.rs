@@ -1,0 +1,425 @@
+//! The cheapest treatment of a pair of patches in full view of each other that meets a relative
+//! tolerance: a Gauss product rule over both patches (the double area integral of the kernel
+//! cosθ_i cosθ_j / (π r²)) where they lie far apart for their size, Sparrow's contour integral
+//! ([`super::contour`]) where they do not.
+//!
+//! The kernel is analytic wherever r ≠ 0, so an m-point Gauss–Legendre rule along a patch of
+//! half-size h converges as ρ^(−2m), ρ = t + √(1 + t²), with t = g / h the gap g between the
+//! patches' bounding spheres over the larger radius: the kernel's nearest complex singularity
+//! bounds the Bernstein ellipse in which it is analytic (Trefethen 2008, "Is Gauss quadrature
+//! better than Clenshaw–Curtis?"). The estimate [`estimate`] is that rate with a constant taken
+//! from the worst of many random pairs and a margin; the tests hold it above the true error.
+
+use super::quadrature::gauss_legendre_nodes;
+use crate::geometry::DVec3;
+use crate::patch::Patch;
+
+/// Most Gauss points along each direction of a patch (m² points a quadrilateral, m² a triangle).
+pub const MAX_ORDER: usize = 6;
+
+/// The estimate's constant for each order m (from 1): about 4 times the largest true error over
+/// ρ^(−2m) seen on 1,200 random quadrilaterals and triangles (the tests; 24, 21, 22, 2.4, 0.26 and
+/// 0.05 on quadrilaterals, less on triangles).
+const RATE_CONSTANT: [f64; MAX_ORDER] = [100.0, 90.0, 90.0, 10.0, 1.0, 0.2];
+
+/// The relative rounding error of the rule's sums (the tests see at most 2e-14).
+const ROUNDING: f64 = 1e-13;
+
+/// Gap over size below which the contour integral is always used.
+const NEAR: f64 = 0.25;
+
+/// Relative error estimate of the m-point product rule for a pair with gap over size `t`.
+pub fn estimate(t: f64, m: usize) -> f64 {
+    if t <= 0.0 {
+        return f64::INFINITY;
+    }
+    let rho = t + (1.0 + t * t).sqrt();
+    RATE_CONSTANT[m - 1] * rho.powi(-2 * m as i32) + ROUNDING
+}
+
+/// How one pair is integrated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// The m × m-point product rule on each patch.
+    Gauss(usize),
+    /// The contour integral (exact to rounding).
+    Contour,
+}
+
+/// Relative error taken for the contour integral: its tanh-sinh rule converges to rounding on
+/// the pairs it is used for, those close for their size (the tests see 2e-12 at most; far apart
+/// it loses digits to cancellation, as (distance / size)²).
+pub const CONTOUR_ERROR: f64 = 1e-11;
+
+/// Kernel evaluations that cost as much as one contour integral per pair of edges (about 900 ns
+/// for two quadrilaterals, 16 pairs of edges, against 2 to 3 ns an evaluation): a rule dearer than
+/// the contour integral is never chosen.
+pub const CONTOUR_COST_PER_EDGE_PAIR: f64 = 25.0;
+
+/// Quadrature points of every patch at each order 1..=[`MAX_ORDER`], with bounding spheres.
+pub struct PatchRules {
+    /// Start of (patch, order) in the points: `starts[p * MAX_ORDER + m - 1]`, and one past the end.
+    starts: Vec<u32>,
+    /// The points' coordinates, m, apart (so that the kernel's loop runs on several at once).
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    /// Their weights, m² (each patch's sum to its area).
+    weights: Vec<f64>,
+    centre: Vec<DVec3>,
+    radius: Vec<f64>,
+    /// Edges of each patch's outline.
+    edges: Vec<u32>,
+}
+
+/// Points of a polygon, coordinates apart.
+#[derive(Default)]
+struct Points {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Points {
+    fn push(&mut self, p: DVec3, w: f64) {
+        self.x.push(p.x);
+        self.y.push(p.y);
+        self.z.push(p.z);
+        self.w.push(w);
+    }
+}
+
+impl PatchRules {
+    /// The rules of `patches`; a patch of several outlines gets none (it is never integrated
+    /// this way).
+    pub fn new(patches: &[Patch]) -> PatchRules {
+        let mut starts = Vec::with_capacity(patches.len() * MAX_ORDER + 1);
+        let mut points = Points::default();
+        let mut centre = Vec::with_capacity(patches.len());
+        let mut radius = Vec::with_capacity(patches.len());
+        for p in patches {
+            let outline = &p.polygons[0];
+            let (c, _) = bounding_sphere(outline);
+            centre.push(c);
+            radius.push(p.polygons.iter().flatten().fold(0.0f64, |r, v| r.max((*v - c).length())));
+            for m in 1..=MAX_ORDER {
+                starts.push(points.w.len() as u32);
+                if p.polygons.len() != 1 || !p.planar {
+                    continue;
+                }
+                let mut push = |x: DVec3, w: f64| points.push(x, w);
+                if outline.len() == 4 && convex_quad(outline) {
+                    quad_points(outline, m, &mut push);
+                } else {
+                    for t in &p.triangles {
+                        triangle_points(t, m, &mut push);
+                    }
+                }
+            }
+        }
+        starts.push(points.w.len() as u32);
+        let edges = patches.iter().map(|p| p.polygons[0].len() as u32).collect();
+        PatchRules { starts, x: points.x, y: points.y, z: points.z, weights: points.w, centre, radius, edges }
+    }
+
+    fn range(&self, p: usize, m: usize) -> std::ops::Range<usize> {
+        let k = p * MAX_ORDER + m - 1;
+        self.starts[k] as usize..self.starts[k + 1] as usize
+    }
+
+    /// Whether patch `p` has points (it is one planar outline).
+    pub fn has_points(&self, p: usize) -> bool {
+        !self.range(p, 1).is_empty()
+    }
+
+    /// Gap between the bounding spheres of patches `i` and `j` over the larger radius.
+    pub fn separation(&self, i: usize, j: usize) -> f64 {
+        let gap = (self.centre[j] - self.centre[i]).length() - self.radius[i] - self.radius[j];
+        gap / self.radius[i].max(self.radius[j]).max(f64::MIN_POSITIVE)
+    }
+
+    /// [`choose`] for patches `i` and `j`, `j` moved by `shift`.
+    pub fn choose_for(&self, i: usize, j: usize, shift: DVec3, tolerance: f64) -> (Rule, f64) {
+        if !self.has_points(i) || !self.has_points(j) {
+            return (Rule::Contour, CONTOUR_ERROR);
+        }
+        let points = self.range(i, 1).len() * self.range(j, 1).len();
+        let edges = (self.edges[i] * self.edges[j]) as usize;
+        let gap = (self.centre[j] + shift - self.centre[i]).length() - self.radius[i] - self.radius[j];
+        let t = gap / self.radius[i].max(self.radius[j]).max(f64::MIN_POSITIVE);
+        choose(t, tolerance, points, edges)
+    }
+
+    /// A_i F_ij, m², by the m-point product rule over patches `i` (normal `ni`) and `j` (normal
+    /// `nj`) moved by `shift`, each in front of the other.
+    pub fn area_factor(&self, i: usize, ni: DVec3, j: usize, nj: DVec3, shift: DVec3, m: usize) -> f64 {
+        let (ri, rj) = (self.range(i, m), self.range(j, m));
+        let at = |r: &std::ops::Range<usize>| {
+            [&self.x[r.clone()], &self.y[r.clone()], &self.z[r.clone()], &self.weights[r.clone()]]
+        };
+        kernel_sum(at(&ri), ni, at(&rj), nj, shift)
+    }
+}
+
+/// The cheapest rule for a pair at separation `t` whose estimate is at most `tolerance`, and that
+/// estimate: the product rule of the lowest order that meets it, unless that costs more than the
+/// contour integral. `points` is the product of the two patches' points at order 1, `edges` of
+/// their outlines' edges.
+pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize) -> (Rule, f64) {
+    if t > NEAR {
+        let contour_cost = edges as f64 * CONTOUR_COST_PER_EDGE_PAIR;
+        for m in 1..=MAX_ORDER {
+            let e = estimate(t, m);
+            if e <= tolerance {
+                if (points * m.pow(4)) as f64 <= contour_cost {
+                    return (Rule::Gauss(m), e);
+                }
+                break;
+            }
+        }
+    }
+    (Rule::Contour, CONTOUR_ERROR)
+}
+
+/// Centre (of the corners) and radius of the bounding sphere about it of `outline`, m.
+pub fn bounding_sphere(outline: &[DVec3]) -> (DVec3, f64) {
+    let c = outline.iter().copied().sum::<DVec3>() / outline.len() as f64;
+    (c, outline.iter().fold(0.0f64, |r, v| r.max((*v - c).length())))
+}
+
+/// Gap between the bounding spheres of outlines `p` and `q` over the larger radius.
+pub fn separation_of(p: &[DVec3], q: &[DVec3]) -> f64 {
+    let ((cp, rp), (cq, rq)) = (bounding_sphere(p), bounding_sphere(q));
+    ((cq - cp).length() - rp - rq) / rp.max(rq).max(f64::MIN_POSITIVE)
+}
+
+/// A_i F_ij, m², between two planar convex polygons of 3 or 4 corners, `p` (unit normal `np`) and
+/// `q` (`nq`), each in front of the other, at separation `t`: by the rule [`choose`] gives, `None`
+/// where that is the contour integral or the polygons have more corners. With the estimated error.
+pub fn polygon_area_factor_by_rule(p: &[DVec3], np: DVec3, q: &[DVec3], nq: DVec3, tolerance: f64) -> Option<(f64, f64)> {
+    let points = |poly: &[DVec3], m: usize| -> Option<Points> {
+        let mut out = Points::default();
+        let mut push = |x: DVec3, w: f64| out.push(x, w);
+        match poly.len() {
+            3 => triangle_points(&[poly[0], poly[1], poly[2]], m, &mut push),
+            4 if convex_quad(poly) => quad_points(poly, m, &mut push),
+            _ => return None,
+        }
+        Some(out)
+    };
+    let order_one = |poly: &[DVec3]| if poly.len() == 4 { 1 } else { 3 };
+    let (rule, e) = choose(separation_of(p, q), tolerance, order_one(p) * order_one(q), p.len() * q.len());
+    let Rule::Gauss(m) = rule else { return None };
+    let (a, b) = (points(p, m)?, points(q, m)?);
+    let v = kernel_sum([&a.x, &a.y, &a.z, &a.w], np, [&b.x, &b.y, &b.z, &b.w], nq, DVec3::ZERO);
+    Some((v, e * v))
+}
+
+/// (1/π) Σ_a Σ_b w_a w_b (n_i · r)(−n_j · r) / r⁴, r = y_b − x_a, at least 0, for points x of a
+/// planar patch (normal n_i) and y of another (n_j), coordinates and weights apart. On the planes,
+/// n_i · r = n_i · (y − x_0) depends on y alone and −n_j · r = n_j · (x − y_0) on x alone. The
+/// points y are moved by `shift`.
+fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3, shift: DVec3) -> f64 {
+    thread_local! {
+        static HEIGHTS: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    let ([px, py, pz, pw], [qx, qy, qz, qw]) = (xs, ys);
+    if pw.is_empty() || qw.is_empty() {
+        return 0.0;
+    }
+    // Move the source's points by −shift instead: only differences count.
+    let (x0, y0) = (DVec3::new(px[0], py[0], pz[0]) - shift, DVec3::new(qx[0], qy[0], qz[0]));
+    HEIGHTS.with(|cell| {
+        let mut heights = cell.borrow_mut();
+        heights.clear();
+        // w_b n_i · (y_b − x_0): each target point's weight times its height over the source's plane.
+        heights.extend((0..qw.len()).map(|b| qw[b] * ni.dot(DVec3::new(qx[b], qy[b], qz[b]) - x0)));
+        let mut sum = 0.0;
+        for a in 0..pw.len() {
+            let (ax, ay, az) = (px[a] - shift.x, py[a] - shift.y, pz[a] - shift.z);
+            let height = nj.dot(DVec3::new(ax, ay, az) - y0);
+            let mut inner = 0.0;
+            for b in 0..qw.len() {
+                let (dx, dy, dz) = (qx[b] - ax, qy[b] - ay, qz[b] - az);
+                let r2 = dx * dx + dy * dy + dz * dz;
+                inner += heights[b] / (r2 * r2);
+            }
+            sum += pw[a] * height * inner;
+        }
+        (sum / std::f64::consts::PI).max(0.0)
+    })
+}
+
+/// Whether the planar quadrilateral `q` is strictly convex (its bilinear map does not fold).
+fn convex_quad(q: &[DVec3]) -> bool {
+    let n = crate::geometry::newell_normal(q);
+    (0..4).all(|k| (q[(k + 1) % 4] - q[k]).cross(q[(k + 2) % 4] - q[(k + 1) % 4]).dot(n) > 0.0)
+}
+
+/// The m × m Gauss points of the planar quadrilateral `q` through its bilinear map, with weights
+/// that sum to its area.
+fn quad_points(q: &[DVec3], m: usize, push: &mut impl FnMut(DVec3, f64)) {
+    let nodes = gauss_legendre_nodes(m);
+    for &(s, ws) in nodes {
+        for &(t, wt) in nodes {
+            let x = q[0] * ((1.0 - s) * (1.0 - t)) + q[1] * (s * (1.0 - t)) + q[2] * (s * t) + q[3] * ((1.0 - s) * t);
+            let ds = (q[1] - q[0]) * (1.0 - t) + (q[2] - q[3]) * t;
+            let dt = (q[3] - q[0]) * (1.0 - s) + (q[2] - q[1]) * s;
+            push(x, ws * wt * ds.cross(dt).length());
+        }
+    }
+}
+
+/// The points of triangle `t`: the m × m points of [`quad_points`] on each of the three
+/// quadrilaterals that join a corner, the midpoints of its edges and the centroid. (A collapsed
+/// square would put a quadrilateral's corner at a triangle's corner and lose an order there.)
+fn triangle_points(t: &[DVec3; 3], m: usize, push: &mut impl FnMut(DVec3, f64)) {
+    let centroid = (t[0] + t[1] + t[2]) / 3.0;
+    for k in 0..3 {
+        let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        quad_points(&[a, (a + b) * 0.5, centroid, (a + c) * 0.5], m, push);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formfactor::contour::polygon_area_factor;
+    use crate::geometry::orthonormal_basis;
+    use crate::formfactor::test_scenes::mesh_of;
+    use crate::rng::Pcg32 as Rng;
+
+    fn patch_of(poly: Vec<DVec3>) -> Patch {
+        crate::patch::patches(&mesh_of(&[poly])).remove(0)
+    }
+
+    /// A random convex planar quadrilateral (or triangle) about `c`, facing `n`, of size about `s`.
+    fn random_polygon(rng: &mut Rng, c: DVec3, n: DVec3, s: f64, corners: usize) -> Vec<DVec3> {
+        let (u, v) = orthonormal_basis(n);
+        let aspect = 1.0 + 2.0 * rng.next_f64();
+        let turn = rng.next_f64() * std::f64::consts::TAU;
+        (0..corners)
+            .map(|k| {
+                let a = turn + std::f64::consts::TAU * (k as f64 + 0.3 * (rng.next_f64() - 0.5)) / corners as f64;
+                c + u * (s * aspect * a.cos()) + v * (s * a.sin())
+            })
+            .collect()
+    }
+
+    /// Random pairs of patches, each wholly in front of the other, at separations 0.3 to 30.
+    fn random_pairs(corners: usize) -> Vec<(Patch, Patch)> {
+        let mut rng = Rng::from_key(7 + corners as u64);
+        let mut out = Vec::new();
+        while out.len() < 600 {
+            let dir = DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5).normalize();
+            let distance = 10f64.powf(rng.next_f64() * 2.0 - 0.3);
+            let n1 = (dir + DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 1.6)
+                .normalize();
+            let n2 = (-dir + DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 1.6)
+                .normalize();
+            let p = random_polygon(&mut rng, DVec3::ZERO, n1, 0.5, corners);
+            let size = 0.5 * (0.3 + rng.next_f64());
+            let q = random_polygon(&mut rng, dir * distance, n2, size, corners);
+            let in_front = |a: &[DVec3], o: DVec3, n: DVec3| a.iter().all(|v| n.dot(*v - o) > 1e-9);
+            if in_front(&q, p[0], n1) && in_front(&p, q[0], n2) {
+                out.push((patch_of(p), patch_of(q)));
+            }
+        }
+        out
+    }
+
+    /// A_i F_ij by the 16-point product rule, computed on its own.
+    fn reference_rule(a: &Patch, b: &Patch) -> f64 {
+        let mut xs = Vec::new();
+        let mut ys = Vec::new();
+        for (p, out) in [(a, &mut xs), (b, &mut ys)] {
+            let mut push = |x: DVec3, w: f64| out.push((x, w));
+            if p.polygons[0].len() == 4 {
+                quad_points(&p.polygons[0], 16, &mut push);
+            } else {
+                triangle_points(&p.triangles[0], 16, &mut push);
+            }
+        }
+        let mut sum = 0.0;
+        for &(x, wx) in &xs {
+            for &(y, wy) in &ys {
+                let r = y - x;
+                sum += wx * wy * (a.normal.dot(r) * -b.normal.dot(r)) / r.length_squared().powi(2);
+            }
+        }
+        sum / std::f64::consts::PI
+    }
+
+    #[test]
+    fn the_estimate_bounds_the_true_error_of_every_order() {
+        for corners in [4, 3] {
+            let pairs = random_pairs(corners);
+            let patches: Vec<Patch> = pairs.iter().flat_map(|(a, b)| [a.clone(), b.clone()]).collect();
+            let rules = PatchRules::new(&patches);
+            let mut worst: f64 = 0.0;
+            for k in 0..pairs.len() {
+                let (i, j) = (2 * k, 2 * k + 1);
+                let (a, b) = (&patches[i], &patches[j]);
+                let t = rules.separation(i, j);
+                if t <= NEAR {
+                    continue;
+                }
+                // The contour integral loses digits to cancellation as (distance / size)²: far
+                // off, the 16-point rule is the reference, checked against the contour where both
+                // are good.
+                let contour = polygon_area_factor(&a.polygons[0], &b.polygons[0]);
+                let (exact, accuracy) = if t < 1.5 { (contour, CONTOUR_ERROR) } else { (reference_rule(a, b), 0.0) };
+                if (1.5..4.0).contains(&t) {
+                    let r = reference_rule(a, b);
+                    assert!((r - contour).abs() < CONTOUR_ERROR * contour, "t = {t}: {r} vs {contour}");
+                }
+                for m in 1..=MAX_ORDER {
+                    let value = rules.area_factor(i, a.normal, j, b.normal, DVec3::ZERO, m);
+                    let error = (value - exact).abs() / exact;
+                    let bound = estimate(t, m);
+                    worst = worst.max(error / bound);
+                    assert!(
+                        error <= bound + accuracy,
+                        "{corners} corners, t = {t:.3}, m = {m}: error {error:.3e} above the estimate {bound:.3e}"
+                    );
+                }
+            }
+            // The margin is real: the worst pair uses a good part of it, not a thousandth.
+            assert!(worst > 0.05, "{corners} corners: the estimate is {:.0}× too loose", 1.0 / worst);
+            eprintln!("{corners} corners: worst error / estimate {worst:.3}");
+        }
+    }
+
+    #[test]
+    fn the_weights_sum_to_the_area() {
+        let mut rng = Rng::from_key(3);
+        for corners in [3, 4, 5] {
+            let p = patch_of(random_polygon(&mut rng, DVec3::new(1.0, 2.0, 3.0), DVec3::Y, 0.7, corners));
+            let rules = PatchRules::new(std::slice::from_ref(&p));
+            for m in 1..=MAX_ORDER {
+                let sum: f64 = rules.weights[rules.range(0, m)].iter().sum();
+                assert!((sum - p.area).abs() < 1e-13 * p.area, "{corners} corners, m = {m}: {sum} vs {}", p.area);
+            }
+        }
+    }
+
+    #[test]
+    fn the_rule_chosen_meets_the_tolerance_and_costs_less_than_the_contour() {
+        for tolerance in [1e-3, 1e-6, 1e-9] {
+            for t in [0.1, 0.5, 1.0, 3.0, 10.0, 100.0] {
+                let (rule, e) = choose(t, tolerance, 1, 16);
+                assert!(e <= tolerance, "t = {t}, tol {tolerance}: {rule:?} estimated at {e}");
+                if let Rule::Gauss(m) = rule {
+                    assert!(m == 1 || estimate(t, m - 1) > tolerance, "a cheaper order would do");
+                    assert!((m.pow(4)) as f64 <= 16.0 * CONTOUR_COST_PER_EDGE_PAIR);
+                }
+            }
+        }
+        assert_eq!(choose(0.1, 1e-3, 1, 16).0, Rule::Contour);
+        assert_eq!(choose(1000.0, 1e-3, 1, 16).0, Rule::Gauss(1));
+        // Triangles have three times the points: a rule worth it for quadrilaterals may not be.
+        assert_eq!(choose(4.0, 1e-6, 1, 16).0, Rule::Gauss(4));
+        assert_eq!(choose(4.0, 1e-6, 9, 9).0, Rule::Contour);
+    }
+}
