@@ -26,11 +26,20 @@ use crate::progress::{Progress, Silent};
 use crate::Scene;
 
 /// Key of a pair of polygons up to a common translation.
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 struct PairKey {
     shape_from: u32,
     shape_to: u32,
     offset: [i64; 3],
+}
+
+impl std::hash::Hash for PairKey {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        state.write_u64((self.shape_from as u64) << 32 | self.shape_to as u64);
+        for o in self.offset {
+            state.write_i64(o);
+        }
+    }
 }
 
 /// What a pair of patches needs.
@@ -216,17 +225,43 @@ impl Blocks {
         }
     }
 
-    /// The dense matrix.
+    /// The dense matrix: A_i F_ij of the pairs i < j packed by rows (block by block, in
+    /// parallel), then each row divided by its area on both sides of the diagonal.
     fn dense(&self) -> ViewFactorMatrix {
         let n = self.areas.len();
+        let row_start = |i: usize| i * n - i * (i + 1) / 2;
+        let mut packed = vec![0.0f64; row_start(n)];
+        let mut parts: Vec<(&mut [f64], &Block)> = Vec::with_capacity(self.blocks.len());
+        let mut rest: &mut [f64] = &mut packed;
+        for block in &self.blocks {
+            let end = block.first + block.row_error.len();
+            let (head, tail) = rest.split_at_mut(row_start(end) - row_start(block.first));
+            parts.push((head, block));
+            rest = tail;
+        }
+        parts.into_par_iter().for_each(|(out, block)| {
+            let first = row_start(block.first);
+            for (r, w) in block.starts.windows(2).enumerate() {
+                let i = block.first + r;
+                for k in w[0]..w[1] {
+                    let j = block.cols[k] as usize;
+                    out[row_start(i) - first + (j - i - 1)] = block.area_factors[k];
+                }
+            }
+        });
         let mut values = vec![0.0; n * n];
         let areas = &self.areas;
-        self.for_each_pair(|i, j, a_f| {
-            if areas[i] > 0.0 {
-                values[i * n + j] = a_f / areas[i];
+        values.par_chunks_mut(n.max(1)).enumerate().for_each(|(i, row)| {
+            if areas[i] <= 0.0 {
+                return;
             }
-            if areas[j] > 0.0 {
-                values[j * n + i] = a_f / areas[j];
+            for (j, v) in row.iter_mut().enumerate() {
+                let a_f = match j.cmp(&i) {
+                    std::cmp::Ordering::Less => packed[row_start(j) + (i - j - 1)],
+                    std::cmp::Ordering::Greater => packed[row_start(i) + (j - i - 1)],
+                    std::cmp::Ordering::Equal => 0.0,
+                };
+                *v = a_f / areas[i];
             }
         });
         ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats() }
@@ -423,7 +458,8 @@ fn analytic_blocks(
                 stats: MatrixStats::default(),
             };
             // The block's own table of shared pairs, in front of the locked one.
-            let mut local: FxHashMap<PairKey, (f64, f64)> = FxHashMap::default();
+            let mut local: FxHashMap<PairKey, u32> = FxHashMap::default();
+            let mut local_values: Vec<(f64, f64)> = Vec::new();
             for i in rows.clone() {
                 go_on(progress)?;
                 let r = i - rows.start;
@@ -446,7 +482,7 @@ fn analytic_blocks(
                             match key {
                                 None => evaluated(&mut block.stats, unshaded(i, j)),
                                 Some(key) => match local.entry(key) {
-                                    std::collections::hash_map::Entry::Occupied(e) => *e.get(),
+                                    std::collections::hash_map::Entry::Occupied(e) => local_values[*e.get() as usize],
                                     std::collections::hash_map::Entry::Vacant(slot) => {
                                         let shard = &shared[shard_of(&key)];
                                         let known = shard.lock().expect("no panics under the lock").get(&key).copied();
@@ -460,7 +496,9 @@ fn analytic_blocks(
                                             }
                                             (v, e)
                                         });
-                                        *slot.insert(v)
+                                        slot.insert(local_values.len() as u32);
+                                        local_values.push(v);
+                                        v
                                     }
                                 },
                             }
@@ -621,6 +659,7 @@ mod tests {
     use super::*;
     use crate::formfactor::test_scenes::inward_cube;
     use crate::patch::{patches as patches_of, subdivide};
+    use crate::Mesh;
 
     #[test]
     fn closed_cube_rows_sum_to_one_and_reciprocity_holds() {
@@ -638,8 +677,87 @@ mod tests {
         assert_eq!(m.stats.pairs_facing_away, 6 * 120);
         assert_eq!(m.stats.pairs_unshaded, 96 * 95 / 2 - 720);
         assert_eq!(m.stats.distinct_contours + m.stats.rules, 3 * 49 + 12 * 7 * 16);
-        assert!(m.stats.rules > 0 && m.stats.distinct_contours > 0, "{:?}", m.stats);
         assert_eq!(m.stats.pairs_direct, 0);
+    }
+
+    /// A closed unit cube (about the origin) of `cells` × `cells` quadrilaterals a face facing inward, every vertex
+    /// inside a face moved in its plane by up to a quarter of a cell (as real meshes are: no two
+    /// patches alike).
+    fn jittered_cube(cells: usize) -> Mesh {
+        let mut mesh = crate::primitives::box_mesh(DVec3::ONE, [cells; 3], crate::primitives::Facing::Inward).unwrap();
+        let mut rng = crate::rng::Pcg32::from_key(11);
+        let h = 1.0 / cells as f64;
+        for v in &mut mesh.vertices {
+            // The box spans −½ to ½.
+            let on_side: Vec<bool> = (0..3).map(|k| (v[k].abs() - 0.5).abs() < 1e-12).collect();
+            if on_side.iter().filter(|&&b| b).count() == 1 {
+                for k in 0..3 {
+                    if !on_side[k] {
+                        v[k] += (rng.next_f64() - 0.5) * 0.5 * h;
+                    }
+                }
+            }
+        }
+        mesh
+    }
+
+    #[test]
+    fn each_tolerance_holds_entry_by_entry_and_the_row_estimates_cover_the_rows() {
+        let mesh = jittered_cube(6);
+        let list = patches_of(&mesh);
+        let scene = Scene::new(&[&mesh]);
+        let params = AreaParams::default();
+        let at = |tolerance: f64| {
+            let options = MatrixOptions { tolerance, ..Default::default() };
+            view_factor_matrix_sparse(&scene, &list, &params, &options, &Silent).unwrap()
+        };
+        let reference = at(1e-12);
+        for s in &reference.row_sums {
+            assert!((s - 1.0).abs() < 1e-11, "{s}");
+        }
+        for tolerance in [1e-3, 1e-4, 1e-6, 1e-9] {
+            let m = at(tolerance);
+            assert_eq!(m.indices, reference.indices);
+            let mut worst: f64 = 0.0;
+            for (v, r) in m.values.iter().zip(&reference.values) {
+                worst = worst.max((v - r).abs() / r);
+            }
+            assert!(worst <= tolerance, "tolerance {tolerance}: an entry is off by {worst:.2e}");
+            let errors = m.row_errors.as_ref().unwrap();
+            for i in 0..m.n {
+                let actual = (m.row_sums[i] - reference.row_sums[i]).abs();
+                assert!(actual <= errors[i] + 1e-14, "tolerance {tolerance}, row {i}: {actual:.2e} > {:.2e}", errors[i]);
+                assert!(errors[i] <= tolerance * m.row_sums[i], "row {i}: estimate {:.2e}", errors[i]);
+            }
+            assert!(m.reciprocity_error() < 1e-15, "{}", m.reciprocity_error());
+        }
+        // Looser is cheaper: fewer contour integrals.
+        let loose = at(1e-3).stats;
+        assert!(loose.rules > 0 && loose.distinct_contours * 2 < reference.stats.distinct_contours, "{loose:?}");
+    }
+
+    #[test]
+    fn the_threshold_leaves_out_small_entries_and_says_how_much() {
+        let mesh = jittered_cube(4);
+        let list = patches_of(&mesh);
+        let scene = Scene::new(&[&mesh]);
+        let all = view_factor_matrix_sparse(&scene, &list, &AreaParams::default(), &MatrixOptions::default(), &Silent)
+            .unwrap();
+        let options = MatrixOptions { threshold: 2e-3, ..Default::default() };
+        let some = view_factor_matrix_sparse(&scene, &list, &AreaParams::default(), &options, &Silent).unwrap();
+        assert!(some.nnz() < all.nnz() && some.nnz() > 0);
+        assert!(some.values.iter().all(|&v| v > 2e-3));
+        for i in 0..all.n {
+            let (_, vals) = some.row(i);
+            let kept: f64 = vals.iter().sum();
+            assert!((kept + some.dropped[i] - some.row_sums[i]).abs() < 1e-14);
+            assert!((some.row_sums[i] - all.row_sums[i]).abs() < 1e-14);
+            let (_, full) = all.row(i);
+            let small: f64 = full.iter().filter(|&&v| v <= 2e-3).sum();
+            assert!((some.dropped[i] - small).abs() < 1e-14, "row {i}: {} vs {small}", some.dropped[i]);
+        }
+        let dense = view_factor_matrix(&scene, &list, &AreaParams::default());
+        assert_eq!(all.to_dense().values, dense.values);
     }
 
     #[test]

@@ -221,34 +221,52 @@ pub fn polygon_area_factor_by_rule(p: &[DVec3], np: DVec3, q: &[DVec3], nq: DVec
 /// n_i · r = n_i · (y − x_0) depends on y alone and −n_j · r = n_j · (x − y_0) on x alone. The
 /// points y are moved by `shift`.
 fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3, shift: DVec3) -> f64 {
-    thread_local! {
-        static HEIGHTS: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
-    }
     let ([px, py, pz, pw], [qx, qy, qz, qw]) = (xs, ys);
     if pw.is_empty() || qw.is_empty() {
         return 0.0;
     }
     // Move the source's points by −shift instead: only differences count.
     let (x0, y0) = (DVec3::new(px[0], py[0], pz[0]) - shift, DVec3::new(qx[0], qy[0], qz[0]));
-    HEIGHTS.with(|cell| {
-        let mut heights = cell.borrow_mut();
-        heights.clear();
-        // w_b n_i · (y_b − x_0): each target point's weight times its height over the source's plane.
-        heights.extend((0..qw.len()).map(|b| qw[b] * ni.dot(DVec3::new(qx[b], qy[b], qz[b]) - x0)));
-        let mut sum = 0.0;
-        for a in 0..pw.len() {
-            let (ax, ay, az) = (px[a] - shift.x, py[a] - shift.y, pz[a] - shift.z);
-            let height = nj.dot(DVec3::new(ax, ay, az) - y0);
-            let mut inner = 0.0;
-            for b in 0..qw.len() {
-                let (dx, dy, dz) = (qx[b] - ax, qy[b] - ay, qz[b] - az);
-                let r2 = dx * dx + dy * dy + dz * dz;
-                inner += heights[b] / (r2 * r2);
-            }
-            sum += pw[a] * height * inner;
+    // w_b n_i · (y_b − x_0): each target point's weight times its height over the source's plane.
+    let height_of = |b: usize| qw[b] * ni.dot(DVec3::new(qx[b], qy[b], qz[b]) - x0);
+    let mut on_stack = [0.0f64; 128];
+    let on_heap: Vec<f64>;
+    let heights: &[f64] = if qw.len() <= on_stack.len() {
+        for (b, h) in on_stack[..qw.len()].iter_mut().enumerate() {
+            *h = height_of(b);
         }
-        (sum / std::f64::consts::PI).max(0.0)
-    })
+        &on_stack[..qw.len()]
+    } else {
+        on_heap = (0..qw.len()).map(height_of).collect();
+        &on_heap
+    };
+    let lanes = qw.len() / 4 * 4;
+    let mut sum = 0.0;
+    for a in 0..pw.len() {
+        let (ax, ay, az) = (px[a] - shift.x, py[a] - shift.y, pz[a] - shift.z);
+        let height = nj.dot(DVec3::new(ax, ay, az) - y0);
+        // Four sums side by side, so that the divisions run two or four at a time.
+        let mut inner = [0.0f64; 4];
+        let quads = qx[..lanes]
+            .chunks_exact(4)
+            .zip(qy[..lanes].chunks_exact(4))
+            .zip(qz[..lanes].chunks_exact(4))
+            .zip(heights[..lanes].chunks_exact(4));
+        for (((cx, cy), cz), ch) in quads {
+            for k in 0..4 {
+                let (dx, dy, dz) = (cx[k] - ax, cy[k] - ay, cz[k] - az);
+                let r2 = dx * dx + dy * dy + dz * dz;
+                inner[k] += ch[k] / (r2 * r2);
+            }
+        }
+        for b in lanes..qw.len() {
+            let (dx, dy, dz) = (qx[b] - ax, qy[b] - ay, qz[b] - az);
+            let r2 = dx * dx + dy * dy + dz * dz;
+            inner[0] += heights[b] / (r2 * r2);
+        }
+        sum += pw[a] * height * ((inner[0] + inner[1]) + (inner[2] + inner[3]));
+    }
+    (sum / std::f64::consts::PI).max(0.0)
 }
 
 /// Whether the planar quadrilateral `q` is strictly convex (its bilinear map does not fold).
