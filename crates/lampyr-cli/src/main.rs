@@ -13,6 +13,7 @@ macro_rules! outln {
 }
 pub(crate) use outln;
 
+mod arrays;
 mod commands;
 mod interrupt;
 mod progress;

@@ -9,7 +9,9 @@
 use crate::formfactor::area::AreaParams;
 #[cfg(feature = "gpu")]
 use crate::formfactor::matrix::{patch_of_triangles, MatrixStats};
-use crate::formfactor::matrix::{view_factor_matrix_with, ViewFactorMatrix};
+use crate::formfactor::matrix::{
+    view_factor_matrix_dense, view_factor_matrix_sparse, MatrixOptions, SparseViewFactors, ViewFactorMatrix,
+};
 use crate::formfactor::Method;
 use crate::patch::Patch;
 use crate::progress::Progress;
@@ -62,21 +64,42 @@ pub(crate) fn no_gpu_support() -> Error {
     Error::Device("this build of lampyr has no GPU back end (build it with the cargo feature `gpu`)".into())
 }
 
+/// [`view_factor_matrix_on`] as [`SparseViewFactors`] under `options`: the analytic method
+/// computes it sparse ([`view_factor_matrix_sparse`]), the others dense first.
+pub fn view_factor_matrix_sparse_on(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    options: &MatrixOptions,
+    device: Device,
+    progress: &dyn Progress,
+) -> crate::Result<(SparseViewFactors, Device, Option<String>)> {
+    options.check()?;
+    if params.method == Method::Analytic {
+        let why = (device == Device::Gpu)
+            .then(|| format!("the {} method does not render, so --device gpu changes nothing for it", params.method));
+        return Ok((view_factor_matrix_sparse(scene, patches, params, options, progress)?, Device::Cpu, why));
+    }
+    let (dense, used, why) = view_factor_matrix_on(scene, patches, params, options, device, progress)?;
+    Ok((SparseViewFactors::from_dense(&dense, *options), used, why))
+}
+
 /// [`view_factor_matrix`](crate::formfactor::matrix::view_factor_matrix), its hemicubes or cubic
 /// tetrahedra rendered on `device` where the method is one of those; returns the matrix and the
 /// device that did the work. Asked for the GPU where there is none (no adapter, a build without the
 /// `gpu` feature, a device that cannot take the scene or fails), it computes on the CPU and gives
 /// the reason as the third value; asked for it with a method that does not render, it computes on
-/// the CPU and says so there. Progress goes to `progress` ([`view_factor_matrix_with`]; on the GPU
-/// a unit a row, in batches).
+/// the CPU and says so there. Progress goes to `progress` ([`view_factor_matrix_dense`]; on the
+/// GPU a unit a row, in batches). `options.tolerance` is the analytic method's.
 pub fn view_factor_matrix_on(
     scene: &Scene,
     patches: &[Patch],
     params: &AreaParams,
+    options: &MatrixOptions,
     device: Device,
     progress: &dyn Progress,
 ) -> crate::Result<(ViewFactorMatrix, Device, Option<String>)> {
-    let cpu = || view_factor_matrix_with(scene, patches, params, progress);
+    let cpu = || view_factor_matrix_dense(scene, patches, params, options, progress);
     let rendered = matches!(params.method, Method::Hemicube | Method::PixelCount | Method::CubicTetrahedron);
     if device == Device::Gpu && rendered {
         #[cfg(feature = "gpu")]
@@ -88,7 +111,8 @@ pub fn view_factor_matrix_on(
                 return match gpu_matrix(gpu, scene, patches, params, &mut values, progress) {
                     Ok(()) => {
                         let areas = patches.iter().map(|p| p.area).collect();
-                        Ok((ViewFactorMatrix { n, values, areas, stats: MatrixStats::default() }, Device::Gpu, None))
+                        let stats = MatrixStats::default();
+                        Ok((ViewFactorMatrix { n, values, areas, stats, row_errors: None }, Device::Gpu, None))
                     }
                     Err(crate::Error::Device(e)) => Ok((cpu()?, Device::Cpu, Some(e))),
                     Err(e) => Err(e),
@@ -176,7 +200,8 @@ mod tests {
                 source_subdivision: Some(2),
             };
             let (gpu, device, why) =
-                view_factor_matrix_on(&scene, &patch_list, &params, Device::Gpu, &crate::progress::Silent).unwrap();
+                view_factor_matrix_on(&scene, &patch_list, &params, &Default::default(), Device::Gpu, &crate::progress::Silent)
+                    .unwrap();
             if device != Device::Gpu {
                 assert!(std::env::var_os("LAMPYR_REQUIRE_GPU").is_none(), "LAMPYR_REQUIRE_GPU is set: {why:?}");
                 eprintln!("skipping the GPU matrix: {why:?}");

@@ -236,6 +236,62 @@ pub fn patches(mesh: &Mesh) -> Vec<Patch> {
     out
 }
 
+/// Corners of `patches` on a lattice of a billionth of their extent, with the patches at each.
+fn patches_at_corners(patches: &[Patch]) -> rustc_hash::FxHashMap<[i64; 3], Vec<u32>> {
+    let bounds = crate::geometry::Aabb::from_points(patches.iter().flat_map(|p| p.polygons.iter().flatten().copied()));
+    let step = crate::geometry::length_tolerance(&bounds, 1e-9);
+    let mut at: rustc_hash::FxHashMap<[i64; 3], Vec<u32>> = rustc_hash::FxHashMap::default();
+    for (k, p) in patches.iter().enumerate() {
+        for v in p.polygons.iter().flatten() {
+            let key = [(v.x / step).round() as i64, (v.y / step).round() as i64, (v.z / step).round() as i64];
+            let list = at.entry(key).or_default();
+            if list.last() != Some(&(k as u32)) {
+                list.push(k as u32);
+            }
+        }
+    }
+    at
+}
+
+/// Pairs of patches (i < j) that share a corner without lying in one plane: the pairs whose
+/// view factor the sampling methods get worst (a pixel grid or rays seen edge-on), and the
+/// analytic method exactly.
+pub fn touching_pairs(patches: &[Patch]) -> Vec<(u32, u32)> {
+    let mut pairs = rustc_hash::FxHashSet::default();
+    for list in patches_at_corners(patches).values() {
+        for (x, &a) in list.iter().enumerate() {
+            for &b in &list[x + 1..] {
+                if patches[a as usize].normal.dot(patches[b as usize].normal).abs() < 1.0 - 1e-9 {
+                    pairs.insert((a.min(b), a.max(b)));
+                }
+            }
+        }
+    }
+    let mut out: Vec<(u32, u32)> = pairs.into_iter().collect();
+    out.sort_unstable();
+    out
+}
+
+/// Pairs of patches (i < j) with the same centroid, area and facing (to a billionth of the
+/// scene's extent): a surface given twice, which an enclosure counts twice.
+pub fn duplicate_patches(patches: &[Patch]) -> Vec<(u32, u32)> {
+    let bounds = crate::geometry::Aabb::from_points(patches.iter().flat_map(|p| p.polygons.iter().flatten().copied()));
+    let step = crate::geometry::length_tolerance(&bounds, 1e-9);
+    let mut seen: rustc_hash::FxHashMap<[i64; 7], u32> = rustc_hash::FxHashMap::default();
+    let mut out = Vec::new();
+    for (i, p) in patches.iter().enumerate() {
+        let (c, n) = (p.centroid / step, p.normal * 1e6);
+        let key = [c.x, c.y, c.z, n.x, n.y, n.z, p.area / (step * step) * 1e-9].map(|v| v.round() as i64);
+        match seen.entry(key) {
+            std::collections::hash_map::Entry::Occupied(e) => out.push((*e.get(), i as u32)),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(i as u32);
+            }
+        }
+    }
+    out
+}
+
 fn make_patch(mesh: &Mesh, face: std::ops::Range<usize>, polygons: Vec<Vec<DVec3>>, planar: bool) -> Patch {
     let triangles: Vec<[DVec3; 3]> = face.clone().map(|t| mesh.triangle(t)).collect();
     let mut area = 0.0;

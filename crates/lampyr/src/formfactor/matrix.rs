@@ -9,8 +9,6 @@
 //! evaluation. Pairs that something may shade get beam clipping. Rows are computed in blocks and
 //! kept sparse, the entries at or below a threshold left out as they are found.
 
-use std::sync::Mutex;
-
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
@@ -33,12 +31,12 @@ struct PairKey {
     offset: [i64; 3],
 }
 
+/// One well-mixed word: offsets on the lattice are multiples of a grid's pitch, whose low bits
+/// a simple multiplicative hash leaves alike, and the table's probes would run long.
 impl std::hash::Hash for PairKey {
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        state.write_u64((self.shape_from as u64) << 32 | self.shape_to as u64);
-        for o in self.offset {
-            state.write_i64(o);
-        }
+        let [x, y, z] = self.offset.map(|o| o as u64);
+        state.write_u64(crate::rng::hash_words(&[(self.shape_from as u64) << 32 | self.shape_to as u64, x, y, z]));
     }
 }
 
@@ -65,8 +63,21 @@ pub fn view_factor_matrix_with(
     params: &AreaParams,
     progress: &dyn Progress,
 ) -> crate::Result<ViewFactorMatrix> {
+    view_factor_matrix_dense(scene, patches, params, &MatrixOptions::default(), progress)
+}
+
+/// The dense matrix to `options.tolerance` (the threshold leaves nothing out of a dense matrix),
+/// with the estimated error of each row by the analytic method.
+pub fn view_factor_matrix_dense(
+    scene: &Scene,
+    patches: &[Patch],
+    params: &AreaParams,
+    options: &MatrixOptions,
+    progress: &dyn Progress,
+) -> crate::Result<ViewFactorMatrix> {
+    options.check()?;
     match params.method {
-        Method::Analytic => Ok(analytic_blocks(scene, patches, params, &MatrixOptions::default(), progress)?.dense()),
+        Method::Analytic => Ok(analytic_blocks(scene, patches, params, options, progress)?.dense()),
         _ => sampled_dense(scene, patches, params, progress),
     }
 }
@@ -128,7 +139,8 @@ fn sampled_dense(
     let n = patches.len();
     let mut values = vec![0.0; n * n];
     sampled_matrix(scene, patches, params, &mut values, progress)?;
-    Ok(ViewFactorMatrix { n, values, areas: patches.iter().map(|p| p.area).collect(), stats: MatrixStats::default() })
+    let areas = patches.iter().map(|p| p.area).collect();
+    Ok(ViewFactorMatrix { n, values, areas, stats: MatrixStats::default(), row_errors: None })
 }
 
 /// Err(Cancelled) when `progress` asks to stop.
@@ -180,8 +192,15 @@ fn sampled_matrix(
 /// that every sum is taken in one order.
 const CHUNKS: usize = 8;
 
-/// Shards of the table of shared pairs, each behind its own lock.
-const SHARDS: usize = 64;
+/// Work items between two looks at `progress`: few enough locks, often enough to stop soon.
+const BATCH: usize = 256;
+
+/// Slot of a pair that contributes nothing.
+const ZERO_SLOT: u32 = u32::MAX;
+/// Slot of a pair evaluated on its own by beam clipping.
+const DIRECT_SLOT: u32 = u32::MAX - 1;
+/// Slot of a pair in full view without a key (a patch of several outlines).
+const UNSHADED_SLOT: u32 = u32::MAX - 2;
 
 /// What one block of rows found: each row's pairs j > i above the threshold (A_i F_ij), and the
 /// sums of the estimated errors and of the pairs left out, on the rows' side and on the columns'.
@@ -214,6 +233,20 @@ impl Blocks {
         })
     }
 
+    /// The estimated error of each row in A_i F units, the blocks' sums in block order.
+    fn errors(&self) -> Vec<f64> {
+        let mut error = vec![0.0f64; self.areas.len()];
+        for block in &self.blocks {
+            for (r, e) in block.row_error.iter().enumerate() {
+                error[block.first + r] += e;
+            }
+            for (j, e) in block.col_error.iter().enumerate() {
+                error[j] += e;
+            }
+        }
+        error
+    }
+
     /// Calls `f(i, j, A_i F_ij)` for every pair i < j kept, in row order.
     fn for_each_pair(&self, mut f: impl FnMut(usize, usize, f64)) {
         for block in &self.blocks {
@@ -225,9 +258,9 @@ impl Blocks {
         }
     }
 
-    /// The dense matrix: A_i F_ij of the pairs i < j packed by rows (block by block, in
-    /// parallel), then each row divided by its area on both sides of the diagonal.
-    fn dense(&self) -> ViewFactorMatrix {
+    /// A_i F_ij of the pairs i < j packed by rows (row i from i n − i (i + 1) / 2), block by block
+    /// in parallel.
+    fn packed(&self) -> Vec<f64> {
         let n = self.areas.len();
         let row_start = |i: usize| i * n - i * (i + 1) / 2;
         let mut packed = vec![0.0f64; row_start(n)];
@@ -249,6 +282,15 @@ impl Blocks {
                 }
             }
         });
+        packed
+    }
+
+    /// The dense matrix: [`Blocks::packed`], then each row divided by its area on both sides of
+    /// the diagonal.
+    fn dense(&self) -> ViewFactorMatrix {
+        let n = self.areas.len();
+        let row_start = |i: usize| i * n - i * (i + 1) / 2;
+        let packed = self.packed();
         let mut values = vec![0.0; n * n];
         let areas = &self.areas;
         values.par_chunks_mut(n.max(1)).enumerate().for_each(|(i, row)| {
@@ -264,7 +306,9 @@ impl Blocks {
                 *v = a_f / areas[i];
             }
         });
-        ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats() }
+        let row_errors =
+            self.errors().iter().zip(areas).map(|(e, &a)| if a > 0.0 { e / a } else { 0.0 }).collect();
+        ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats(), row_errors: Some(row_errors) }
     }
 }
 
@@ -312,16 +356,6 @@ fn analytic_blocks(
     // Pairs are shared only where outlines repeat (walls cut into grids); a mesh of outlines all
     // different (a jittered or organic mesh) has no translates to share.
     let share = shapes.len() * 4 <= n;
-    // The first patch of each shape: a shared pair is evaluated on these two outlines, the second
-    // moved to the key's offset, so that its value is the key's whichever pair comes first.
-    let mut first_of_shape = vec![usize::MAX; shapes.len()];
-    for (p, inf) in info.iter().enumerate() {
-        if let Some(s) = inf.shape {
-            if first_of_shape[s as usize] == usize::MAX {
-                first_of_shape[s as usize] = p;
-            }
-        }
-    }
     let rules = PatchRules::new(patches);
     let eps = 1e-12 * size;
 
@@ -404,29 +438,6 @@ fn analytic_blocks(
         let v = polygon_area_factor(&pi.polygons[0], &pj.polygons[0]).max(0.0);
         (v, CONTOUR_ERROR * v, true)
     };
-    // A shared pair, on the outlines of its shapes' first patches.
-    let keyed = |key: &PairKey| -> (f64, f64, bool) {
-        let (i, j) = (first_of_shape[key.shape_from as usize], first_of_shape[key.shape_to as usize]);
-        let (a, b) = (&patches[i], &patches[j]);
-        let offset = DVec3::new(key.offset[0] as f64, key.offset[1] as f64, key.offset[2] as f64) * step;
-        let shift = a.polygons[0][0] + offset - b.polygons[0][0];
-        if let (Rule::Gauss(m), e) = rules.choose_for(i, j, shift, tolerance) {
-            let v = rules.area_factor(i, a.normal, j, b.normal, shift, m);
-            return (v, e * v, false);
-        }
-        let to: Vec<DVec3> = b.polygons[0].iter().map(|&v| v + shift).collect();
-        let v = polygon_area_factor(&a.polygons[0], &to).max(0.0);
-        (v, CONTOUR_ERROR * v, true)
-    };
-    let shared: Vec<Mutex<FxHashMap<PairKey, (f64, f64)>>> =
-        (0..SHARDS).map(|_| Mutex::new(FxHashMap::default())).collect();
-    let shard_of = |key: &PairKey| {
-        use std::hash::{BuildHasher, Hash, Hasher};
-        let mut h = rustc_hash::FxBuildHasher.build_hasher();
-        key.hash(&mut h);
-        (h.finish() >> 58) as usize % SHARDS
-    };
-
     // The pairs i < j: row i has n − i − 1. Blocks of rows with about equal numbers of pairs.
     let row_start = |i: usize| i * n - i * (i + 1) / 2;
     let pair_count = row_start(n);
@@ -440,103 +451,194 @@ fn analytic_blocks(
     bounds_rows.push(n);
     let threshold = options.threshold;
     let areas: Vec<f64> = patches.iter().map(|p| p.area).collect();
+    let new_block = |b: usize| {
+        let rows = bounds_rows[b + 1] - bounds_rows[b];
+        Block {
+            first: bounds_rows[b],
+            starts: vec![0],
+            cols: Vec::new(),
+            area_factors: Vec::new(),
+            row_error: vec![0.0; rows],
+            row_dropped: vec![0.0; rows],
+            col_error: vec![0.0; n],
+            col_dropped: vec![0.0; n],
+            stats: MatrixStats::default(),
+        }
+    };
+    // Records pair (i, j) of the block: A_i F_ij, its estimated error; left out when both its
+    // entries are at or below the threshold.
+    let record = |block: &mut Block, i: usize, j: usize, a_f: f64, error: f64| {
+        let r = i - block.first;
+        block.row_error[r] += error;
+        block.col_error[j] += error;
+        if a_f <= 0.0 {
+            return;
+        }
+        let above = |area: f64| area > 0.0 && a_f / area > threshold;
+        if above(areas[i]) || above(areas[j]) {
+            block.cols.push(j as u32);
+            block.area_factors.push(a_f);
+        } else {
+            block.row_dropped[r] += a_f;
+            block.col_dropped[j] += a_f;
+        }
+    };
+    let direct = |i: usize, j: usize| {
+        let pj = &patches[j];
+        patch_pair_analytic_estimated(&occluders, &patches[i], pj, &pj.triangle_indices, params.source_subdivision)
+    };
+    let count = |stats: &mut MatrixStats, contour: bool| {
+        if contour {
+            stats.distinct_contours += 1;
+        } else {
+            stats.rules += 1;
+        }
+    };
 
-    progress.stage("view-factor pairs", pair_count as u64);
-    let found: Vec<Block> = (0..blocks)
-        .into_par_iter()
-        .map(|b| -> crate::Result<Block> {
-            let rows = bounds_rows[b]..bounds_rows[b + 1];
-            let mut block = Block {
-                first: rows.start,
-                starts: vec![0],
-                cols: Vec::new(),
-                area_factors: Vec::new(),
-                row_error: vec![0.0; rows.len()],
-                row_dropped: vec![0.0; rows.len()],
-                col_error: vec![0.0; n],
-                col_dropped: vec![0.0; n],
-                stats: MatrixStats::default(),
-            };
-            // The block's own table of shared pairs, in front of the locked one.
-            let mut local: FxHashMap<PairKey, u32> = FxHashMap::default();
-            let mut local_values: Vec<(f64, f64)> = Vec::new();
-            for i in rows.clone() {
-                go_on(progress)?;
-                let r = i - rows.start;
-                for j in i + 1..n {
-                    let (a_f, error) = match classify(i, j) {
-                        PairWork::Zero => {
-                            block.stats.pairs_facing_away += 1;
-                            continue;
-                        }
-                        PairWork::Unshaded(key) => {
-                            block.stats.pairs_unshaded += 1;
-                            let evaluated = |stats: &mut MatrixStats, (v, e, contour): (f64, f64, bool)| {
-                                if contour {
-                                    stats.distinct_contours += 1;
-                                } else {
-                                    stats.rules += 1;
-                                }
-                                (v, e)
-                            };
-                            match key {
-                                None => evaluated(&mut block.stats, unshaded(i, j)),
-                                Some(key) => match local.entry(key) {
-                                    std::collections::hash_map::Entry::Occupied(e) => local_values[*e.get() as usize],
-                                    std::collections::hash_map::Entry::Vacant(slot) => {
-                                        let shard = &shared[shard_of(&key)];
-                                        let known = shard.lock().expect("no panics under the lock").get(&key).copied();
-                                        let v = known.unwrap_or_else(|| {
-                                            // Another thread may evaluate the key meanwhile: the
-                                            // same value (it is the key's), counted once.
-                                            let (v, e, contour) = keyed(&key);
-                                            let mut table = shard.lock().expect("no panics under the lock");
-                                            if table.insert(key, (v, e)).is_none() {
-                                                evaluated(&mut block.stats, (v, e, contour));
-                                            }
-                                            (v, e)
-                                        });
-                                        slot.insert(local_values.len() as u32);
-                                        local_values.push(v);
-                                        v
-                                    }
-                                },
+    let found: Vec<Block> = if !share {
+        // Every pair on its own, as it comes.
+        progress.stage("view-factor pairs", pair_count as u64);
+        (0..blocks)
+            .into_par_iter()
+            .map(|b| -> crate::Result<Block> {
+                let mut block = new_block(b);
+                for i in bounds_rows[b]..bounds_rows[b + 1] {
+                    go_on(progress)?;
+                    for j in i + 1..n {
+                        let (a_f, error) = match classify(i, j) {
+                            PairWork::Zero => {
+                                block.stats.pairs_facing_away += 1;
+                                continue;
                             }
-                        }
-                        PairWork::Direct => {
-                            block.stats.pairs_direct += 1;
-                            let pj = &patches[j];
-                            patch_pair_analytic_estimated(
-                                &occluders,
-                                &patches[i],
-                                pj,
-                                &pj.triangle_indices,
-                                params.source_subdivision,
-                            )
-                        }
-                    };
-                    block.row_error[r] += error;
-                    block.col_error[j] += error;
-                    if a_f <= 0.0 {
-                        continue;
+                            PairWork::Unshaded(_) => {
+                                block.stats.pairs_unshaded += 1;
+                                let (v, e, contour) = unshaded(i, j);
+                                count(&mut block.stats, contour);
+                                (v, e)
+                            }
+                            PairWork::Direct => {
+                                block.stats.pairs_direct += 1;
+                                direct(i, j)
+                            }
+                        };
+                        record(&mut block, i, j, a_f, error);
                     }
-                    // Left out when both of its entries are at or below the threshold.
-                    let above = |area: f64| area > 0.0 && a_f / area > threshold;
-                    if above(areas[i]) || above(areas[j]) {
-                        block.cols.push(j as u32);
-                        block.area_factors.push(a_f);
-                    } else {
-                        block.row_dropped[r] += a_f;
-                        block.col_dropped[j] += a_f;
-                    }
+                    block.starts.push(block.cols.len());
+                    progress.advance((n - i - 1) as u64);
                 }
-                block.starts.push(block.cols.len());
-                progress.advance((n - i - 1) as u64);
-            }
-            Ok(block)
-        })
-        .collect::<crate::Result<_>>()?;
-
+                Ok(block)
+            })
+            .collect::<crate::Result<_>>()?
+    } else {
+        // Outlines repeat: pass 1 sorts the pairs and gives each distinct key a slot (the first
+        // pair with the key, in row order, is its representative); pass 2 evaluates each key
+        // once; pass 3 records every pair.
+        progress.stage("sorting pairs (rows)", n as u64);
+        struct Sorted {
+            slots: Vec<u32>,
+            local: Vec<(PairKey, (u32, u32))>,
+        }
+        let sorted: Vec<Sorted> = (0..blocks)
+            .into_par_iter()
+            .map(|b| -> crate::Result<Sorted> {
+                let mut map: FxHashMap<PairKey, u32> = FxHashMap::default();
+                let mut out = Sorted { slots: Vec::new(), local: Vec::new() };
+                for i in bounds_rows[b]..bounds_rows[b + 1] {
+                    go_on(progress)?;
+                    for j in i + 1..n {
+                        out.slots.push(match classify(i, j) {
+                            PairWork::Zero => ZERO_SLOT,
+                            PairWork::Unshaded(Some(key)) => *map.entry(key).or_insert_with(|| {
+                                out.local.push((key, (i as u32, j as u32)));
+                                (out.local.len() - 1) as u32
+                            }),
+                            PairWork::Unshaded(None) => UNSHADED_SLOT,
+                            PairWork::Direct => DIRECT_SLOT,
+                        });
+                    }
+                    progress.advance(1);
+                }
+                Ok(out)
+            })
+            .collect::<crate::Result<_>>()?;
+        let mut global: FxHashMap<PairKey, u32> = FxHashMap::default();
+        let mut representatives: Vec<(u32, u32)> = Vec::new();
+        let remaps: Vec<Vec<u32>> = sorted
+            .iter()
+            .map(|block| {
+                block
+                    .local
+                    .iter()
+                    .map(|(k, pair)| {
+                        *global.entry(*k).or_insert_with(|| {
+                            representatives.push(*pair);
+                            (representatives.len() - 1) as u32
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        drop(global);
+        progress.stage("pairs in full view (distinct)", representatives.len() as u64);
+        let evaluated: Vec<(f64, f64, bool)> = representatives
+            .par_chunks(BATCH)
+            .map(|batch| -> crate::Result<Vec<(f64, f64, bool)>> {
+                go_on(progress)?;
+                let values = batch.iter().map(|&(i, j)| unshaded(i as usize, j as usize)).collect();
+                progress.advance(batch.len() as u64);
+                Ok(values)
+            })
+            .collect::<crate::Result<Vec<_>>>()?
+            .concat();
+        let mut stats = MatrixStats::default();
+        for &(_, _, contour) in &evaluated {
+            count(&mut stats, contour);
+        }
+        progress.stage("shaded or clipped pairs (rows)", n as u64);
+        let mut found: Vec<Block> = sorted
+            .into_par_iter()
+            .enumerate()
+            .map(|(b, sorted)| -> crate::Result<Block> {
+                let mut block = new_block(b);
+                let mut at = 0;
+                for i in bounds_rows[b]..bounds_rows[b + 1] {
+                    go_on(progress)?;
+                    for j in i + 1..n {
+                        let slot = sorted.slots[at];
+                        at += 1;
+                        let (a_f, error) = match slot {
+                            ZERO_SLOT => {
+                                block.stats.pairs_facing_away += 1;
+                                continue;
+                            }
+                            DIRECT_SLOT => {
+                                block.stats.pairs_direct += 1;
+                                direct(i, j)
+                            }
+                            UNSHADED_SLOT => {
+                                block.stats.pairs_unshaded += 1;
+                                let (v, e, contour) = unshaded(i, j);
+                                count(&mut block.stats, contour);
+                                (v, e)
+                            }
+                            local => {
+                                block.stats.pairs_unshaded += 1;
+                                let (v, e, _) = evaluated[remaps[b][local as usize] as usize];
+                                (v, e)
+                            }
+                        };
+                        record(&mut block, i, j, a_f, error);
+                    }
+                    block.starts.push(block.cols.len());
+                    progress.advance(1);
+                }
+                Ok(block)
+            })
+            .collect::<crate::Result<_>>()?;
+        found[0].stats.distinct_contours += stats.distinct_contours;
+        found[0].stats.rules += stats.rules;
+        found
+    };
     Ok(Blocks { blocks: found, areas })
 }
 
@@ -546,48 +648,15 @@ impl Blocks {
         let (n, threshold) = (self.areas.len(), options.threshold);
         let areas = &self.areas;
         let keeps = |a_f: f64, area: f64| area > 0.0 && a_f / area > threshold;
-        let mut count = vec![0usize; n];
-        self.for_each_pair(|i, j, a_f| {
-            count[i] += keeps(a_f, areas[i]) as usize;
-            count[j] += keeps(a_f, areas[j]) as usize;
-        });
-        let mut indptr = Vec::with_capacity(n + 1);
-        indptr.push(0usize);
-        for c in &count {
-            indptr.push(indptr.last().copied().unwrap_or(0) + c);
-        }
-        let nnz = indptr[n];
-        let mut indices = vec![0u32; nnz];
-        let mut values = vec![0.0f64; nnz];
-        let mut next: Vec<usize> = indptr[..n].to_vec();
-        // Per row in A_i F units: what it keeps, what it loses to the threshold, its error.
-        let mut kept = vec![0.0f64; n];
-        let mut dropped = vec![0.0f64; n];
-        let mut error = vec![0.0f64; n];
-        // Row i's entries from earlier rows (columns below i) come in row order, then its own
-        // (columns above i), so columns ascend.
-        self.for_each_pair(|i, j, a_f| {
-            for (row, col) in [(i, j), (j, i)] {
-                if keeps(a_f, areas[row]) {
-                    indices[next[row]] = col as u32;
-                    values[next[row]] = a_f / areas[row];
-                    next[row] += 1;
-                    kept[row] += a_f;
-                } else {
-                    dropped[row] += a_f;
-                }
-            }
-        });
+        // Rows by A_i F_ij: what each keeps, what it loses to the threshold.
+        let (indptr, indices, values, kept, mut dropped) = self.rows_in_order(&keeps);
+        let error = self.errors();
         for block in &self.blocks {
             for r in 0..block.row_error.len() {
                 dropped[block.first + r] += block.row_dropped[r];
-                error[block.first + r] += block.row_error[r];
             }
-        }
-        for block in &self.blocks {
             for j in 0..n {
                 dropped[j] += block.col_dropped[j];
-                error[j] += block.col_error[j];
             }
         }
         let per_area =
@@ -606,7 +675,48 @@ impl Blocks {
             options: *options,
         }
     }
+
+    /// The compressed rows in one pass over the pairs in row order: (indptr, indices, values,
+    /// kept, dropped), the last two in A_i F units.
+    fn rows_in_order(&self, keeps: &impl Fn(f64, f64) -> bool) -> CompressedRows {
+        let n = self.areas.len();
+        let areas = &self.areas;
+        let mut count = vec![0usize; n];
+        self.for_each_pair(|i, j, a_f| {
+            count[i] += keeps(a_f, areas[i]) as usize;
+            count[j] += keeps(a_f, areas[j]) as usize;
+        });
+        let mut indptr = Vec::with_capacity(n + 1);
+        indptr.push(0usize);
+        for c in &count {
+            indptr.push(indptr.last().copied().unwrap_or(0) + c);
+        }
+        let nnz = indptr[n];
+        let mut indices = vec![0u32; nnz];
+        let mut values = vec![0.0f64; nnz];
+        let mut next: Vec<usize> = indptr[..n].to_vec();
+        let mut kept = vec![0.0f64; n];
+        let mut dropped = vec![0.0f64; n];
+        // Row i's entries from earlier rows (columns below i) come in row order, then its own
+        // (columns above i), so columns ascend.
+        self.for_each_pair(|i, j, a_f| {
+            for (row, col) in [(i, j), (j, i)] {
+                if keeps(a_f, areas[row]) {
+                    indices[next[row]] = col as u32;
+                    values[next[row]] = a_f / areas[row];
+                    next[row] += 1;
+                    kept[row] += a_f;
+                } else {
+                    dropped[row] += a_f;
+                }
+            }
+        });
+        (indptr, indices, values, kept, dropped)
+    }
 }
+
+/// Compressed rows: indptr, indices, values, and per row the A_i F kept and left out.
+type CompressedRows = (Vec<usize>, Vec<u32>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// What the analytic method needs of each patch, precomputed.
 struct PatchInfo {

@@ -13,6 +13,8 @@ pub struct ViewFactorMatrix {
     pub areas: Vec<f64>,
     /// How the pairs were computed.
     pub stats: MatrixStats,
+    /// Estimated error of each row's sum (see [`SparseViewFactors::row_errors`]).
+    pub row_errors: Option<Vec<f64>>,
 }
 
 /// How the pairs of a matrix were computed.
@@ -128,10 +130,10 @@ impl SparseViewFactors {
                 values[i * n + j as usize] = v;
             }
         }
-        ViewFactorMatrix { n, values, areas: self.areas.clone(), stats: self.stats }
+        ViewFactorMatrix { n, values, areas: self.areas.clone(), stats: self.stats, row_errors: self.row_errors.clone() }
     }
 
-    /// The sparse form of `dense` under `options.threshold`, without error estimates.
+    /// The sparse form of `dense` under `options.threshold`, with its error estimates.
     pub fn from_dense(dense: &ViewFactorMatrix, options: MatrixOptions) -> SparseViewFactors {
         let n = dense.n;
         let mut out = SparseViewFactors {
@@ -142,7 +144,7 @@ impl SparseViewFactors {
             values: Vec::new(),
             row_sums: Vec::with_capacity(n),
             dropped: Vec::with_capacity(n),
-            row_errors: None,
+            row_errors: dense.row_errors.clone(),
             stats: dense.stats,
             options,
         };
@@ -185,7 +187,7 @@ impl SparseViewFactors {
                 }
             }
         }
-        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats }
+        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats, row_errors: None }
     }
 
     /// The largest |A_i F_ij − A_j F_ji| / max(A_i F_ij, A_j F_ji) over the stored pairs.
@@ -253,7 +255,7 @@ impl ViewFactorMatrix {
                 }
             }
         }
-        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats }
+        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats, row_errors: None }
     }
 }
 
@@ -262,7 +264,7 @@ mod tests {
     use super::*;
 
     fn dense(n: usize, values: Vec<f64>) -> ViewFactorMatrix {
-        ViewFactorMatrix { n, values, areas: vec![1.0; n], stats: MatrixStats::default() }
+        ViewFactorMatrix { n, values, areas: vec![1.0; n], stats: MatrixStats::default(), row_errors: None }
     }
 
     #[test]
