@@ -24,20 +24,11 @@ use crate::progress::{Progress, Silent};
 use crate::Scene;
 
 /// Key of a pair of polygons up to a common translation.
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
 struct PairKey {
     shape_from: u32,
     shape_to: u32,
     offset: [i64; 3],
-}
-
-/// One well-mixed word: offsets on the lattice are multiples of a grid's pitch, whose low bits
-/// a simple multiplicative hash leaves alike, and the table's probes would run long.
-impl std::hash::Hash for PairKey {
-    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        let [x, y, z] = self.offset.map(|o| o as u64);
-        state.write_u64(crate::rng::hash_words(&[(self.shape_from as u64) << 32 | self.shape_to as u64, x, y, z]));
-    }
 }
 
 /// What a pair of patches needs.
@@ -77,7 +68,7 @@ pub fn view_factor_matrix_dense(
 ) -> crate::Result<ViewFactorMatrix> {
     options.check()?;
     match params.method {
-        Method::Analytic => Ok(analytic_blocks(scene, patches, params, options, progress)?.dense()),
+        Method::Analytic => Ok(analytic_blocks(scene, patches, params, options, true, progress)?.dense()),
         _ => sampled_dense(scene, patches, params, progress),
     }
 }
@@ -219,6 +210,9 @@ struct Block {
 /// The pairs of every block of rows, with the patch areas.
 struct Blocks {
     blocks: Vec<Block>,
+    /// A_i F_ij of the pairs i < j packed by rows (row i from i n − i (i + 1) / 2), for a dense
+    /// result (empty otherwise: the blocks' lists hold the pairs).
+    packed: Vec<f64>,
     areas: Vec<f64>,
 }
 
@@ -258,39 +252,12 @@ impl Blocks {
         }
     }
 
-    /// A_i F_ij of the pairs i < j packed by rows (row i from i n − i (i + 1) / 2), block by block
-    /// in parallel.
-    fn packed(&self) -> Vec<f64> {
-        let n = self.areas.len();
-        let row_start = |i: usize| i * n - i * (i + 1) / 2;
-        let mut packed = vec![0.0f64; row_start(n)];
-        let mut parts: Vec<(&mut [f64], &Block)> = Vec::with_capacity(self.blocks.len());
-        let mut rest: &mut [f64] = &mut packed;
-        for block in &self.blocks {
-            let end = block.first + block.row_error.len();
-            let (head, tail) = rest.split_at_mut(row_start(end) - row_start(block.first));
-            parts.push((head, block));
-            rest = tail;
-        }
-        parts.into_par_iter().for_each(|(out, block)| {
-            let first = row_start(block.first);
-            for (r, w) in block.starts.windows(2).enumerate() {
-                let i = block.first + r;
-                for k in w[0]..w[1] {
-                    let j = block.cols[k] as usize;
-                    out[row_start(i) - first + (j - i - 1)] = block.area_factors[k];
-                }
-            }
-        });
-        packed
-    }
-
-    /// The dense matrix: [`Blocks::packed`], then each row divided by its area on both sides of
-    /// the diagonal.
+    /// The dense matrix: the packed pairs divided by each row's area on both sides of the
+    /// diagonal.
     fn dense(&self) -> ViewFactorMatrix {
         let n = self.areas.len();
         let row_start = |i: usize| i * n - i * (i + 1) / 2;
-        let packed = self.packed();
+        let packed = &self.packed;
         let mut values = vec![0.0; n * n];
         let areas = &self.areas;
         values.par_chunks_mut(n.max(1)).enumerate().for_each(|(i, row)| {
@@ -319,7 +286,7 @@ fn analytic_sparse(
     options: &MatrixOptions,
     progress: &dyn Progress,
 ) -> crate::Result<SparseViewFactors> {
-    Ok(analytic_blocks(scene, patches, params, options, progress)?.sparse(options))
+    Ok(analytic_blocks(scene, patches, params, options, false, progress)?.sparse(options))
 }
 
 fn analytic_blocks(
@@ -327,6 +294,7 @@ fn analytic_blocks(
     patches: &[Patch],
     params: &AreaParams,
     options: &MatrixOptions,
+    dense: bool,
     progress: &dyn Progress,
 ) -> crate::Result<Blocks> {
     let n = patches.len();
@@ -467,11 +435,17 @@ fn analytic_blocks(
     };
     // Records pair (i, j) of the block: A_i F_ij, its estimated error; left out when both its
     // entries are at or below the threshold.
-    let record = |block: &mut Block, i: usize, j: usize, a_f: f64, error: f64| {
+    // For a dense result, A_i F_ij goes to the block's part of one packed upper triangle instead
+    // of the block's lists.
+    let record = |block: &mut Block, packed: &mut [f64], i: usize, j: usize, a_f: f64, error: f64| {
         let r = i - block.first;
         block.row_error[r] += error;
         block.col_error[j] += error;
         if a_f <= 0.0 {
+            return;
+        }
+        if dense {
+            packed[row_start(i) - row_start(block.first) + (j - i - 1)] = a_f;
             return;
         }
         let above = |area: f64| area > 0.0 && a_f / area > threshold;
@@ -495,12 +469,23 @@ fn analytic_blocks(
         }
     };
 
+    // The packed upper triangle of a dense result, cut into the blocks' parts.
+    let mut packed = vec![0.0f64; if dense { pair_count } else { 0 }];
+    let mut parts: Vec<&mut [f64]> = Vec::with_capacity(blocks);
+    let mut rest: &mut [f64] = &mut packed;
+    for b in 0..blocks {
+        let len = if dense { row_start(bounds_rows[b + 1]) - row_start(bounds_rows[b]) } else { 0 };
+        let (head, tail) = rest.split_at_mut(len);
+        parts.push(head);
+        rest = tail;
+    }
     let found: Vec<Block> = if !share {
         // Every pair on its own, as it comes.
         progress.stage("view-factor pairs", pair_count as u64);
-        (0..blocks)
+        parts
             .into_par_iter()
-            .map(|b| -> crate::Result<Block> {
+            .enumerate()
+            .map(|(b, part)| -> crate::Result<Block> {
                 let mut block = new_block(b);
                 for i in bounds_rows[b]..bounds_rows[b + 1] {
                     go_on(progress)?;
@@ -521,7 +506,7 @@ fn analytic_blocks(
                                 direct(i, j)
                             }
                         };
-                        record(&mut block, i, j, a_f, error);
+                        record(&mut block, part, i, j, a_f, error);
                     }
                     block.starts.push(block.cols.len());
                     progress.advance((n - i - 1) as u64);
@@ -533,17 +518,28 @@ fn analytic_blocks(
         // Outlines repeat: pass 1 sorts the pairs and gives each distinct key a slot (the first
         // pair with the key, in row order, is its representative); pass 2 evaluates each key
         // once; pass 3 records every pair.
+        // Pass 1 runs in one block a thread (each block's keys are merged one after the other:
+        // fewer blocks, fewer merges); the representatives are the first pairs in row order
+        // whatever the blocks.
+        let threads = rayon::current_num_threads().clamp(1, n.max(1));
+        let mut sort_rows = vec![0usize];
+        for b in 1..threads {
+            let target = pair_count * b / threads;
+            let row = (sort_rows[b - 1]..n).find(|&i| row_start(i) >= target).unwrap_or(n);
+            sort_rows.push(row);
+        }
+        sort_rows.push(n);
         progress.stage("sorting pairs (rows)", n as u64);
         struct Sorted {
             slots: Vec<u32>,
             local: Vec<(PairKey, (u32, u32))>,
         }
-        let sorted: Vec<Sorted> = (0..blocks)
+        let sorted: Vec<Sorted> = (0..threads)
             .into_par_iter()
             .map(|b| -> crate::Result<Sorted> {
                 let mut map: FxHashMap<PairKey, u32> = FxHashMap::default();
-                let mut out = Sorted { slots: Vec::new(), local: Vec::new() };
-                for i in bounds_rows[b]..bounds_rows[b + 1] {
+                let mut out = Sorted { slots: Vec::with_capacity(row_start(sort_rows[b + 1]) - row_start(sort_rows[b])), local: Vec::new() };
+                for i in sort_rows[b]..sort_rows[b + 1] {
                     go_on(progress)?;
                     for j in i + 1..n {
                         out.slots.push(match classify(i, j) {
@@ -595,17 +591,19 @@ fn analytic_blocks(
             count(&mut stats, contour);
         }
         progress.stage("shaded or clipped pairs (rows)", n as u64);
-        let mut found: Vec<Block> = sorted
+        let mut found: Vec<Block> = parts
             .into_par_iter()
             .enumerate()
-            .map(|(b, sorted)| -> crate::Result<Block> {
+            .map(|(b, part)| -> crate::Result<Block> {
                 let mut block = new_block(b);
-                let mut at = 0;
                 for i in bounds_rows[b]..bounds_rows[b + 1] {
                     go_on(progress)?;
+                    // The sorting block of row i, and where its pairs start there.
+                    let s = sort_rows.partition_point(|&r| r <= i) - 1;
+                    let first = row_start(i) - row_start(sort_rows[s]);
+                    let slots = &sorted[s].slots[first..first + (n - i - 1)];
                     for j in i + 1..n {
-                        let slot = sorted.slots[at];
-                        at += 1;
+                        let slot = slots[j - i - 1];
                         let (a_f, error) = match slot {
                             ZERO_SLOT => {
                                 block.stats.pairs_facing_away += 1;
@@ -623,11 +621,11 @@ fn analytic_blocks(
                             }
                             local => {
                                 block.stats.pairs_unshaded += 1;
-                                let (v, e, _) = evaluated[remaps[b][local as usize] as usize];
+                                let (v, e, _) = evaluated[remaps[s][local as usize] as usize];
                                 (v, e)
                             }
                         };
-                        record(&mut block, i, j, a_f, error);
+                        record(&mut block, part, i, j, a_f, error);
                     }
                     block.starts.push(block.cols.len());
                     progress.advance(1);
@@ -639,7 +637,7 @@ fn analytic_blocks(
         found[0].stats.rules += stats.rules;
         found
     };
-    Ok(Blocks { blocks: found, areas })
+    Ok(Blocks { blocks: found, areas, packed })
 }
 
 impl Blocks {
