@@ -497,20 +497,76 @@ fn a_sparse_matrix_keeps_the_entries_above_its_threshold_and_says_what_each_row_
     }
     // The rows: sum 1 in a closed cube, no sky, and what was left out is the rest of the dense row.
     let rows = std::fs::read_to_string(dir.path().join("f_rows.csv")).unwrap();
-    assert!(rows.starts_with("index,surface,area_m2,row_sum,sky_view_factor,dropped\n"));
+    assert!(rows.starts_with("index,surface,area_m2,row_sum,sky_view_factor,dropped,estimated_error\n"));
     for (i, line) in rows.lines().skip(1).enumerate() {
         let v: Vec<f64> = line.split(',').skip(2).map(|v| v.parse().unwrap()).collect();
         let dropped: f64 = f[i].iter().filter(|&&x| x <= 0.05).sum();
         assert!((v[1] - 1.0).abs() < 1e-9 && v[2] < 1e-9 && (v[3] - dropped).abs() < 1e-12, "{line}");
+        assert!(v[4] > 0.0 && v[4] <= 1e-9, "the estimated error: {line}");
     }
     // Bad thresholds, and a threshold for a dense file.
     for (threshold, file, says) in [
         ("1.5", "g.mtx", "--threshold 1.5 must lie in [0, 1)"),
         ("-0.1", "g.mtx", "--threshold -0.1 must lie in [0, 1)"),
-        ("0.1", "g.csv", "--threshold leaves entries out of a sparse matrix: write a .mtx file"),
+        ("0.1", "g.csv", "--threshold leaves entries out of a sparse matrix: write a .mtx or .npz file"),
     ] {
         let file = dir.path().join(file);
         let out = lampyr(&["view-factor-matrix", cube, "--threshold", threshold, "-o", file.to_str().unwrap()]);
         assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains(says), "{threshold} {file:?}");
     }
+}
+
+#[test]
+fn matrix_options_out_of_range_say_which_and_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let cube = inward_cube(dir.path());
+    let cube = cube.to_str().unwrap();
+    let out_file = dir.path().join("f.npz");
+    let out_file = out_file.to_str().unwrap();
+    for (extra, says) in [
+        (vec!["--tolerance", "0"], "the matrix tolerance is a relative error in (0, 1)"),
+        (vec!["--tolerance", "1"], "the matrix tolerance is a relative error in (0, 1)"),
+        (vec!["--tolerance", "1e-6", "-m", "hemicube"], "--tolerance sets the analytic method's error"),
+        (vec!["--emissivity", "1.5"], "--emissivity 1.5 must lie in (0, 1]"),
+        (vec!["--emissivity", "floor=0.5"], "no surface is named floor (the surfaces: cube:"),
+        (vec!["--sky", "dome"], "--sky dome: no surface is named dome"),
+        (vec!["--memory-limit", "1e-9"], "above --memory-limit"),
+    ] {
+        let mut args = vec!["view-factor-matrix", cube, "-o", out_file];
+        args.extend(extra.iter().copied());
+        let out = lampyr(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(says), "{extra:?}: {err}");
+    }
+}
+
+#[test]
+fn a_sky_dome_gives_the_sky_view_factor_and_the_hemicube_is_fenced_where_patches_touch() {
+    // A floor under a dome of four walls and a roof (one open box, the top its own object):
+    // the sky view factor of the floor is its F to the roof, and 1 − the rest when no dome is named.
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("court.obj");
+    std::fs::write(
+        &obj,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+         o floor\nf 1 2 3 4\no walls\nf 1 5 6 2\nf 2 6 7 3\nf 3 7 8 4\nf 4 8 5 1\no roof\nf 5 8 7 6\n",
+    )
+    .unwrap();
+    let (o, mtx) = (obj.to_str().unwrap(), dir.path().join("f.mtx"));
+    let run = |extra: &[&str]| {
+        let mut args = vec!["view-factor-matrix", o, "-o", mtx.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let out = lampyr(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let rows = std::fs::read_to_string(dir.path().join("f_rows.csv")).unwrap();
+        let floor: Vec<String> = rows.lines().nth(1).unwrap().split(',').map(String::from).collect();
+        (floor[4].parse::<f64>().unwrap(), floor[3].parse::<f64>().unwrap(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    // Unit cube: floor to roof 0.199825 (Howell C-11).
+    let (sky, sum, _) = run(&["--sky", "roof"]);
+    assert!((sky - 0.199_825).abs() < 1e-6 && (sum - 1.0).abs() < 1e-9, "{sky} {sum}");
+    let (open, _, _) = run(&[]);
+    assert!(open < 1e-9, "closed: {open}");
+    let (_, _, err) = run(&["-m", "hemicube", "--resolution", "16"]);
+    assert!(err.contains("pairs of patches meet at an edge or a corner at an angle") && err.contains("--method analytic"), "{err}");
 }

@@ -8,7 +8,9 @@ use crate::arrays::points_and_normals;
 use crate::errors;
 use crate::mesh::PyMesh;
 use lampyr::formfactor::area::{view_factor as engine_view_factor, AreaParams};
-use lampyr::formfactor::matrix::view_factor_matrix as engine_matrix;
+use lampyr::formfactor::matrix::{
+    view_factor_matrix_dense, view_factor_matrix_sparse as engine_sparse, MatrixOptions, DEFAULT_TOLERANCE,
+};
 use lampyr::formfactor::{point_view_factors, Method, PointMethodParams};
 use lampyr::patch::{patches, subdivide};
 use lampyr::{Mesh, Scene};
@@ -103,10 +105,32 @@ fn point_form_factors<'py>(
 /// F (n, n) and the patch areas (n,), m².
 type MatrixAndAreas<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
 
+/// The patches of `meshes` (each face one patch, or cut to `patch_size` m), with their scene.
+fn matrix_patches(meshes: &[PyRef<'_, PyMesh>], patch_size: Option<f64>) -> lampyr::Result<(Mesh, Vec<lampyr::patch::Patch>)> {
+    let mut all = Mesh::default();
+    for m in meshes {
+        all.append(&m.inner);
+    }
+    let mesh = match patch_size {
+        Some(s) => subdivide(&all, s)?,
+        None => all,
+    };
+    let list = patches(&mesh);
+    Ok((mesh, list))
+}
+
+fn matrix_options(py: Python<'_>, tolerance: f64, threshold: f64) -> PyResult<MatrixOptions> {
+    let options = MatrixOptions { tolerance, threshold };
+    options.check().map_err(|e| errors::to_py(py, e))?;
+    Ok(options)
+}
+
 /// The view-factor matrix between the patches of `meshes` (each face one patch, or cut to
 /// `patch_size` m): returns (F, areas) with F[i, j] from patch i to patch j and areas in m².
+/// `tolerance` is the analytic method's relative error per entry.
 #[pyfunction]
-#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0))]
+#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0, tolerance = DEFAULT_TOLERANCE))]
+#[allow(clippy::too_many_arguments)]
 fn view_factor_matrix<'py>(
     py: Python<'py>,
     meshes: Vec<PyRef<'py, PyMesh>>,
@@ -115,23 +139,61 @@ fn view_factor_matrix<'py>(
     resolution: usize,
     samples: usize,
     seed: u64,
+    tolerance: f64,
 ) -> PyResult<MatrixAndAreas<'py>> {
     let p = params(py, method, resolution, samples, seed, None)?;
-    let mut all = Mesh::default();
-    for m in &meshes {
-        all.append(&m.inner);
-    }
+    let options = matrix_options(py, tolerance, 0.0)?;
+    let (mesh, list) = matrix_patches(&meshes, patch_size).map_err(|e| errors::to_py(py, e))?;
     let m = errors::detached(py, || {
-        let mesh = match patch_size {
-            Some(s) => subdivide(&all, s)?,
-            None => all,
-        };
-        let list = patches(&mesh);
         let scene = Scene::new(&[&mesh]);
-        Ok(engine_matrix(&scene, &list, &p))
+        view_factor_matrix_dense(&scene, &list, &p, &options, &lampyr::progress::Silent)
     })?;
     let f = PyArray1::from_vec(py, m.values).reshape([m.n, m.n]).expect("n×n");
     Ok((f, PyArray1::from_vec(py, m.areas)))
+}
+
+/// The matrix kept sparse: a dict of numpy arrays `data`, `indices`, `indptr` (scipy's CSR
+/// layout), `areas`, `row_sums`, `dropped` (what `threshold` left out of each row),
+/// `estimated_error` (NaN for the sampling methods), and `n` and `stats`.
+#[pyfunction]
+#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0, tolerance = DEFAULT_TOLERANCE, threshold = 0.0))]
+#[allow(clippy::too_many_arguments)]
+fn view_factor_matrix_sparse<'py>(
+    py: Python<'py>,
+    meshes: Vec<PyRef<'py, PyMesh>>,
+    patch_size: Option<f64>,
+    method: &str,
+    resolution: usize,
+    samples: usize,
+    seed: u64,
+    tolerance: f64,
+    threshold: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params(py, method, resolution, samples, seed, None)?;
+    let options = matrix_options(py, tolerance, threshold)?;
+    let (mesh, list) = matrix_patches(&meshes, patch_size).map_err(|e| errors::to_py(py, e))?;
+    let m = errors::detached(py, || {
+        let scene = Scene::new(&[&mesh]);
+        engine_sparse(&scene, &list, &p, &options, &lampyr::progress::Silent)
+    })?;
+    let d = PyDict::new(py);
+    d.set_item("n", m.n)?;
+    d.set_item("indptr", PyArray1::from_vec(py, m.indptr.iter().map(|&k| k as i64).collect()))?;
+    d.set_item("indices", PyArray1::from_vec(py, m.indices.iter().map(|&j| j as i32).collect()))?;
+    d.set_item("data", PyArray1::from_vec(py, m.values))?;
+    d.set_item("areas", PyArray1::from_vec(py, m.areas))?;
+    d.set_item("row_sums", PyArray1::from_vec(py, m.row_sums))?;
+    d.set_item("dropped", PyArray1::from_vec(py, m.dropped))?;
+    let errors = m.row_errors.unwrap_or_else(|| vec![f64::NAN; m.n]);
+    d.set_item("estimated_error", PyArray1::from_vec(py, errors))?;
+    let stats = PyDict::new(py);
+    stats.set_item("pairs_facing_away", m.stats.pairs_facing_away)?;
+    stats.set_item("pairs_unshaded", m.stats.pairs_unshaded)?;
+    stats.set_item("contour_integrals", m.stats.distinct_contours)?;
+    stats.set_item("gauss_rules", m.stats.rules)?;
+    stats.set_item("pairs_shaded_or_clipped", m.stats.pairs_direct)?;
+    d.set_item("stats", stats)?;
+    Ok(d)
 }
 
 /// Runs the closed-form catalogue with `methods` (all when None): a list of dicts with name,
@@ -175,6 +237,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(view_factor, m)?)?;
     m.add_function(wrap_pyfunction!(point_form_factors, m)?)?;
     m.add_function(wrap_pyfunction!(view_factor_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(view_factor_matrix_sparse, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     Ok(())
 }

@@ -95,3 +95,41 @@ def test_the_sparse_matrix_reads_back_in_scipy(cli, tmp_path):
     rows = np.loadtxt(tmp_path / "f_rows.csv", delimiter=",", skiprows=1, dtype=str)
     dropped = rows[:, 5].astype(float)
     assert np.allclose(sparse.sum(axis=1) + dropped, 1.0, atol=1e-9)
+
+
+def test_the_sparse_matrix_to_a_tolerance_keeps_to_it_and_reads_back_as_npz(cli, tmp_path):
+    # A closed box cut into cells: each loose tolerance's entries within it of the exact ones;
+    # the command line's .npz (scipy.sparse.load_npz) the same matrix as the Python call's.
+    sparse = pytest.importorskip("scipy.sparse")
+    box = lampyr.box_mesh((1.0, 2.0, 1.5), (4, 6, 5), inward=True)
+    exact, areas = lampyr.view_factor_matrix([box], tolerance=1e-12)
+    for tolerance in (1e-3, 1e-6):
+        m = lampyr.sparse_view_factor_matrix([box], tolerance=tolerance)
+        f = m.matrix.toarray()
+        nonzero = exact > 0
+        assert np.array_equal(f > 0, nonzero)
+        assert np.max(np.abs(f[nonzero] - exact[nonzero]) / exact[nonzero]) <= tolerance
+        assert np.all(np.abs(m.row_sums - 1.0) <= m.estimated_error + 1e-12)
+        assert np.all(m.estimated_error <= tolerance)
+        assert np.allclose(m.sky_view_factor, 0.0, atol=1e-3)
+    box.save(tmp_path / "box.obj")
+    cli("view-factor-matrix", tmp_path / "box.obj", "--tolerance", "1e-6", "--threshold", "1e-3",
+        "--emissivity", "0.8", "-o", tmp_path / "f.npz")
+    loaded = sparse.load_npz(tmp_path / "f.npz")
+    mine = lampyr.sparse_view_factor_matrix([box], tolerance=1e-6, threshold=1e-3)
+    assert (loaded != mine.matrix).nnz == 0
+    arrays = np.load(tmp_path / "f.npz")
+    assert np.array_equal(arrays["areas"], mine.areas)
+    assert np.array_equal(arrays["dropped"], mine.dropped)
+    assert np.all(arrays["emissivity"] == 0.8)
+    assert list(arrays["labels"][:1]) == ["box:box"] or arrays["labels"][0].startswith("box:")
+    assert np.allclose(mine.dropped + np.asarray(mine.matrix.sum(axis=1)).ravel(), mine.row_sums, atol=1e-14)
+
+
+def test_matrix_options_out_of_range_are_refused():
+    box = lampyr.box_mesh((1.0, 1.0, 1.0), (1, 1, 1), inward=True)
+    for tolerance in (0.0, 1.0):
+        with pytest.raises(lampyr.ParameterError, match="tolerance"):
+            lampyr.view_factor_matrix([box], tolerance=tolerance)
+    with pytest.raises(lampyr.ParameterError, match="threshold"):
+        lampyr.sparse_view_factor_matrix([box], threshold=1.5)

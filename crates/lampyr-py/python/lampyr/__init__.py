@@ -4,7 +4,8 @@
   lamps of ``lampyr lamp`` (``Lamp``, ``spiral_lamp``, ``u_tube_lamp``, ``straight_tube``,
   ``globe_lamp``).
 - Form factors with every triangle occluding: ``view_factor``, ``point_form_factors``,
-  ``view_factor_matrix``; the closed-form catalogue ``validate``.
+  ``view_factor_matrix`` (dense, numpy) and ``sparse_view_factor_matrix`` (scipy, to a tolerance
+  and a threshold); the closed-form catalogue ``validate``.
   F_ij = (1/A_i) ∫∫ cosθ_i cosθ_j V / (π r²) dA_j dA_i (dimensionless).
 - Light from lamps: ``illuminance`` (lx) at arrays of points, E = Σ_t M_t F_t + Σ_s I_s cos θ / d²;
   ``self_interception`` (the lamp's escape efficiency), ``intensity_distribution`` (I(C, γ), cd),
@@ -77,6 +78,7 @@ from ._lampyr import (
     write_photometry,
     write_rayfile,
 )
+from ._matrix import SparseViewFactors, sparse_view_factor_matrix
 from .grid import Grid, grid
 from ._sweep import SweepResult, batch, sweep
 from .lamps import globe_lamp, spiral_lamp, straight_tube, u_tube_lamp
@@ -149,6 +151,8 @@ __all__ = [
     "validate",
     "view_factor",
     "view_factor_matrix",
+    "sparse_view_factor_matrix",
+    "SparseViewFactors",
     "write_photometry",
     "write_rayfile",
 ]

@@ -160,8 +160,20 @@ def view_factor_matrix(
     resolution: int = 256,
     samples: int = 16384,
     seed: int = 0,
+    tolerance: float = 1e-9,
 ) -> Tuple[_Floats, _Floats]:
     """(F, areas): F[i, j] from patch i to patch j; areas in m²."""
+def view_factor_matrix_sparse(
+    meshes: Sequence[Mesh],
+    patch_size: Optional[float] = None,
+    method: str = "analytic",
+    resolution: int = 256,
+    samples: int = 16384,
+    seed: int = 0,
+    tolerance: float = 1e-9,
+    threshold: float = 0.0,
+) -> dict:
+    """data, indices, indptr (CSR), areas, row_sums, dropped, estimated_error, n, stats."""
 def validate(methods: Optional[Sequence[str]] = None) -> list[dict]: ...
 
 # Light from lamps ------------------------------------------------------------------------------

@@ -590,7 +590,7 @@ fn analytic_blocks(
         for &(_, _, contour) in &evaluated {
             count(&mut stats, contour);
         }
-        progress.stage("shaded or clipped pairs (rows)", n as u64);
+        progress.stage("every pair, the shaded ones clipped (rows)", n as u64);
         let mut found: Vec<Block> = parts
             .into_par_iter()
             .enumerate()
@@ -912,11 +912,21 @@ mod tests {
         let analytic = Stages::default();
         let m = view_factor_matrix_with(&scene, &patches, &AreaParams::default(), &analytic).unwrap();
         let seen = analytic.seen.lock().unwrap().clone();
-        assert_eq!(seen.len(), 1, "{seen:?}");
-        assert_eq!(seen[0].1, n * (n - 1) / 2);
-        let st = m.stats;
-        assert_eq!(seen[0].1 as usize, st.pairs_facing_away + st.pairs_unshaded + st.pairs_direct);
+        // A cube's cells repeat: sorting the pairs, the distinct ones, then every pair.
+        assert_eq!(seen.len(), 3, "{seen:?}");
+        assert_eq!((seen[0].1, seen[2].1), (n, n));
+        assert_eq!(seen[1].1 as usize, m.stats.distinct_contours + m.stats.rules);
         assert!(seen.iter().all(|(name, total, done)| total == done && !name.is_empty()), "{seen:?}");
+        // Cells all different: one stage, a unit a pair.
+        let jittered = jittered_cube(3);
+        let cells = patches_of(&jittered);
+        let stream = Stages::default();
+        let js = Scene::new(&[&jittered]);
+        let m = view_factor_matrix_with(&js, &cells, &AreaParams::default(), &stream).unwrap();
+        let k = cells.len() as u64;
+        let st = m.stats;
+        assert_eq!(stream.seen.lock().unwrap().clone(), vec![("view-factor pairs".to_string(), k * (k - 1) / 2, k * (k - 1) / 2)]);
+        assert_eq!((k * (k - 1) / 2) as usize, st.pairs_facing_away + st.pairs_unshaded + st.pairs_direct);
         let sampled = Stages::default();
         let params = AreaParams { method: Method::Hemisphere, ..Default::default() };
         view_factor_matrix_with(&scene, &patches, &params, &sampled).unwrap();
