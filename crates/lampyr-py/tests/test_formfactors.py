@@ -133,3 +133,31 @@ def test_matrix_options_out_of_range_are_refused():
             lampyr.view_factor_matrix([box], tolerance=tolerance)
     with pytest.raises(lampyr.ParameterError, match="threshold"):
         lampyr.sparse_view_factor_matrix([box], threshold=1.5)
+
+
+def test_the_npz_feeds_a_grey_body_exchange_that_balances(cli, tmp_path):
+    # docs/matrices.md's net radiation method on a closed box with a hot floor: the net powers sum
+    # to 0 (closed and reciprocal), the hot floor loses what the rest gains, and black surfaces
+    # give the floor σ A (T₁⁴ − T₀⁴) exactly (it sees only the rest, at T₀).
+    sp = pytest.importorskip("scipy.sparse")
+    sla = pytest.importorskip("scipy.sparse.linalg")
+    box = lampyr.box_mesh((2.0, 1.0, 1.0), (4, 2, 2), inward=True)
+    box.save(tmp_path / "box.obj")
+    sigma = 5.670374419e-8
+    for eps_value in ("1", "0.6"):
+        cli("view-factor-matrix", tmp_path / "box.obj", "--emissivity", eps_value, "-o", tmp_path / "f.npz")
+        f = sp.load_npz(tmp_path / "f.npz")
+        a = np.load(tmp_path / "f.npz")
+        eps, area = a["emissivity"], a["areas"]
+        assert np.all(eps == float(eps_value))
+        # The patches facing up (on the floor, z = −0.5): the box is centred on the origin.
+        t = np.full(f.shape[0], 300.0)
+        floor = a["labels"] == "box:z-"
+        t[floor] = 400.0
+        j = sla.spsolve((sp.identity(f.shape[0]) - sp.diags(1 - eps) @ f).tocsc(), eps * sigma * t**4)
+        q = area * (j - f @ j)
+        assert abs(q.sum()) < 1e-9 * np.abs(q).max()
+        assert q[floor].sum() > 0 and np.all(q[~floor] < 0)
+        if eps_value == "1":
+            expected = sigma * area[floor].sum() * (400.0**4 - 300.0**4)
+            assert abs(q[floor].sum() - expected) < 1e-9 * expected
