@@ -399,8 +399,8 @@ fn analytic_blocks(
     let tolerance = options.tolerance;
     let unshaded = |i: usize, j: usize| -> (f64, f64, bool) {
         let (pi, pj) = (&patches[i], &patches[j]);
-        if let (Rule::Gauss(m), e) = rules.choose_for(i, j, DVec3::ZERO, tolerance) {
-            let v = rules.area_factor(i, pi.normal, j, pj.normal, DVec3::ZERO, m);
+        if let (Rule::Gauss(m), e) = rules.choose_for(i, j, (&pi.polygons[0], pi.normal), (&pj.polygons[0], pj.normal), tolerance) {
+            let v = rules.area_factor(i, pi.normal, j, pj.normal, m);
             return (v, e * v, false);
         }
         let v = polygon_area_factor(&pi.polygons[0], &pj.polygons[0]).max(0.0);

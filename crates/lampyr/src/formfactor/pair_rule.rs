@@ -14,13 +14,14 @@ use super::quadrature::gauss_legendre_nodes;
 use crate::geometry::DVec3;
 use crate::patch::Patch;
 
-/// Most Gauss points along each direction of a patch (m² points a quadrilateral, m² a triangle).
+/// Most Gauss points along each direction of a patch (m² points a quadrilateral, 3 m² a triangle).
 pub const MAX_ORDER: usize = 6;
 
 /// The estimate's constant for each order m (from 1): about 4 times the largest true error over
-/// ρ^(−2m) seen on 1,200 random quadrilaterals and triangles (the tests; 24, 21, 22, 2.4, 0.26 and
-/// 0.05 on quadrilaterals, less on triangles).
-const RATE_CONSTANT: [f64; MAX_ORDER] = [100.0, 90.0, 90.0, 10.0, 1.0, 0.2];
+/// ρ^(−2m) and the grazing factors seen on 3,000 pairs of random quadrilaterals and triangles (the
+/// tests: 6.8, 3.1, 1.8, 0.74, 0.044 and 0.0016 on quadrilaterals, less on triangles, leaving out
+/// errors below 1e-12, which are rounding).
+const RATE_CONSTANT: [f64; MAX_ORDER] = [28.0, 13.0, 8.0, 3.0, 0.2, 0.01];
 
 /// The relative rounding error of the rule's sums (the tests see at most 2e-14).
 const ROUNDING: f64 = 1e-13;
@@ -28,13 +29,34 @@ const ROUNDING: f64 = 1e-13;
 /// Gap over size below which the contour integral is always used.
 const NEAR: f64 = 0.25;
 
-/// Relative error estimate of the m-point product rule for a pair with gap over size `t`.
-pub fn estimate(t: f64, m: usize) -> f64 {
+/// Relative error estimate of the m-point product rule for a pair with gap over size `t`, whose
+/// patches are `grazing_i` and `grazing_j` ([`grazing`]) against each other's planes.
+///
+/// Where a patch nearly touches the other's plane, the cosine there, a linear factor L of the
+/// kernel, falls to 0 across the patch, and the rule's error of L g (2m L′ g^(2m−1) beside
+/// L g^(2m)) grows against the integral by about 2m t (L_max − L_min) / (L_max + L_min).
+pub fn estimate(t: f64, m: usize, grazing_i: f64, grazing_j: f64) -> f64 {
     if t <= 0.0 {
         return f64::INFINITY;
     }
     let rho = t + (1.0 + t * t).sqrt();
-    RATE_CONSTANT[m - 1] * rho.powi(-2 * m as i32) + ROUNDING
+    let k = 2.0 * m as f64 * t;
+    RATE_CONSTANT[m - 1] * rho.powi(-2 * m as i32) * (1.0 + k * grazing_i) * (1.0 + k * grazing_j) + ROUNDING
+}
+
+/// How far the cosine over `outline` towards a plane through `origin` with unit normal `normal`
+/// falls across it: (h_max − h_min) / (h_max + h_min) of its corners' heights over the plane,
+/// from 0 (parallel to it) to 1 (touching it).
+pub fn grazing(outline: &[DVec3], origin: DVec3, normal: DVec3) -> f64 {
+    let (lo, hi) = outline.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+        let h = normal.dot(*v - origin).max(0.0);
+        (lo.min(h), hi.max(h))
+    });
+    if hi <= 0.0 {
+        1.0
+    } else {
+        (hi - lo) / (hi + lo)
+    }
 }
 
 /// How one pair is integrated.
@@ -47,9 +69,10 @@ pub enum Rule {
 }
 
 /// Relative error taken for the contour integral: its tanh-sinh rule converges to rounding on
-/// the pairs it is used for, those close for their size (the tests see 2e-12 at most; far apart
-/// it loses digits to cancellation, as (distance / size)²).
-pub const CONTOUR_ERROR: f64 = 1e-11;
+/// the pairs it is used for, those close for their size (the tests see 3e-11 at most, on pairs
+/// that graze each other's planes; far apart it loses digits to cancellation, as
+/// (distance / size)²).
+pub const CONTOUR_ERROR: f64 = 1e-10;
 
 /// Kernel evaluations that cost as much as one contour integral per pair of edges (about 900 ns
 /// for two quadrilaterals, 16 pairs of edges, against 2 to 3 ns an evaluation): a rule dearer than
@@ -139,43 +162,42 @@ impl PatchRules {
         gap / self.radius[i].max(self.radius[j]).max(f64::MIN_POSITIVE)
     }
 
-    /// [`choose`] for patches `i` and `j`, `j` moved by `shift`.
-    pub fn choose_for(&self, i: usize, j: usize, shift: DVec3, tolerance: f64) -> (Rule, f64) {
+    /// [`choose`] for patches `i` (outline `pi`, unit normal `ni`) and `j` (`pj`, `nj`).
+    pub fn choose_for(&self, i: usize, j: usize, (pi, ni): (&[DVec3], DVec3), (pj, nj): (&[DVec3], DVec3), tolerance: f64) -> (Rule, f64) {
         if !self.has_points(i) || !self.has_points(j) {
             return (Rule::Contour, CONTOUR_ERROR);
         }
         let points = self.range(i, 1).len() * self.range(j, 1).len();
         let edges = (self.edges[i] * self.edges[j]) as usize;
-        let gap = (self.centre[j] + shift - self.centre[i]).length() - self.radius[i] - self.radius[j];
-        let t = gap / self.radius[i].max(self.radius[j]).max(f64::MIN_POSITIVE);
-        choose(t, tolerance, points, edges)
+        let (gi, gj) = (grazing(pi, pj[0], nj), grazing(pj, pi[0], ni));
+        choose(self.separation(i, j), tolerance, points, edges, gi, gj)
     }
 
     /// A_i F_ij, m², by the m-point product rule over patches `i` (normal `ni`) and `j` (normal
-    /// `nj`) moved by `shift`, each in front of the other.
-    pub fn area_factor(&self, i: usize, ni: DVec3, j: usize, nj: DVec3, shift: DVec3, m: usize) -> f64 {
+    /// `nj`), each in front of the other.
+    pub fn area_factor(&self, i: usize, ni: DVec3, j: usize, nj: DVec3, m: usize) -> f64 {
         let (ri, rj) = (self.range(i, m), self.range(j, m));
         let at = |r: &std::ops::Range<usize>| {
             [&self.x[r.clone()], &self.y[r.clone()], &self.z[r.clone()], &self.weights[r.clone()]]
         };
-        kernel_sum(at(&ri), ni, at(&rj), nj, shift)
+        kernel_sum(at(&ri), ni, at(&rj), nj)
     }
 }
 
-/// The cheapest rule for a pair at separation `t` whose estimate is at most `tolerance`, and that
-/// estimate: the product rule of the lowest order that meets it, unless that costs more than the
-/// contour integral. `points` is the product of the two patches' points at order 1, `edges` of
-/// their outlines' edges.
-pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize) -> (Rule, f64) {
+/// The cheapest rule for a pair at separation `t` (grazing each other's planes as
+/// `grazing_i`, `grazing_j`) whose estimate is at most `tolerance`, and that estimate: the product
+/// rule of the lowest order that meets it, unless that costs more than the contour integral.
+/// `points` is the product of the two patches' points at order 1, `edges` of their outlines' edges.
+pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize, grazing_i: f64, grazing_j: f64) -> (Rule, f64) {
     if t > NEAR {
         let contour_cost = edges as f64 * CONTOUR_COST_PER_EDGE_PAIR;
         for m in 1..=MAX_ORDER {
-            let e = estimate(t, m);
-            if e <= tolerance {
-                if (points * m.pow(4)) as f64 <= contour_cost {
-                    return (Rule::Gauss(m), e);
-                }
+            if (points * m.pow(4)) as f64 > contour_cost {
                 break;
+            }
+            let e = estimate(t, m, grazing_i, grazing_j);
+            if e <= tolerance {
+                return (Rule::Gauss(m), e);
             }
         }
     }
@@ -188,45 +210,15 @@ pub fn bounding_sphere(outline: &[DVec3]) -> (DVec3, f64) {
     (c, outline.iter().fold(0.0f64, |r, v| r.max((*v - c).length())))
 }
 
-/// Gap between the bounding spheres of outlines `p` and `q` over the larger radius.
-pub fn separation_of(p: &[DVec3], q: &[DVec3]) -> f64 {
-    let ((cp, rp), (cq, rq)) = (bounding_sphere(p), bounding_sphere(q));
-    ((cq - cp).length() - rp - rq) / rp.max(rq).max(f64::MIN_POSITIVE)
-}
-
-/// A_i F_ij, m², between two planar convex polygons of 3 or 4 corners, `p` (unit normal `np`) and
-/// `q` (`nq`), each in front of the other, at separation `t`: by the rule [`choose`] gives, `None`
-/// where that is the contour integral or the polygons have more corners. With the estimated error.
-pub fn polygon_area_factor_by_rule(p: &[DVec3], np: DVec3, q: &[DVec3], nq: DVec3, tolerance: f64) -> Option<(f64, f64)> {
-    let points = |poly: &[DVec3], m: usize| -> Option<Points> {
-        let mut out = Points::default();
-        let mut push = |x: DVec3, w: f64| out.push(x, w);
-        match poly.len() {
-            3 => triangle_points(&[poly[0], poly[1], poly[2]], m, &mut push),
-            4 if convex_quad(poly) => quad_points(poly, m, &mut push),
-            _ => return None,
-        }
-        Some(out)
-    };
-    let order_one = |poly: &[DVec3]| if poly.len() == 4 { 1 } else { 3 };
-    let (rule, e) = choose(separation_of(p, q), tolerance, order_one(p) * order_one(q), p.len() * q.len());
-    let Rule::Gauss(m) = rule else { return None };
-    let (a, b) = (points(p, m)?, points(q, m)?);
-    let v = kernel_sum([&a.x, &a.y, &a.z, &a.w], np, [&b.x, &b.y, &b.z, &b.w], nq, DVec3::ZERO);
-    Some((v, e * v))
-}
-
 /// (1/π) Σ_a Σ_b w_a w_b (n_i · r)(−n_j · r) / r⁴, r = y_b − x_a, at least 0, for points x of a
 /// planar patch (normal n_i) and y of another (n_j), coordinates and weights apart. On the planes,
-/// n_i · r = n_i · (y − x_0) depends on y alone and −n_j · r = n_j · (x − y_0) on x alone. The
-/// points y are moved by `shift`.
-fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3, shift: DVec3) -> f64 {
+/// n_i · r = n_i · (y − x_0) depends on y alone and −n_j · r = n_j · (x − y_0) on x alone.
+fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3) -> f64 {
     let ([px, py, pz, pw], [qx, qy, qz, qw]) = (xs, ys);
     if pw.is_empty() || qw.is_empty() {
         return 0.0;
     }
-    // Move the source's points by −shift instead: only differences count.
-    let (x0, y0) = (DVec3::new(px[0], py[0], pz[0]) - shift, DVec3::new(qx[0], qy[0], qz[0]));
+    let (x0, y0) = (DVec3::new(px[0], py[0], pz[0]), DVec3::new(qx[0], qy[0], qz[0]));
     // w_b n_i · (y_b − x_0): each target point's weight times its height over the source's plane.
     let height_of = |b: usize| qw[b] * ni.dot(DVec3::new(qx[b], qy[b], qz[b]) - x0);
     let mut on_stack = [0.0f64; 128];
@@ -243,7 +235,7 @@ fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3, shift: DVe
     let lanes = qw.len() / 4 * 4;
     let mut sum = 0.0;
     for a in 0..pw.len() {
-        let (ax, ay, az) = (px[a] - shift.x, py[a] - shift.y, pz[a] - shift.z);
+        let (ax, ay, az) = (px[a], py[a], pz[a]);
         let height = nj.dot(DVec3::new(ax, ay, az) - y0);
         // Four sums side by side, so that the divisions run two or four at a time.
         let mut inner = [0.0f64; 4];
@@ -344,6 +336,49 @@ mod tests {
                 out.push((patch_of(p), patch_of(q)));
             }
         }
+        // Pairs on perpendicular planes, each touching the other's plane (the cells of two faces
+        // of a box along their common edge): the cosine over one patch falls to 0 at its edge.
+        while out.len() < 900 {
+            let (a, b) = (0.5 * (0.3 + rng.next_f64()), 0.5 * (0.3 + rng.next_f64()));
+            let mut p = random_polygon(&mut rng, DVec3::ZERO, DVec3::Z, a, corners);
+            let low = p.iter().fold(f64::INFINITY, |m, v| m.min(v.y));
+            p.iter_mut().for_each(|v| v.y -= low);
+            let mut q = random_polygon(&mut rng, DVec3::ZERO, DVec3::Y, b, corners);
+            let low = q.iter().fold(f64::INFINITY, |m, v| m.min(v.z));
+            let shift = DVec3::new(6.0 * (rng.next_f64() - 0.5), 0.0, 4.0 * rng.next_f64() - low);
+            q.iter_mut().for_each(|v| *v += shift);
+            out.push((patch_of(p), patch_of(q)));
+        }
+        // Cells of a closed cube's faces with every vertex inside a face moved by up to a quarter
+        // cell (general quadrilaterals, as meshes have), split into triangles for 3 corners.
+        let mut cube = crate::primitives::box_mesh(DVec3::ONE, [8; 3], crate::primitives::Facing::Inward).unwrap();
+        for v in &mut cube.vertices {
+            let on_side: Vec<bool> = (0..3).map(|k| (v[k].abs() - 0.5).abs() < 1e-12).collect();
+            if on_side.iter().filter(|&&b| b).count() == 1 {
+                for k in (0..3).filter(|&k| !on_side[k]) {
+                    v[k] += (rng.next_f64() - 0.5) * 0.5 / 8.0;
+                }
+            }
+        }
+        let cells: Vec<Patch> = crate::patch::patches(&cube)
+            .into_iter()
+            .flat_map(|p| {
+                if corners == 4 {
+                    vec![p]
+                } else {
+                    p.triangles.iter().map(|t| patch_of(t.to_vec())).collect()
+                }
+            })
+            .collect();
+        while out.len() < 1500 {
+            let (i, j) = (rng.next_u32() as usize % cells.len(), rng.next_u32() as usize % cells.len());
+            let (p, q) = (&cells[i].polygons[0], &cells[j].polygons[0]);
+            let in_front = |a: &[DVec3], o: DVec3, n: DVec3| a.iter().all(|v| n.dot(*v - o) >= 0.0);
+            let facing = cells[i].normal.dot(cells[j].normal) < 0.5;
+            if i != j && facing && in_front(q, p[0], cells[i].normal) && in_front(p, q[0], cells[j].normal) {
+                out.push((cells[i].clone(), cells[j].clone()));
+            }
+        }
         out
     }
 
@@ -393,9 +428,10 @@ mod tests {
                     assert!((r - contour).abs() < CONTOUR_ERROR * contour, "t = {t}: {r} vs {contour}");
                 }
                 for m in 1..=MAX_ORDER {
-                    let value = rules.area_factor(i, a.normal, j, b.normal, DVec3::ZERO, m);
+                    let value = rules.area_factor(i, a.normal, j, b.normal, m);
                     let error = (value - exact).abs() / exact;
-                    let bound = estimate(t, m);
+                    let (gi, gj) = (grazing(&a.polygons[0], b.polygons[0][0], b.normal), grazing(&b.polygons[0], a.polygons[0][0], a.normal));
+                    let bound = estimate(t, m, gi, gj);
                     worst = worst.max(error / bound);
                     assert!(
                         error <= bound + accuracy,
@@ -426,18 +462,18 @@ mod tests {
     fn the_rule_chosen_meets_the_tolerance_and_costs_less_than_the_contour() {
         for tolerance in [1e-3, 1e-6, 1e-9] {
             for t in [0.1, 0.5, 1.0, 3.0, 10.0, 100.0] {
-                let (rule, e) = choose(t, tolerance, 1, 16);
+                let (rule, e) = choose(t, tolerance, 1, 16, 0.0, 0.0);
                 assert!(e <= tolerance, "t = {t}, tol {tolerance}: {rule:?} estimated at {e}");
                 if let Rule::Gauss(m) = rule {
-                    assert!(m == 1 || estimate(t, m - 1) > tolerance, "a cheaper order would do");
+                    assert!(m == 1 || estimate(t, m - 1, 0.0, 0.0) > tolerance, "a cheaper order would do");
                     assert!((m.pow(4)) as f64 <= 16.0 * CONTOUR_COST_PER_EDGE_PAIR);
                 }
             }
         }
-        assert_eq!(choose(0.1, 1e-3, 1, 16).0, Rule::Contour);
-        assert_eq!(choose(1000.0, 1e-3, 1, 16).0, Rule::Gauss(1));
+        assert_eq!(choose(0.1, 1e-3, 1, 16, 0.0, 0.0).0, Rule::Contour);
+        assert_eq!(choose(1000.0, 1e-3, 1, 16, 0.0, 0.0).0, Rule::Gauss(1));
         // Triangles have three times the points: a rule worth it for quadrilaterals may not be.
-        assert_eq!(choose(4.0, 1e-6, 1, 16).0, Rule::Gauss(4));
-        assert_eq!(choose(4.0, 1e-6, 9, 9).0, Rule::Contour);
+        assert_eq!(choose(4.0, 1e-6, 1, 16, 0.0, 0.0).0, Rule::Gauss(4));
+        assert_eq!(choose(4.0, 1e-6, 9, 9, 0.0, 0.0).0, Rule::Contour);
     }
 }
