@@ -18,10 +18,10 @@ use crate::patch::Patch;
 pub const MAX_ORDER: usize = 6;
 
 /// The estimate's constant for each order m (from 1): about 4 times the largest true error over
-/// ρ^(−2m) and the grazing factors seen on 3,000 pairs of random quadrilaterals and triangles (the
-/// tests: 6.8, 3.1, 1.8, 0.74, 0.044 and 0.0016 on quadrilaterals, less on triangles, leaving out
-/// errors below 1e-12, which are rounding).
-const RATE_CONSTANT: [f64; MAX_ORDER] = [28.0, 13.0, 8.0, 3.0, 0.2, 0.01];
+/// ρ^(−2m) and the grazing factors seen on 5,400 pairs of quadrilaterals and of triangles, random
+/// and from a jittered cube's cells (the tests: 35, 19, 14, 0.74, 0.044 and 0.0016 on
+/// quadrilaterals, less on triangles, leaving out errors below 1e-12, which are rounding).
+const RATE_CONSTANT: [f64; MAX_ORDER] = [140.0, 80.0, 55.0, 3.0, 0.2, 0.01];
 
 /// The relative rounding error of the rule's sums (the tests see at most 2e-14).
 const ROUNDING: f64 = 1e-13;
@@ -221,7 +221,7 @@ fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3) -> f64 {
     let (x0, y0) = (DVec3::new(px[0], py[0], pz[0]), DVec3::new(qx[0], qy[0], qz[0]));
     // w_b n_i · (y_b − x_0): each target point's weight times its height over the source's plane.
     let height_of = |b: usize| qw[b] * ni.dot(DVec3::new(qx[b], qy[b], qz[b]) - x0);
-    let mut on_stack = [0.0f64; 128];
+    let mut on_stack = [0.0f64; 48];
     let on_heap: Vec<f64>;
     let heights: &[f64] = if qw.len() <= on_stack.len() {
         for (b, h) in on_stack[..qw.len()].iter_mut().enumerate() {
@@ -351,12 +351,12 @@ mod tests {
         }
         // Cells of a closed cube's faces with every vertex inside a face moved by up to a quarter
         // cell (general quadrilaterals, as meshes have), split into triangles for 3 corners.
-        let mut cube = crate::primitives::box_mesh(DVec3::ONE, [8; 3], crate::primitives::Facing::Inward).unwrap();
+        let mut cube = crate::primitives::box_mesh(DVec3::ONE, [24; 3], crate::primitives::Facing::Inward).unwrap();
         for v in &mut cube.vertices {
             let on_side: Vec<bool> = (0..3).map(|k| (v[k].abs() - 0.5).abs() < 1e-12).collect();
             if on_side.iter().filter(|&&b| b).count() == 1 {
                 for k in (0..3).filter(|&k| !on_side[k]) {
-                    v[k] += (rng.next_f64() - 0.5) * 0.5 / 8.0;
+                    v[k] += (rng.next_f64() - 0.5) * 0.5 / 24.0;
                 }
             }
         }
@@ -370,7 +370,7 @@ mod tests {
                 }
             })
             .collect();
-        while out.len() < 1500 {
+        while out.len() < 2700 {
             let (i, j) = (rng.next_u32() as usize % cells.len(), rng.next_u32() as usize % cells.len());
             let (p, q) = (&cells[i].polygons[0], &cells[j].polygons[0]);
             let in_front = |a: &[DVec3], o: DVec3, n: DVec3| a.iter().all(|v| n.dot(*v - o) >= 0.0);
