@@ -84,9 +84,8 @@ pub fn f64_matrix_header(rows: usize, cols: usize) -> Vec<u8> {
 /// Writes `arrays` into `w` as an .npz file (each `NAME.npy`, stored, zip64 where large).
 pub fn write_npz(w: impl Write + Seek, arrays: &[Array<'_>]) -> std::io::Result<()> {
     let mut zip = zip::ZipWriter::new(w);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Stored)
-        .large_file(true);
+    let options =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored).large_file(true);
     for a in arrays {
         zip.start_file(format!("{}.npy", a.name), options).map_err(std::io::Error::other)?;
         a.write(&mut zip)?;

@@ -560,7 +560,11 @@ fn a_sky_dome_gives_the_sky_view_factor_and_the_hemicube_is_fenced_where_patches
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let rows = std::fs::read_to_string(dir.path().join("f_rows.csv")).unwrap();
         let floor: Vec<String> = rows.lines().nth(1).unwrap().split(',').map(String::from).collect();
-        (floor[4].parse::<f64>().unwrap(), floor[3].parse::<f64>().unwrap(), String::from_utf8_lossy(&out.stderr).into_owned())
+        (
+            floor[4].parse::<f64>().unwrap(),
+            floor[3].parse::<f64>().unwrap(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
     };
     // Unit cube: floor to roof 0.199825 (Howell C-11).
     let (sky, sum, _) = run(&["--sky", "roof"]);
@@ -568,5 +572,8 @@ fn a_sky_dome_gives_the_sky_view_factor_and_the_hemicube_is_fenced_where_patches
     let (open, _, _) = run(&[]);
     assert!(open < 1e-9, "closed: {open}");
     let (_, _, err) = run(&["-m", "hemicube", "--resolution", "16"]);
-    assert!(err.contains("pairs of patches meet at an edge or a corner at an angle") && err.contains("--method analytic"), "{err}");
+    assert!(
+        err.contains("pairs of patches meet at an edge or a corner at an angle") && err.contains("--method analytic"),
+        "{err}"
+    );
 }

@@ -106,7 +106,10 @@ fn point_form_factors<'py>(
 type MatrixAndAreas<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// The patches of `meshes` (each face one patch, or cut to `patch_size` m), with their scene.
-fn matrix_patches(meshes: &[PyRef<'_, PyMesh>], patch_size: Option<f64>) -> lampyr::Result<(Mesh, Vec<lampyr::patch::Patch>)> {
+fn matrix_patches(
+    meshes: &[PyRef<'_, PyMesh>],
+    patch_size: Option<f64>,
+) -> lampyr::Result<(Mesh, Vec<lampyr::patch::Patch>)> {
     let mut all = Mesh::default();
     for m in meshes {
         all.append(&m.inner);

@@ -199,9 +199,15 @@ mod tests {
                 point: crate::formfactor::PointMethodParams { resolution: 64, ..Default::default() },
                 source_subdivision: Some(2),
             };
-            let (gpu, device, why) =
-                view_factor_matrix_on(&scene, &patch_list, &params, &Default::default(), Device::Gpu, &crate::progress::Silent)
-                    .unwrap();
+            let (gpu, device, why) = view_factor_matrix_on(
+                &scene,
+                &patch_list,
+                &params,
+                &Default::default(),
+                Device::Gpu,
+                &crate::progress::Silent,
+            )
+            .unwrap();
             if device != Device::Gpu {
                 assert!(std::env::var_os("LAMPYR_REQUIRE_GPU").is_none(), "LAMPYR_REQUIRE_GPU is set: {why:?}");
                 eprintln!("skipping the GPU matrix: {why:?}");

@@ -48,7 +48,12 @@ fn every_finite_case_of_the_catalogue_holds_each_tolerance() {
 #[test]
 fn facets_far_from_the_origin_give_the_matrix_they_give_at_it() {
     // A closed box cut into cells, then moved 500 km east and 4,500 km north (UTM-like).
-    let near = subdivide(&lampyr::primitives::box_mesh(DVec3::new(3.0, 2.0, 1.0), [6, 4, 2], lampyr::primitives::Facing::Inward).unwrap(), 1.0).unwrap();
+    let near = subdivide(
+        &lampyr::primitives::box_mesh(DVec3::new(3.0, 2.0, 1.0), [6, 4, 2], lampyr::primitives::Facing::Inward)
+            .unwrap(),
+        1.0,
+    )
+    .unwrap();
     let mut far = near.clone();
     for v in &mut far.vertices {
         *v += DVec3::new(500_000.0, 4_500_000.0, 120.0);

@@ -125,8 +125,11 @@ pub fn run(args: Args) -> Result<()> {
     }
     let twice = duplicate_patches(&patch_list);
     if !twice.is_empty() {
-        let some: Vec<String> =
-            twice.iter().take(3).map(|&(a, b)| format!("{} and {}", name_of(a as usize), name_of(b as usize))).collect();
+        let some: Vec<String> = twice
+            .iter()
+            .take(3)
+            .map(|&(a, b)| format!("{} and {}", name_of(a as usize), name_of(b as usize)))
+            .collect();
         eprintln!(
             "lampyr: warning: {} pairs of patches lie on each other facing the same way ({}{}): a surface given twice; \
              each sees the rest of the scene, so an enclosure's total counts that surface twice",
@@ -154,7 +157,8 @@ pub fn run(args: Args) -> Result<()> {
     let dense_bytes = n as f64 * n as f64 * 8.0 * 1.5;
     let dense_wanted = ext == "csv" || ext == "npy";
     let sparse = sparse_matrix_bytes(&patch_list);
-    let dense_first = params.method != Method::Analytic || (dense_wanted && dense_bytes <= args.memory_limit * gib / 2.0);
+    let dense_first =
+        params.method != Method::Analytic || (dense_wanted && dense_bytes <= args.memory_limit * gib / 2.0);
     let bytes = if dense_first { dense_bytes + if dense_wanted { 0.0 } else { sparse } } else { sparse };
     eprintln!("lampyr: {n} patches; the matrix needs about {:.1} MiB", bytes / (1 << 20) as f64);
     if bytes > args.memory_limit * gib {
@@ -213,20 +217,25 @@ pub fn run(args: Args) -> Result<()> {
         "lampyr: {n}×{n} matrix in {seconds:.3} s; largest |row sum − 1| = {worst_row:.3e} (0 only for closed enclosures){estimate}"
     );
     let beside = |suffix: &str| {
-        args.output.with_file_name(format!(
-            "{}_{suffix}",
-            args.output.file_stem().unwrap_or_default().to_string_lossy()
-        ))
+        args.output
+            .with_file_name(format!("{}_{suffix}", args.output.file_stem().unwrap_or_default().to_string_lossy()))
     };
     match (ext.as_str(), &matrix) {
         ("csv", _) => write_csv(&args.output, &matrix, &labels)?,
         ("npy", _) => {
             write_atomic(&args.output, |w| {
                 w.write_all(&f64_matrix_header(n, n))?;
-                matrix.for_each_dense_row(|row| row.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())))
+                let mut bytes = Vec::with_capacity(n * 8);
+                matrix.for_each_dense_row(|row| {
+                    bytes.clear();
+                    bytes.extend(row.iter().flat_map(|v| v.to_le_bytes()));
+                    w.write_all(&bytes)
+                })
             })?;
             let areas = beside("areas.npy");
-            write_atomic(&areas, |w| Array { name: "areas", shape: vec![n], values: Values::F64(rows.areas) }.write(w))?;
+            write_atomic(&areas, |w| {
+                Array { name: "areas", shape: vec![n], values: Values::F64(rows.areas) }.write(w)
+            })?;
             rows.write_csv(&beside("rows.csv"))?;
         }
         (_, Found::Sparse(m)) => {
@@ -407,15 +416,16 @@ impl<'a> Rows<'a> {
             Found::Sparse(s) => (s.row_sums.clone(), s.dropped.clone()),
         };
         let dome = sky.iter().any(|&s| s);
-        let sky_view = (0..row_sums.len())
-            .map(|i| {
-                if dome {
-                    m.row_sum_where(i, |j| sky[surface_of[j] as usize])
-                } else {
-                    (1.0 - row_sums[i]).max(0.0)
-                }
-            })
-            .collect();
+        let sky_view =
+            (0..row_sums.len())
+                .map(|i| {
+                    if dome {
+                        m.row_sum_where(i, |j| sky[surface_of[j] as usize])
+                    } else {
+                        (1.0 - row_sums[i]).max(0.0)
+                    }
+                })
+                .collect();
         let emissivity = emissivity.map(|e| surface_of.iter().map(|&s| e[s as usize]).collect());
         Rows {
             labels,

@@ -283,7 +283,8 @@ pub fn patch_pair_analytic_estimated(
         return (value, super::pair_rule::CONTOUR_ERROR * value);
     }
     if tally.subdivision.1 <= 1 {
-        let fine = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Doubled, &mut Quadrature::default());
+        let fine =
+            patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Doubled, &mut Quadrature::default());
         return (fine, (value - fine).abs());
     }
     let coarse = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Halved, &mut Quadrature::default());

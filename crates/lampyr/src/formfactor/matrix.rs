@@ -273,8 +273,7 @@ impl Blocks {
                 *v = a_f / areas[i];
             }
         });
-        let row_errors =
-            self.errors().iter().zip(areas).map(|(e, &a)| if a > 0.0 { e / a } else { 0.0 }).collect();
+        let row_errors = self.errors().iter().zip(areas).map(|(e, &a)| if a > 0.0 { e / a } else { 0.0 }).collect();
         ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats(), row_errors: Some(row_errors) }
     }
 }
@@ -399,7 +398,9 @@ fn analytic_blocks(
     let tolerance = options.tolerance;
     let unshaded = |i: usize, j: usize| -> (f64, f64, bool) {
         let (pi, pj) = (&patches[i], &patches[j]);
-        if let (Rule::Gauss(m), e) = rules.choose_for(i, j, (&pi.polygons[0], pi.normal), (&pj.polygons[0], pj.normal), tolerance) {
+        if let (Rule::Gauss(m), e) =
+            rules.choose_for(i, j, (&pi.polygons[0], pi.normal), (&pj.polygons[0], pj.normal), tolerance)
+        {
             let v = rules.area_factor(i, pi.normal, j, pj.normal, m);
             return (v, e * v, false);
         }
@@ -410,13 +411,7 @@ fn analytic_blocks(
     let row_start = |i: usize| i * n - i * (i + 1) / 2;
     let pair_count = row_start(n);
     let blocks = CHUNKS.min(n.max(1));
-    let mut bounds_rows = vec![0usize];
-    for b in 1..blocks {
-        let target = pair_count * b / blocks;
-        let row = (bounds_rows[b - 1]..n).find(|&i| row_start(i) >= target).unwrap_or(n);
-        bounds_rows.push(row);
-    }
-    bounds_rows.push(n);
+    let bounds_rows = row_blocks(n, blocks);
     let threshold = options.threshold;
     let areas: Vec<f64> = patches.iter().map(|p| p.area).collect();
     let new_block = |b: usize| {
@@ -522,13 +517,7 @@ fn analytic_blocks(
         // fewer blocks, fewer merges); the representatives are the first pairs in row order
         // whatever the blocks.
         let threads = rayon::current_num_threads().clamp(1, n.max(1));
-        let mut sort_rows = vec![0usize];
-        for b in 1..threads {
-            let target = pair_count * b / threads;
-            let row = (sort_rows[b - 1]..n).find(|&i| row_start(i) >= target).unwrap_or(n);
-            sort_rows.push(row);
-        }
-        sort_rows.push(n);
+        let sort_rows = row_blocks(n, threads);
         progress.stage("sorting pairs (rows)", n as u64);
         struct Sorted {
             slots: Vec<u32>,
@@ -538,7 +527,10 @@ fn analytic_blocks(
             .into_par_iter()
             .map(|b| -> crate::Result<Sorted> {
                 let mut map: FxHashMap<PairKey, u32> = FxHashMap::default();
-                let mut out = Sorted { slots: Vec::with_capacity(row_start(sort_rows[b + 1]) - row_start(sort_rows[b])), local: Vec::new() };
+                let mut out = Sorted {
+                    slots: Vec::with_capacity(row_start(sort_rows[b + 1]) - row_start(sort_rows[b])),
+                    local: Vec::new(),
+                };
                 for i in sort_rows[b]..sort_rows[b + 1] {
                     go_on(progress)?;
                     for j in i + 1..n {
@@ -716,6 +708,21 @@ impl Blocks {
 /// Compressed rows: indptr, indices, values, and per row the A_i F kept and left out.
 type CompressedRows = (Vec<usize>, Vec<u32>, Vec<f64>, Vec<f64>, Vec<f64>);
 
+/// The first row of each of `blocks` blocks of rows with about equal numbers of pairs i < j (row
+/// i has n − i − 1), and n at the end.
+fn row_blocks(n: usize, blocks: usize) -> Vec<usize> {
+    let row_start = |i: usize| i * n - i * (i + 1) / 2;
+    let pair_count = row_start(n);
+    let mut bounds = vec![0usize];
+    for b in 1..blocks {
+        let target = pair_count * b / blocks;
+        let row = (bounds[b - 1]..n).find(|&i| row_start(i) >= target).unwrap_or(n);
+        bounds.push(row);
+    }
+    bounds.push(n);
+    bounds
+}
+
 /// What the analytic method needs of each patch, precomputed.
 struct PatchInfo {
     /// Shape id of the single outline, if the patch has one.
@@ -760,7 +767,6 @@ fn plane_classes(patches: &[Patch], size: f64) -> Option<(usize, Vec<u32>)> {
     }
     Some((ids.len(), class_of))
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -834,7 +840,11 @@ mod tests {
             let errors = m.row_errors.as_ref().unwrap();
             for i in 0..m.n {
                 let actual = (m.row_sums[i] - reference.row_sums[i]).abs();
-                assert!(actual <= errors[i] + 1e-14, "tolerance {tolerance}, row {i}: {actual:.2e} > {:.2e}", errors[i]);
+                assert!(
+                    actual <= errors[i] + 1e-14,
+                    "tolerance {tolerance}, row {i}: {actual:.2e} > {:.2e}",
+                    errors[i]
+                );
                 assert!(errors[i] <= tolerance * m.row_sums[i], "row {i}: estimate {:.2e}", errors[i]);
             }
             assert!(m.reciprocity_error() < 1e-15, "{}", m.reciprocity_error());
@@ -925,7 +935,10 @@ mod tests {
         let m = view_factor_matrix_with(&js, &cells, &AreaParams::default(), &stream).unwrap();
         let k = cells.len() as u64;
         let st = m.stats;
-        assert_eq!(stream.seen.lock().unwrap().clone(), vec![("view-factor pairs".to_string(), k * (k - 1) / 2, k * (k - 1) / 2)]);
+        assert_eq!(
+            stream.seen.lock().unwrap().clone(),
+            vec![("view-factor pairs".to_string(), k * (k - 1) / 2, k * (k - 1) / 2)]
+        );
         assert_eq!((k * (k - 1) / 2) as usize, st.pairs_facing_away + st.pairs_unshaded + st.pairs_direct);
         let sampled = Stages::default();
         let params = AreaParams { method: Method::Hemisphere, ..Default::default() };

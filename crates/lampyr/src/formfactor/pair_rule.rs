@@ -40,8 +40,14 @@ pub fn estimate(t: f64, m: usize, grazing_i: f64, grazing_j: f64) -> f64 {
         return f64::INFINITY;
     }
     let rho = t + (1.0 + t * t).sqrt();
+    estimate_at(rho.powi(-2 * m as i32), t, m, grazing_i, grazing_j)
+}
+
+/// [`estimate`] with ρ^(−2m) given.
+#[inline]
+fn estimate_at(rho_power: f64, t: f64, m: usize, grazing_i: f64, grazing_j: f64) -> f64 {
     let k = 2.0 * m as f64 * t;
-    RATE_CONSTANT[m - 1] * rho.powi(-2 * m as i32) * (1.0 + k * grazing_i) * (1.0 + k * grazing_j) + ROUNDING
+    RATE_CONSTANT[m - 1] * rho_power * (1.0 + k * grazing_i) * (1.0 + k * grazing_j) + ROUNDING
 }
 
 /// How far the cosine over `outline` towards a plane through `origin` with unit normal `normal`
@@ -163,7 +169,14 @@ impl PatchRules {
     }
 
     /// [`choose`] for patches `i` (outline `pi`, unit normal `ni`) and `j` (`pj`, `nj`).
-    pub fn choose_for(&self, i: usize, j: usize, (pi, ni): (&[DVec3], DVec3), (pj, nj): (&[DVec3], DVec3), tolerance: f64) -> (Rule, f64) {
+    pub fn choose_for(
+        &self,
+        i: usize,
+        j: usize,
+        (pi, ni): (&[DVec3], DVec3),
+        (pj, nj): (&[DVec3], DVec3),
+        tolerance: f64,
+    ) -> (Rule, f64) {
         if !self.has_points(i) || !self.has_points(j) {
             return (Rule::Contour, CONTOUR_ERROR);
         }
@@ -191,11 +204,15 @@ impl PatchRules {
 pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize, grazing_i: f64, grazing_j: f64) -> (Rule, f64) {
     if t > NEAR {
         let contour_cost = edges as f64 * CONTOUR_COST_PER_EDGE_PAIR;
+        let rho = t + (1.0 + t * t).sqrt();
+        let step = 1.0 / (rho * rho);
+        let mut rho_power = 1.0;
         for m in 1..=MAX_ORDER {
             if (points * m.pow(4)) as f64 > contour_cost {
                 break;
             }
-            let e = estimate(t, m, grazing_i, grazing_j);
+            rho_power *= step;
+            let e = estimate_at(rho_power, t, m, grazing_i, grazing_j);
             if e <= tolerance {
                 return (Rule::Gauss(m), e);
             }
@@ -296,8 +313,8 @@ fn triangle_points(t: &[DVec3; 3], m: usize, push: &mut impl FnMut(DVec3, f64)) 
 mod tests {
     use super::*;
     use crate::formfactor::contour::polygon_area_factor;
-    use crate::geometry::orthonormal_basis;
     use crate::formfactor::test_scenes::mesh_of;
+    use crate::geometry::orthonormal_basis;
     use crate::rng::Pcg32 as Rng;
 
     fn patch_of(poly: Vec<DVec3>) -> Patch {
@@ -324,10 +341,10 @@ mod tests {
         while out.len() < 600 {
             let dir = DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5).normalize();
             let distance = 10f64.powf(rng.next_f64() * 2.0 - 0.3);
-            let n1 = (dir + DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 1.6)
-                .normalize();
-            let n2 = (-dir + DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 1.6)
-                .normalize();
+            let n1 =
+                (dir + DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 1.6).normalize();
+            let n2 =
+                (-dir + DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 1.6).normalize();
             let p = random_polygon(&mut rng, DVec3::ZERO, n1, 0.5, corners);
             let size = 0.5 * (0.3 + rng.next_f64());
             let q = random_polygon(&mut rng, dir * distance, n2, size, corners);
@@ -360,16 +377,17 @@ mod tests {
                 }
             }
         }
-        let cells: Vec<Patch> = crate::patch::patches(&cube)
-            .into_iter()
-            .flat_map(|p| {
-                if corners == 4 {
-                    vec![p]
-                } else {
-                    p.triangles.iter().map(|t| patch_of(t.to_vec())).collect()
-                }
-            })
-            .collect();
+        let cells: Vec<Patch> =
+            crate::patch::patches(&cube)
+                .into_iter()
+                .flat_map(|p| {
+                    if corners == 4 {
+                        vec![p]
+                    } else {
+                        p.triangles.iter().map(|t| patch_of(t.to_vec())).collect()
+                    }
+                })
+                .collect();
         while out.len() < 2700 {
             let (i, j) = (rng.next_u32() as usize % cells.len(), rng.next_u32() as usize % cells.len());
             let (p, q) = (&cells[i].polygons[0], &cells[j].polygons[0]);
@@ -430,7 +448,10 @@ mod tests {
                 for m in 1..=MAX_ORDER {
                     let value = rules.area_factor(i, a.normal, j, b.normal, m);
                     let error = (value - exact).abs() / exact;
-                    let (gi, gj) = (grazing(&a.polygons[0], b.polygons[0][0], b.normal), grazing(&b.polygons[0], a.polygons[0][0], a.normal));
+                    let (gi, gj) = (
+                        grazing(&a.polygons[0], b.polygons[0][0], b.normal),
+                        grazing(&b.polygons[0], a.polygons[0][0], a.normal),
+                    );
                     let bound = estimate(t, m, gi, gj);
                     worst = worst.max(error / bound);
                     assert!(

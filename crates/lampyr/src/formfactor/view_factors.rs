@@ -130,7 +130,13 @@ impl SparseViewFactors {
                 values[i * n + j as usize] = v;
             }
         }
-        ViewFactorMatrix { n, values, areas: self.areas.clone(), stats: self.stats, row_errors: self.row_errors.clone() }
+        ViewFactorMatrix {
+            n,
+            values,
+            areas: self.areas.clone(),
+            stats: self.stats,
+            row_errors: self.row_errors.clone(),
+        }
     }
 
     /// The sparse form of `dense` under `options.threshold`, with its error estimates.
@@ -170,24 +176,12 @@ impl SparseViewFactors {
     /// Groups patches: F_IJ = Σ_{i∈I, j∈J} A_i F_ij / A_I, with `group[i]` the group of patch i
     /// (dense: there are few groups). Entries left out stay out.
     pub fn grouped(&self, group: &[u32], groups: usize) -> ViewFactorMatrix {
-        let mut area = vec![0.0; groups];
-        let mut sum = vec![0.0; groups * groups];
-        for i in 0..self.n {
-            let gi = group[i] as usize;
-            area[gi] += self.areas[i];
+        let entries = (0..self.n).flat_map(|i| {
             let (cols, vals) = self.row(i);
-            for (&j, &v) in cols.iter().zip(vals) {
-                sum[gi * groups + group[j as usize] as usize] += self.areas[i] * v;
-            }
-        }
-        for gi in 0..groups {
-            if area[gi] > 0.0 {
-                for v in &mut sum[gi * groups..(gi + 1) * groups] {
-                    *v /= area[gi];
-                }
-            }
-        }
-        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats, row_errors: None }
+            cols.iter().zip(vals).map(move |(&j, &v)| (i, j as usize, v))
+        });
+        let (values, areas) = group_sums(&self.areas, group, groups, entries);
+        ViewFactorMatrix { n: groups, values, areas, stats: self.stats, row_errors: None }
     }
 
     /// The largest |A_i F_ij − A_j F_ji| / max(A_i F_ij, A_j F_ji) over the stored pairs.
@@ -239,24 +233,36 @@ impl ViewFactorMatrix {
     }
     /// Groups patches: F_IJ = Σ_{i∈I, j∈J} A_i F_ij / A_I, with `group[i]` the group of patch i.
     pub fn grouped(&self, group: &[u32], groups: usize) -> ViewFactorMatrix {
-        let mut area = vec![0.0; groups];
-        let mut sum = vec![0.0; groups * groups];
-        for i in 0..self.n {
-            let gi = group[i] as usize;
-            area[gi] += self.areas[i];
-            for j in 0..self.n {
-                sum[gi * groups + group[j] as usize] += self.areas[i] * self.get(i, j);
-            }
-        }
-        for gi in 0..groups {
-            for gj in 0..groups {
-                if area[gi] > 0.0 {
-                    sum[gi * groups + gj] /= area[gi];
-                }
-            }
-        }
-        ViewFactorMatrix { n: groups, values: sum, areas: area, stats: self.stats, row_errors: None }
+        let entries = (0..self.n).flat_map(|i| self.row(i).iter().enumerate().map(move |(j, &v)| (i, j, v)));
+        let (values, areas) = group_sums(&self.areas, group, groups, entries);
+        ViewFactorMatrix { n: groups, values, areas, stats: self.stats, row_errors: None }
     }
+}
+
+/// F_IJ = Σ_{i∈I, j∈J} A_i F_ij / A_I over `entries` (i, j, F_ij), row-major, and the groups'
+/// areas.
+fn group_sums(
+    areas: &[f64],
+    group: &[u32],
+    groups: usize,
+    entries: impl Iterator<Item = (usize, usize, f64)>,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut area = vec![0.0; groups];
+    for (i, a) in areas.iter().enumerate() {
+        area[group[i] as usize] += a;
+    }
+    let mut sum = vec![0.0; groups * groups];
+    for (i, j, v) in entries {
+        sum[group[i] as usize * groups + group[j] as usize] += areas[i] * v;
+    }
+    for gi in 0..groups {
+        if area[gi] > 0.0 {
+            for v in &mut sum[gi * groups..(gi + 1) * groups] {
+                *v /= area[gi];
+            }
+        }
+    }
+    (sum, area)
 }
 
 #[cfg(test)]
