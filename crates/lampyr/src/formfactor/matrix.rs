@@ -642,11 +642,11 @@ impl Blocks {
         let (indptr, indices, values, kept, mut dropped) = self.rows_in_order(&keeps);
         let error = self.errors();
         for block in &self.blocks {
-            for r in 0..block.row_error.len() {
-                dropped[block.first + r] += block.row_dropped[r];
+            for (r, d) in block.row_dropped.iter().enumerate() {
+                dropped[block.first + r] += d;
             }
-            for j in 0..n {
-                dropped[j] += block.col_dropped[j];
+            for (total, d) in dropped.iter_mut().zip(&block.col_dropped) {
+                *total += d;
             }
         }
         let per_area =
@@ -838,14 +838,10 @@ mod tests {
             }
             assert!(worst <= tolerance, "tolerance {tolerance}: an entry is off by {worst:.2e}");
             let errors = m.row_errors.as_ref().unwrap();
-            for i in 0..m.n {
+            for (i, &estimate) in errors.iter().enumerate() {
                 let actual = (m.row_sums[i] - reference.row_sums[i]).abs();
-                assert!(
-                    actual <= errors[i] + 1e-14,
-                    "tolerance {tolerance}, row {i}: {actual:.2e} > {:.2e}",
-                    errors[i]
-                );
-                assert!(errors[i] <= tolerance * m.row_sums[i], "row {i}: estimate {:.2e}", errors[i]);
+                assert!(actual <= estimate + 1e-14, "tolerance {tolerance}, row {i}: {actual:.2e} > {estimate:.2e}");
+                assert!(estimate <= tolerance * m.row_sums[i], "row {i}: estimate {estimate:.2e}");
             }
             assert!(m.reciprocity_error() < 1e-15, "{}", m.reciprocity_error());
         }
