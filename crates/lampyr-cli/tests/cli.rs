@@ -531,6 +531,7 @@ fn matrix_options_out_of_range_say_which_and_why() {
         (vec!["--emissivity", "floor=0.5"], "no surface is named floor (the surfaces: cube:"),
         (vec!["--sky", "dome"], "--sky dome: no surface is named dome"),
         (vec!["--memory-limit", "1e-9"], "above --memory-limit"),
+        (vec!["--sky", "dome", "--threshold", "0.1"], "--sky with --threshold"),
     ] {
         let mut args = vec!["view-factor-matrix", cube, "-o", out_file];
         args.extend(extra.iter().copied());

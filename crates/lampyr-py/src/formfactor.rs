@@ -122,17 +122,25 @@ fn matrix_patches(
     Ok((mesh, list))
 }
 
-fn matrix_options(py: Python<'_>, tolerance: f64, threshold: f64) -> PyResult<MatrixOptions> {
-    let options = MatrixOptions { tolerance, threshold };
+fn matrix_options(py: Python<'_>, method: Method, tolerance: Option<f64>, threshold: f64) -> PyResult<MatrixOptions> {
+    if tolerance.is_some() && method != Method::Analytic {
+        return Err(errors::parameter(
+            py,
+            format!(
+                "tolerance sets the analytic method's error; the {method} method's is set by resolution or samples"
+            ),
+        ));
+    }
+    let options = MatrixOptions { tolerance: tolerance.unwrap_or(DEFAULT_TOLERANCE), threshold };
     options.check().map_err(|e| errors::to_py(py, e))?;
     Ok(options)
 }
 
 /// The view-factor matrix between the patches of `meshes` (each face one patch, or cut to
 /// `patch_size` m): returns (F, areas) with F[i, j] from patch i to patch j and areas in m².
-/// `tolerance` is the analytic method's relative error per entry.
+/// `tolerance` is the analytic method's relative error per entry (default 1e-9).
 #[pyfunction]
-#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0, tolerance = DEFAULT_TOLERANCE))]
+#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0, tolerance = None))]
 #[allow(clippy::too_many_arguments)]
 fn view_factor_matrix<'py>(
     py: Python<'py>,
@@ -142,10 +150,10 @@ fn view_factor_matrix<'py>(
     resolution: usize,
     samples: usize,
     seed: u64,
-    tolerance: f64,
+    tolerance: Option<f64>,
 ) -> PyResult<MatrixAndAreas<'py>> {
     let p = params(py, method, resolution, samples, seed, None)?;
-    let options = matrix_options(py, tolerance, 0.0)?;
+    let options = matrix_options(py, p.method, tolerance, 0.0)?;
     let (mesh, list) = matrix_patches(&meshes, patch_size).map_err(|e| errors::to_py(py, e))?;
     let m = errors::detached(py, || {
         let scene = Scene::new(&[&mesh]);
@@ -159,7 +167,7 @@ fn view_factor_matrix<'py>(
 /// layout), `areas`, `row_sums`, `dropped` (what `threshold` left out of each row),
 /// `estimated_error` (NaN for the sampling methods), and `n` and `stats`.
 #[pyfunction]
-#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0, tolerance = DEFAULT_TOLERANCE, threshold = 0.0))]
+#[pyo3(signature = (meshes, patch_size = None, method = "analytic", resolution = 256, samples = 16384, seed = 0, tolerance = None, threshold = 0.0))]
 #[allow(clippy::too_many_arguments)]
 fn view_factor_matrix_sparse<'py>(
     py: Python<'py>,
@@ -169,11 +177,11 @@ fn view_factor_matrix_sparse<'py>(
     resolution: usize,
     samples: usize,
     seed: u64,
-    tolerance: f64,
+    tolerance: Option<f64>,
     threshold: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params(py, method, resolution, samples, seed, None)?;
-    let options = matrix_options(py, tolerance, threshold)?;
+    let options = matrix_options(py, p.method, tolerance, threshold)?;
     let (mesh, list) = matrix_patches(&meshes, patch_size).map_err(|e| errors::to_py(py, e))?;
     let m = errors::detached(py, || {
         let scene = Scene::new(&[&mesh]);

@@ -161,3 +161,9 @@ def test_the_npz_feeds_a_grey_body_exchange_that_balances(cli, tmp_path):
         if eps_value == "1":
             expected = sigma * area[floor].sum() * (400.0**4 - 300.0**4)
             assert abs(q[floor].sum() - expected) < 1e-9 * expected
+
+
+def test_a_tolerance_for_a_sampling_method_is_refused():
+    box = lampyr.box_mesh((1.0, 1.0, 1.0), (1, 1, 1), inward=True)
+    with pytest.raises(lampyr.ParameterError, match="analytic method's error"):
+        lampyr.view_factor_matrix([box], method="hemisphere", tolerance=1e-6)

@@ -44,9 +44,9 @@ pub struct Args {
     /// Output: .csv (a row a patch: index, surface, area, then F to every patch), .npy (the dense
     /// matrix), .mtx (Matrix Market, sparse) or .npz (scipy's CSR layout, for
     /// `scipy.sparse.load_npz`, with the areas, row sums, sky view factors, what the threshold
-    /// left out, the estimated errors and the emissivities as arrays beside it). Beside .npy,
-    /// .mtx and .npz, NAME_rows.csv gives each row's area, sum, sky view factor, what was left out
-    /// and its estimated error (and NAME_areas.npy the areas, beside .npy).
+    /// left out, the estimated errors and the emissivities as arrays beside it). Beside each,
+    /// NAME_rows.csv gives each row's area, sum, sky view factor, what was left out, its estimated
+    /// error and its emissivity (and NAME_areas.npy the areas, beside .npy).
     #[arg(long, short = 'o')]
     pub output: PathBuf,
     /// With .mtx and .npz: leave out the entries F_ij at or below this (0 to 1, default 0: every
@@ -87,8 +87,16 @@ pub fn run(args: Args) -> Result<()> {
             params.method
         );
     }
+    if args.threshold > 0.0 && !args.sky.is_empty() {
+        bail!(
+            "--sky with --threshold: a dome cut into patches has most of its entries below the threshold, and the \
+             sky view factor would lose them; leave --threshold out"
+        );
+    }
     let options = MatrixOptions { tolerance: args.tolerance.unwrap_or(DEFAULT_TOLERANCE), threshold: args.threshold };
-    options.check().map_err(|e| anyhow::anyhow!("--tolerance or --threshold: {e}"))?;
+    options.check().map_err(|e| anyhow::anyhow!("--tolerance {}: {e}", options.tolerance))?;
+    // Between surfaces, the threshold applies to the surfaces' entries, not to the patches'.
+    let patch_options = if args.per_surface { MatrixOptions { threshold: 0.0, ..options } } else { options };
     super::check_output_file(&args.output)?;
     // Only the hemicube and the cubic tetrahedron are rendered on a device.
     if matches!(params.method, Method::Hemicube | Method::CubicTetrahedron) {
@@ -159,7 +167,7 @@ pub fn run(args: Args) -> Result<()> {
     let sparse = sparse_matrix_bytes(&patch_list);
     let dense_first =
         params.method != Method::Analytic || (dense_wanted && dense_bytes <= args.memory_limit * gib / 2.0);
-    let bytes = if dense_first { dense_bytes + if dense_wanted { 0.0 } else { sparse } } else { sparse };
+    let bytes = if dense_first { dense_bytes + sparse } else { sparse };
     eprintln!("lampyr: {n} patches; the matrix needs about {:.1} MiB", bytes / (1 << 20) as f64);
     if bytes > args.memory_limit * gib {
         bail!(
@@ -172,10 +180,10 @@ pub fn run(args: Args) -> Result<()> {
     let scene = Scene::new(&[&mesh]);
     let bars = crate::progress::StageBars::default();
     let found = if dense_first {
-        view_factor_matrix_on(&scene, &patch_list, &params, &options, args.device, &bars)
+        view_factor_matrix_on(&scene, &patch_list, &params, &patch_options, args.device, &bars)
             .map(|(m, d, w)| (Found::Dense(m), d, w))
     } else {
-        view_factor_matrix_sparse_on(&scene, &patch_list, &params, &options, args.device, &bars)
+        view_factor_matrix_sparse_on(&scene, &patch_list, &params, &patch_options, args.device, &bars)
             .map(|(m, d, w)| (Found::Sparse(m), d, w))
     };
     bars.finish();
@@ -221,7 +229,10 @@ pub fn run(args: Args) -> Result<()> {
             .with_file_name(format!("{}_{suffix}", args.output.file_stem().unwrap_or_default().to_string_lossy()))
     };
     match (ext.as_str(), &matrix) {
-        ("csv", _) => write_csv(&args.output, &matrix, &labels)?,
+        ("csv", _) => {
+            write_csv(&args.output, &matrix, &labels)?;
+            rows.write_csv(&beside("rows.csv"))?;
+        }
         ("npy", _) => {
             write_atomic(&args.output, |w| {
                 w.write_all(&f64_matrix_header(n, n))?;

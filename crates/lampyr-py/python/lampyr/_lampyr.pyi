@@ -160,7 +160,7 @@ def view_factor_matrix(
     resolution: int = 256,
     samples: int = 16384,
     seed: int = 0,
-    tolerance: float = 1e-9,
+    tolerance: Optional[float] = None,
 ) -> Tuple[_Floats, _Floats]:
     """(F, areas): F[i, j] from patch i to patch j; areas in m²."""
 def view_factor_matrix_sparse(
@@ -170,7 +170,7 @@ def view_factor_matrix_sparse(
     resolution: int = 256,
     samples: int = 16384,
     seed: int = 0,
-    tolerance: float = 1e-9,
+    tolerance: Optional[float] = None,
     threshold: float = 0.0,
 ) -> dict:
     """data, indices, indptr (CSR), areas, row_sums, dropped, estimated_error, n, stats."""

@@ -40,12 +40,12 @@ def sparse_view_factor_matrix(
     resolution: int = 256,
     samples: int = 16384,
     seed: int = 0,
-    tolerance: float = 1e-9,
+    tolerance: Optional[float] = None,
     threshold: float = 0.0,
 ) -> SparseViewFactors:
     """The view-factor matrix between the patches of ``meshes`` as a scipy sparse matrix, never
     dense with the analytic method: each pair in full view to ``tolerance`` (the relative error
-    allowed in each entry, in (0, 1)), the entries at or below ``threshold`` left out as they are
+    allowed in each entry by the analytic method, in (0, 1), default 1e-9), the entries at or below ``threshold`` left out as they are
     found. Needs scipy (``pip install scipy``)."""
     try:
         import scipy.sparse

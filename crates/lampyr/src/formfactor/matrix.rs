@@ -15,7 +15,7 @@ use rustc_hash::FxHashMap;
 use super::area::{patch_pair_analytic_estimated, sampled_area_factors, AreaParams};
 use super::contour::polygon_area_factor;
 use super::occlusion::Occluders;
-use super::pair_rule::{PatchRules, Rule, CONTOUR_ERROR};
+use super::pair_rule::{PatchRules, Rule};
 pub use super::view_factors::{MatrixOptions, MatrixStats, SparseViewFactors, ViewFactorMatrix, DEFAULT_TOLERANCE};
 use super::Method;
 use crate::geometry::{Aabb, DVec3};
@@ -94,7 +94,8 @@ pub fn view_factor_matrix_sparse(
 
 /// About how many bytes [`view_factor_matrix_sparse`] needs at its peak for `patches` with the
 /// analytic method: the pairs that face each other (counted on a sample of pairs) stored once
-/// while they are computed and twice in the result.
+/// while they are computed and twice in the result, the table of shared pairs where outlines
+/// repeat and the Gauss points.
 pub fn sparse_matrix_bytes(patches: &[Patch]) -> f64 {
     let n = patches.len();
     if n < 2 {
@@ -118,7 +119,12 @@ pub fn sparse_matrix_bytes(patches: &[Patch]) -> f64 {
         seen += facing(i, j) as usize;
     }
     let nonzero = pairs * seen as f64 / samples as f64;
-    nonzero * 36.0 + (CHUNKS * n * 16 + n * 64) as f64
+    // The table of shared pairs, 4 bytes each, where outlines repeat; the Gauss points of every
+    // order (32 bytes each: 91 a quadrilateral, 273 a triangle).
+    let shared = if Shapes::repeat(Shapes::of(patches).count, n) { 4.0 * pairs } else { 0.0 };
+    let points: usize =
+        patches.iter().map(|p| if p.polygons[0].len() == 4 { 91 } else { 273 * p.triangles.len() }).sum();
+    nonzero * 36.0 + shared + (points * 32 + CHUNKS * n * 16 + n * 64) as f64
 }
 
 fn sampled_dense(
@@ -298,31 +304,11 @@ fn analytic_blocks(
 ) -> crate::Result<Blocks> {
     let n = patches.len();
     let occluders = Occluders::new(scene);
-    let bounds = Aabb::from_points(patches.iter().flat_map(|p| p.triangles.iter().flatten().copied()));
-    // Keys and tolerances follow the scene's extent (plus coordinate rounding), not its
-    // distance from the origin.
-    let size = crate::geometry::length_tolerance(&bounds, 1.0);
-    // Lattice step for keys: far below any meaningful difference of geometry.
-    let step = size.max(f64::MIN_POSITIVE) * 2f64.powi(-36);
+    let Shapes { info, count, size, step } = Shapes::of(patches);
     let quantize = |v: DVec3| [(v.x / step).round() as i64, (v.y / step).round() as i64, (v.z / step).round() as i64];
-
-    // Intern the outline of every single-loop patch relative to its first corner.
-    let mut shapes: FxHashMap<Vec<[i64; 3]>, u32> = FxHashMap::default();
-    let info: Vec<PatchInfo> = patches
-        .iter()
-        .map(|p| {
-            let poly = &p.polygons[0];
-            let shape = (p.polygons.len() == 1).then(|| {
-                let key: Vec<[i64; 3]> = poly.iter().map(|&v| quantize(v - poly[0])).collect();
-                let next = shapes.len() as u32;
-                *shapes.entry(key).or_insert(next)
-            });
-            PatchInfo { shape, origin: poly[0] }
-        })
-        .collect();
     // Pairs are shared only where outlines repeat (walls cut into grids); a mesh of outlines all
     // different (a jittered or organic mesh) has no translates to share.
-    let share = shapes.len() * 4 <= n;
+    let share = Shapes::repeat(count, n);
     let rules = PatchRules::new(patches);
     let eps = 1e-12 * size;
 
@@ -398,14 +384,17 @@ fn analytic_blocks(
     let tolerance = options.tolerance;
     let unshaded = |i: usize, j: usize| -> (f64, f64, bool) {
         let (pi, pj) = (&patches[i], &patches[j]);
-        if let (Rule::Gauss(m), e) =
-            rules.choose_for(i, j, (&pi.polygons[0], pi.normal), (&pj.polygons[0], pj.normal), tolerance)
-        {
-            let v = rules.area_factor(i, pi.normal, j, pj.normal, m);
-            return (v, e * v, false);
+        let (rule, e) = rules.choose_for(i, j, (&pi.polygons[0], pi.normal), (&pj.polygons[0], pj.normal), tolerance);
+        match rule {
+            Rule::Gauss(m) => {
+                let v = rules.area_factor(i, pi.normal, j, pj.normal, m);
+                (v, e * v, false)
+            }
+            Rule::Contour => {
+                let v = polygon_area_factor(&pi.polygons[0], &pj.polygons[0]).max(0.0);
+                (v, e * v, true)
+            }
         }
-        let v = polygon_area_factor(&pi.polygons[0], &pj.polygons[0]).max(0.0);
-        (v, CONTOUR_ERROR * v, true)
     };
     // The pairs i < j: row i has n − i − 1. Blocks of rows with about equal numbers of pairs.
     let row_start = |i: usize| i * n - i * (i + 1) / 2;
@@ -721,6 +710,49 @@ fn row_blocks(n: usize, blocks: usize) -> Vec<usize> {
     }
     bounds.push(n);
     bounds
+}
+
+/// The outlines of the patches up to a translation, on a lattice of the scene's size.
+struct Shapes {
+    info: Vec<PatchInfo>,
+    /// Distinct outlines.
+    count: usize,
+    /// The scene's extent (plus coordinate rounding), m: keys and tolerances follow it, not the
+    /// scene's distance from the origin.
+    size: f64,
+    /// The lattice's step, m: far below any meaningful difference of geometry.
+    step: f64,
+}
+
+impl Shapes {
+    /// Interns the outline of every single-loop patch relative to its first corner.
+    fn of(patches: &[Patch]) -> Shapes {
+        let bounds = Aabb::from_points(patches.iter().flat_map(|p| p.triangles.iter().flatten().copied()));
+        let size = crate::geometry::length_tolerance(&bounds, 1.0);
+        let step = size.max(f64::MIN_POSITIVE) * 2f64.powi(-36);
+        let quantize =
+            |v: DVec3| [(v.x / step).round() as i64, (v.y / step).round() as i64, (v.z / step).round() as i64];
+        let mut shapes: FxHashMap<Vec<[i64; 3]>, u32> = FxHashMap::default();
+        let info = patches
+            .iter()
+            .map(|p| {
+                let poly = &p.polygons[0];
+                let shape = (p.polygons.len() == 1).then(|| {
+                    let key: Vec<[i64; 3]> = poly.iter().map(|&v| quantize(v - poly[0])).collect();
+                    let next = shapes.len() as u32;
+                    *shapes.entry(key).or_insert(next)
+                });
+                PatchInfo { shape, origin: poly[0] }
+            })
+            .collect();
+        Shapes { info, count: shapes.len(), size, step }
+    }
+
+    /// Whether `count` distinct outlines among `n` patches repeat enough to share pairs (at most
+    /// a quarter as many outlines as patches).
+    fn repeat(count: usize, n: usize) -> bool {
+        count > 0 && count * 4 <= n
+    }
 }
 
 /// What the analytic method needs of each patch, precomputed.

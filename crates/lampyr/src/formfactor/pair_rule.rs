@@ -74,11 +74,16 @@ pub enum Rule {
     Contour,
 }
 
-/// Relative error taken for the contour integral: its tanh-sinh rule converges to rounding on
-/// the pairs it is used for, those close for their size (the tests see 3e-11 at most, on pairs
-/// that graze each other's planes; far apart it loses digits to cancellation, as
-/// (distance / size)²).
+/// Relative error taken for the contour integral of a close pair: its tanh-sinh rule converges to
+/// rounding (the tests see 3e-11 at most, on pairs that graze each other's planes).
 pub const CONTOUR_ERROR: f64 = 1e-10;
+
+/// Relative error of the contour integral at separation `t`: [`CONTOUR_ERROR`], or far apart,
+/// where it loses digits to cancellation as (distance / size)², 1e-12 t² (2e-12 seen at t = 3,
+/// 1e-10 at t = 24).
+pub fn contour_error(t: f64) -> f64 {
+    CONTOUR_ERROR.max(1e-12 * t * t)
+}
 
 /// Kernel evaluations that cost as much as one contour integral per pair of edges (about 900 ns
 /// for two quadrilaterals, 16 pairs of edges, against 2 to 3 ns an evaluation): a rule dearer than
@@ -178,7 +183,7 @@ impl PatchRules {
         tolerance: f64,
     ) -> (Rule, f64) {
         if !self.has_points(i) || !self.has_points(j) {
-            return (Rule::Contour, CONTOUR_ERROR);
+            return (Rule::Contour, contour_error(self.separation(i, j)));
         }
         let points = self.range(i, 1).len() * self.range(j, 1).len();
         let edges = (self.edges[i] * self.edges[j]) as usize;
@@ -202,8 +207,10 @@ impl PatchRules {
 /// rule of the lowest order that meets it, unless that costs more than the contour integral.
 /// `points` is the product of the two patches' points at order 1, `edges` of their outlines' edges.
 pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize, grazing_i: f64, grazing_j: f64) -> (Rule, f64) {
+    let contour = contour_error(t);
     if t > NEAR {
-        let contour_cost = edges as f64 * CONTOUR_COST_PER_EDGE_PAIR;
+        // Dearer than the contour integral only where that misses the tolerance itself.
+        let contour_cost = if contour > tolerance { f64::INFINITY } else { edges as f64 * CONTOUR_COST_PER_EDGE_PAIR };
         let rho = t + (1.0 + t * t).sqrt();
         let step = 1.0 / (rho * rho);
         let mut rho_power = 1.0;
@@ -218,7 +225,7 @@ pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize, grazing_i: f6
             }
         }
     }
-    (Rule::Contour, CONTOUR_ERROR)
+    (Rule::Contour, contour)
 }
 
 /// Centre (of the corners) and radius of the bounding sphere about it of `outline`, m.
@@ -496,5 +503,9 @@ mod tests {
         // Triangles have three times the points: a rule worth it for quadrilaterals may not be.
         assert_eq!(choose(4.0, 1e-6, 1, 16, 0.0, 0.0).0, Rule::Gauss(4));
         assert_eq!(choose(4.0, 1e-6, 9, 9, 0.0, 0.0).0, Rule::Contour);
+        // Far apart the contour integral loses digits: past the tolerance, a dearer rule is taken.
+        let (rule, e) = choose(300.0, 1e-9, 9, 9, 0.0, 0.0);
+        assert!(matches!(rule, Rule::Gauss(_)) && e <= 1e-9, "{rule:?} {e}");
+        assert_eq!(choose(3000.0, 1e-14, 9, 9, 1.0, 1.0), (Rule::Contour, contour_error(3000.0)));
     }
 }
