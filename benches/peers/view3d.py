@@ -14,7 +14,7 @@ Both tools get the same quadrilaterals: lampyr as an OBJ file (one face per patc
 file (format F=3: `V` vertex lines, `S` surface lines with four vertex numbers).
 
 Runs, interleaved round by round (the order rotates each round):
-- lampyr, exact (no extra arguments): the reference matrix;
+- lampyr at its default tolerance (no extra arguments, 1e-9): the reference matrix;
 - lampyr with each `--lampyr-args "..."` set (e.g. "--tolerance 1e-6");
 - View3D at each `--view3d-eps` (default 1e-6 and 1e-4), with encl=0 (no enclosure normalisation,
   which would force the row sums to 1 and hide the integration error), emit=0, out=1 (binary
@@ -202,7 +202,7 @@ def fmt(x: float, spec: str = ".2e") -> str:
 
 def table(results: list[dict]) -> str:
     lines = ["| patches | tool | wall (s) | CPU (s) | own matrix time (s) | max \\|row sum − 1\\| "
-             "| max rel. error vs exact | max abs. error | max reciprocity error |",
+             "| max rel. error vs reference | max abs. error | max reciprocity error |",
              "|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in results:
         for t in r["runs"]:
@@ -251,7 +251,7 @@ def main():
     log.write(f"# {data['machine']}, lampyr {lampyr_version}, View3D {data['view3d']['commit']}", echo=True)
     data["orientation_check"] = orientation_check(lampyr, view3d, out, args.jitter, args.seed, log)
 
-    configs = [{"label": "lampyr exact", "tool": "lampyr", "args": [], "reference": True}]
+    configs = [{"label": "lampyr default (1e-9)", "tool": "lampyr", "args": [], "reference": True}]
     for k, a in enumerate(args.lampyr_args, 1):
         configs.append({"label": f"lampyr {a}", "tool": "lampyr", "args": shlex.split(a), "reference": False, "k": k})
     for eps in args.view3d_eps:
@@ -275,7 +275,7 @@ def main():
             log.write(f"# cube {n}x{n} ({len(quads)} patches): round {r + 1} of {args.rounds}", echo=True)
             for c in rotated(configs, r):
                 if c["tool"] == "lampyr":
-                    name = "F_exact.npy" if c["reference"] else f"F_args{c['k']}.npy"
+                    name = "F_reference.npy" if c["reference"] else f"F_args{c['k']}.npy"
                     timed, own, f, a = lampyr_run(lampyr, obj, d / name, c["args"], log)
                 else:
                     timed, own, f, a, headers[c["label"]] = view3d_run(view3d, c["vs3"], d / f"view3d_eps{c['eps']:g}", log)
@@ -285,7 +285,7 @@ def main():
                 t["own"].append(own)
                 log.write(f"{c['label']}: wall {timed.wall_s:.3f} s, cpu {timed.cpu_s:.3f} s, own {own:.3f} s", echo=True)
                 matrices[c["label"]], tool_areas[c["label"]] = f, a
-        ref = matrices["lampyr exact"]
+        ref = matrices["lampyr default (1e-9)"]
         runs = []
         for c in configs:
             t = times[c["label"]]
