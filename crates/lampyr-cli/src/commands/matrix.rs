@@ -171,7 +171,7 @@ pub fn run(args: Args) -> Result<()> {
     eprintln!("lampyr: {n} patches; the matrix needs about {:.1} MiB", bytes / (1 << 20) as f64);
     if bytes > args.memory_limit * gib {
         bail!(
-            "{n} patches need about {:.1} GiB, above --memory-limit {}: raise it, or use a larger --patch-size or --per-surface",
+            "{n} patches need about {:.1} GiB, above --memory-limit {}: raise it, or use a larger --patch-size (fewer patches)",
             bytes / gib,
             args.memory_limit
         );
