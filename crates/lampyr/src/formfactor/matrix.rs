@@ -279,8 +279,8 @@ impl Blocks {
                 *v = a_f / areas[i];
             }
         });
-        let row_errors = self.errors().iter().zip(areas).map(|(e, &a)| if a > 0.0 { e / a } else { 0.0 }).collect();
-        ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats(), row_errors: Some(row_errors) }
+        let row_errors = Some(per_area(&self.errors(), areas));
+        ViewFactorMatrix { n, values, areas: areas.clone(), stats: self.stats(), row_errors }
     }
 }
 
@@ -432,18 +432,13 @@ fn analytic_blocks(
             packed[row_start(i) - row_start(block.first) + (j - i - 1)] = a_f;
             return;
         }
-        let above = |area: f64| area > 0.0 && a_f / area > threshold;
-        if above(areas[i]) || above(areas[j]) {
+        if keeps(a_f, areas[i], threshold) || keeps(a_f, areas[j], threshold) {
             block.cols.push(j as u32);
             block.area_factors.push(a_f);
         } else {
             block.row_dropped[r] += a_f;
             block.col_dropped[j] += a_f;
         }
-    };
-    let direct = |i: usize, j: usize| {
-        let pj = &patches[j];
-        patch_pair_analytic_estimated(&occluders, &patches[i], pj, &pj.triangle_indices, params.source_subdivision)
     };
     let count = |stats: &mut MatrixStats, contour: bool| {
         if contour {
@@ -452,6 +447,39 @@ fn analytic_blocks(
             stats.rules += 1;
         }
     };
+    // Evaluates and records pair (i, j) by its slot: facing away, shaded or clipped (beam
+    // clipping), in full view on its own, or shared (the value of `shared(slot)`).
+    let pair =
+        |block: &mut Block, part: &mut [f64], i: usize, j: usize, slot: u32, shared: &dyn Fn(u32) -> (f64, f64)| {
+            let (a_f, error) = match slot {
+                ZERO_SLOT => {
+                    block.stats.pairs_facing_away += 1;
+                    return;
+                }
+                DIRECT_SLOT => {
+                    block.stats.pairs_direct += 1;
+                    let pj = &patches[j];
+                    patch_pair_analytic_estimated(
+                        &occluders,
+                        &patches[i],
+                        pj,
+                        &pj.triangle_indices,
+                        params.source_subdivision,
+                    )
+                }
+                UNSHADED_SLOT => {
+                    block.stats.pairs_unshaded += 1;
+                    let (v, e, contour) = unshaded(i, j);
+                    count(&mut block.stats, contour);
+                    (v, e)
+                }
+                local => {
+                    block.stats.pairs_unshaded += 1;
+                    shared(local)
+                }
+            };
+            record(block, part, i, j, a_f, error);
+        };
 
     // The packed upper triangle of a dense result, cut into the blocks' parts.
     let mut packed = vec![0.0f64; if dense { pair_count } else { 0 }];
@@ -474,23 +502,12 @@ fn analytic_blocks(
                 for i in bounds_rows[b]..bounds_rows[b + 1] {
                     go_on(progress)?;
                     for j in i + 1..n {
-                        let (a_f, error) = match classify(i, j) {
-                            PairWork::Zero => {
-                                block.stats.pairs_facing_away += 1;
-                                continue;
-                            }
-                            PairWork::Unshaded(_) => {
-                                block.stats.pairs_unshaded += 1;
-                                let (v, e, contour) = unshaded(i, j);
-                                count(&mut block.stats, contour);
-                                (v, e)
-                            }
-                            PairWork::Direct => {
-                                block.stats.pairs_direct += 1;
-                                direct(i, j)
-                            }
+                        let slot = match classify(i, j) {
+                            PairWork::Zero => ZERO_SLOT,
+                            PairWork::Unshaded(_) => UNSHADED_SLOT,
+                            PairWork::Direct => DIRECT_SLOT,
                         };
-                        record(&mut block, part, i, j, a_f, error);
+                        pair(&mut block, part, i, j, slot, &|_| unreachable!("no shared pairs when streaming"));
                     }
                     block.starts.push(block.cols.len());
                     progress.advance((n - i - 1) as u64);
@@ -583,30 +600,12 @@ fn analytic_blocks(
                     let s = sort_rows.partition_point(|&r| r <= i) - 1;
                     let first = row_start(i) - row_start(sort_rows[s]);
                     let slots = &sorted[s].slots[first..first + (n - i - 1)];
+                    let shared = |local: u32| {
+                        let (v, e, _) = evaluated[remaps[s][local as usize] as usize];
+                        (v, e)
+                    };
                     for j in i + 1..n {
-                        let slot = slots[j - i - 1];
-                        let (a_f, error) = match slot {
-                            ZERO_SLOT => {
-                                block.stats.pairs_facing_away += 1;
-                                continue;
-                            }
-                            DIRECT_SLOT => {
-                                block.stats.pairs_direct += 1;
-                                direct(i, j)
-                            }
-                            UNSHADED_SLOT => {
-                                block.stats.pairs_unshaded += 1;
-                                let (v, e, contour) = unshaded(i, j);
-                                count(&mut block.stats, contour);
-                                (v, e)
-                            }
-                            local => {
-                                block.stats.pairs_unshaded += 1;
-                                let (v, e, _) = evaluated[remaps[s][local as usize] as usize];
-                                (v, e)
-                            }
-                        };
-                        record(&mut block, part, i, j, a_f, error);
+                        pair(&mut block, part, i, j, slots[j - i - 1], &shared);
                     }
                     block.starts.push(block.cols.len());
                     progress.advance(1);
@@ -624,11 +623,10 @@ fn analytic_blocks(
 impl Blocks {
     /// The compressed rows of both halves, the entries at or below the threshold left out.
     fn sparse(self, options: &MatrixOptions) -> SparseViewFactors {
-        let (n, threshold) = (self.areas.len(), options.threshold);
+        let n = self.areas.len();
         let areas = &self.areas;
-        let keeps = |a_f: f64, area: f64| area > 0.0 && a_f / area > threshold;
         // Rows by A_i F_ij: what each keeps, what it loses to the threshold.
-        let (indptr, indices, values, kept, mut dropped) = self.rows_in_order(&keeps);
+        let (indptr, indices, values, kept, mut dropped) = self.rows_in_order(options.threshold);
         let error = self.errors();
         for block in &self.blocks {
             for (r, d) in block.row_dropped.iter().enumerate() {
@@ -638,14 +636,12 @@ impl Blocks {
                 *total += d;
             }
         }
-        let per_area =
-            |v: &[f64]| -> Vec<f64> { v.iter().zip(areas).map(|(x, &a)| if a > 0.0 { x / a } else { 0.0 }).collect() };
         let sums: Vec<f64> = kept.iter().zip(&dropped).map(|(k, d)| k + d).collect();
         SparseViewFactors {
             n,
-            row_sums: per_area(&sums),
-            dropped: per_area(&dropped),
-            row_errors: Some(per_area(&error)),
+            row_sums: per_area(&sums, areas),
+            dropped: per_area(&dropped, areas),
+            row_errors: Some(per_area(&error, areas)),
             stats: self.stats(),
             areas: self.areas.clone(),
             indptr,
@@ -657,9 +653,10 @@ impl Blocks {
 
     /// The compressed rows in one pass over the pairs in row order: (indptr, indices, values,
     /// kept, dropped), the last two in A_i F units.
-    fn rows_in_order(&self, keeps: &impl Fn(f64, f64) -> bool) -> CompressedRows {
+    fn rows_in_order(&self, threshold: f64) -> CompressedRows {
         let n = self.areas.len();
         let areas = &self.areas;
+        let keeps = |a_f: f64, area: f64| keeps(a_f, area, threshold);
         let mut count = vec![0usize; n];
         self.for_each_pair(|i, j, a_f| {
             count[i] += keeps(a_f, areas[i]) as usize;
@@ -692,6 +689,16 @@ impl Blocks {
         });
         (indptr, indices, values, kept, dropped)
     }
+}
+
+/// Whether an entry F = `a_f` / `area` (from A_i F_ij) is kept above `threshold`.
+fn keeps(a_f: f64, area: f64, threshold: f64) -> bool {
+    area > 0.0 && a_f / area > threshold
+}
+
+/// Each row's `v` (in A_i F units) per its area, 0 for patches without area.
+fn per_area(v: &[f64], areas: &[f64]) -> Vec<f64> {
+    v.iter().zip(areas).map(|(x, &a)| if a > 0.0 { x / a } else { 0.0 }).collect()
 }
 
 /// Compressed rows: indptr, indices, values, and per row the A_i F kept and left out.

@@ -19,8 +19,9 @@ pub const MAX_ORDER: usize = 6;
 
 /// The estimate's constant for each order m (from 1): about 4 times the largest true error over
 /// ρ^(−2m) and the grazing factors seen on 5,400 pairs of quadrilaterals and of triangles, random
-/// and from a jittered cube's cells (the tests: 35, 19, 14, 0.74, 0.044 and 0.0016 on
-/// quadrilaterals, less on triangles, leaving out errors below 1e-12, which are rounding).
+/// and from a jittered cube's cells (the tests: 35, 19, 14, 0.16, 0.044 and 0.0016 on
+/// quadrilaterals, less on triangles, leaving out errors below 1e-12, which are rounding; m = 4
+/// keeps 3, four times the 0.74 that an earlier set of pairs, an 8-cell cube's, showed).
 const RATE_CONSTANT: [f64; MAX_ORDER] = [140.0, 80.0, 55.0, 3.0, 0.2, 0.01];
 
 /// The relative rounding error of the rule's sums (the tests see at most 2e-14).
