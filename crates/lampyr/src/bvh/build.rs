@@ -9,7 +9,7 @@
 //! as the serial one.
 
 use super::traverse::{f32_round_down, f32_round_up};
-use super::{BuildOptions, Node, WIDTH};
+use super::{leaf_ref, BuildOptions, Node, MAX_LEAF_SIZE, MAX_TRIANGLES, WIDTH};
 use crate::geometry::{Aabb, DVec3};
 use rayon::prelude::*;
 
@@ -47,7 +47,12 @@ struct Context<'a> {
 
 /// Builds the flattened nodes and the leaf order (for each slot, the input triangle index).
 pub(super) fn build(triangles: &[[DVec3; 3]], options: BuildOptions) -> (Vec<Node>, Vec<u32>) {
-    let options = BuildOptions { max_leaf_size: options.max_leaf_size.max(1), ..options };
+    let options = BuildOptions { max_leaf_size: options.max_leaf_size.clamp(1, MAX_LEAF_SIZE), ..options };
+    assert!(
+        triangles.len() <= MAX_TRIANGLES,
+        "a hierarchy holds at most {MAX_TRIANGLES} triangles, not {}",
+        triangles.len()
+    );
     if triangles.is_empty() {
         return (Vec::new(), Vec::new());
     }
@@ -287,12 +292,10 @@ fn collapse(tree: &Tree, nodes: &mut Vec<Node>) -> u32 {
             nodes[index].bounds[axis][slot] = f32_round_down(min[axis]);
             nodes[index].bounds[axis + 3][slot] = f32_round_up(max[axis]);
         }
-        let (first, count) = match child {
-            Tree::Leaf { first, count, .. } => (*first, *count),
-            Tree::Interior { .. } => (collapse(child, nodes), 0),
+        nodes[index].child[slot] = match child {
+            Tree::Leaf { first, count, .. } => leaf_ref(*first as usize, *count as usize),
+            Tree::Interior { .. } => collapse(child, nodes),
         };
-        nodes[index].child[slot] = first;
-        nodes[index].count[slot] = count;
     }
     index as u32
 }

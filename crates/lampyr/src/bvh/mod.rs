@@ -53,7 +53,8 @@ pub struct Hit {
 pub struct BuildOptions {
     /// Build subtrees (and, near the root, bins) on the rayon thread pool.
     pub parallel: bool,
-    /// Most triangles a leaf may hold (at least 1). The SAH makes smaller leaves where they pay.
+    /// Most triangles a leaf may hold (1 to [`MAX_LEAF_SIZE`]; others are brought into that
+    /// range). The SAH makes smaller leaves where they pay.
     pub max_leaf_size: usize,
     /// When every corner coordinate is exactly an `f32` (meshes read in metres from
     /// single-precision files), also keep the corners as `f32` and intersect from that copy: the
@@ -70,43 +71,80 @@ impl Default for BuildOptions {
 /// Child slots of a node.
 pub(crate) const WIDTH: usize = 4;
 
-/// A node of the flattened hierarchy: [`WIDTH`] child slots, 32 bytes per child.
+/// A node of the flattened hierarchy: [`WIDTH`] child slots, 28 bytes per child (a node takes
+/// two 64-byte cache lines, the second partly padding).
 ///
 /// Child boxes are stored axis by axis across the slots (`bounds[0..3]`: minima along x, y,
 /// z; `bounds[3..6]`: maxima), in `f32` rounded outward from the `f64` bounds of the geometry
-/// below, so that one ray is tested against several boxes at once (SIMD lanes). A slot with `count > 0` is a leaf
-/// holding triangles `child .. child + count` of [`Bvh::triangles`]; one with `count == 0` and
-/// `child != EMPTY_SLOT` is the node `child`; an unused slot has `child == EMPTY_SLOT` and an
-/// empty box (min = +∞, max = −∞) that no ray meets.
+/// below, so that one ray is tested against several boxes at once (SIMD lanes). `child[i]` says
+/// what slot `i` holds (see [`Slot`]): a node's index, a leaf (tagged with [`LEAF_TAG`], its
+/// first triangle and its size packed below), or [`EMPTY_SLOT`]. An unused slot's box is
+/// +∞ on every plane, so that no ray meets it whatever its direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
 pub(crate) struct Node {
     pub(crate) bounds: [[f32; WIDTH]; 6],
     pub(crate) child: [u32; WIDTH],
-    pub(crate) count: [u32; WIDTH],
 }
 
 /// Marks an unused child slot.
 pub(crate) const EMPTY_SLOT: u32 = u32::MAX;
+/// Marks a slot (and a pending traversal entry) that holds a leaf rather than a node.
+pub(crate) const LEAF_TAG: u32 = 1 << 31;
+/// Bits below a leaf's first triangle that hold its size less one.
+const LEAF_SIZE_BITS: u32 = 3;
+/// Most triangles a leaf may hold.
+pub const MAX_LEAF_SIZE: usize = 1 << LEAF_SIZE_BITS;
+/// Most triangles a hierarchy may hold: a leaf's first triangle has 28 bits.
+pub const MAX_TRIANGLES: usize = 1 << (31 - LEAF_SIZE_BITS);
+
+/// What a child slot holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Slot {
+    Empty,
+    /// The node of this index.
+    Node(usize),
+    /// Triangles `first .. first + count` of the leaf order.
+    Leaf {
+        first: usize,
+        count: usize,
+    },
+}
+
+/// The `child` entry of a leaf of `count` (1 ..= [`MAX_LEAF_SIZE`]) triangles from `first`
+/// (below [`MAX_TRIANGLES`]).
+pub(crate) fn leaf_ref(first: usize, count: usize) -> u32 {
+    debug_assert!((1..=MAX_LEAF_SIZE).contains(&count) && first + count <= MAX_TRIANGLES);
+    LEAF_TAG | ((first as u32) << LEAF_SIZE_BITS) | (count as u32 - 1)
+}
+
+/// The slot a `child` entry (or the low half of a pending traversal entry) names.
+#[inline(always)]
+pub(crate) fn decode_ref(r: u32) -> Slot {
+    if r == EMPTY_SLOT {
+        Slot::Empty
+    } else if r & LEAF_TAG == 0 {
+        Slot::Node(r as usize)
+    } else {
+        Slot::Leaf {
+            first: ((r & !LEAF_TAG) >> LEAF_SIZE_BITS) as usize,
+            count: (r & (MAX_LEAF_SIZE as u32 - 1)) as usize + 1,
+        }
+    }
+}
 
 impl Node {
     /// A node with every slot unused.
-    pub(crate) const EMPTY: Node = Node {
-        bounds: [
-            [f32::INFINITY; WIDTH],
-            [f32::INFINITY; WIDTH],
-            [f32::INFINITY; WIDTH],
-            [f32::NEG_INFINITY; WIDTH],
-            [f32::NEG_INFINITY; WIDTH],
-            [f32::NEG_INFINITY; WIDTH],
-        ],
-        child: [EMPTY_SLOT; WIDTH],
-        count: [0; WIDTH],
-    };
+    pub(crate) const EMPTY: Node = Node { bounds: [[f32::INFINITY; WIDTH]; 6], child: [EMPTY_SLOT; WIDTH] };
     /// Whether slot `i` is used.
     #[inline]
     pub(crate) fn is_used(&self, i: usize) -> bool {
         self.child[i] != EMPTY_SLOT
+    }
+    /// What slot `i` holds.
+    #[inline]
+    pub(crate) fn slot(&self, i: usize) -> Slot {
+        decode_ref(self.child[i])
     }
     /// The box of slot `i` widened (exactly) to `f64`, m.
     #[inline]
@@ -151,6 +189,10 @@ impl Bvh {
 
     /// Builds the hierarchy over `triangles` (corner positions, m; finite) with `options`.
     /// Serial and parallel builds give the same hierarchy.
+    ///
+    /// # Panics
+    /// With more than [`MAX_TRIANGLES`] (2²⁸, about 268 million) triangles, whose corners alone
+    /// would take 18 GiB.
     pub fn build_with(triangles: &[[DVec3; 3]], options: BuildOptions) -> Bvh {
         let (nodes, indices) = build::build(triangles, options);
         let ordered: Vec<[DVec3; 3]> = indices.iter().map(|&i| triangles[i as usize]).collect();
@@ -258,9 +300,10 @@ fn node_depth(nodes: &[Node]) -> usize {
     }
     for index in 0..nodes.len() {
         for slot in 0..WIDTH {
-            let child = nodes[index].child[slot] as usize;
-            if nodes[index].is_used(slot) && nodes[index].count[slot] == 0 && child < nodes.len() {
-                depth[child] = depth[child].max(depth[index] + 1);
+            if let Slot::Node(child) = nodes[index].slot(slot) {
+                if child < nodes.len() {
+                    depth[child] = depth[child].max(depth[index] + 1);
+                }
             }
         }
     }

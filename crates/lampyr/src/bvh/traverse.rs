@@ -1,23 +1,25 @@
 //! Queries on the flattened hierarchy: closest hit and any hit (ordered front to back, explicit
 //! stack), box overlap and the support function.
 //!
-//! A ray's traversal is a small state machine advanced one node at a time. Children met are
-//! ordered by a sorting network on 64-bit keys (entry-distance bits, then node and slot) and all
-//! pushed with a fixed number of stores, so that few branches depend on the data. The batch
+//! A ray's traversal is a small state machine advanced one node at a time. Where one child box is
+//! met the traversal goes straight into it (a leaf is tested at once); where several are, they are
+//! ordered by a sorting network on 64-bit keys (entry-distance bits, then the child's entry) and
+//! all pushed with a fixed number of stores, so that few branches depend on the data. The batch
 //! queries interleave eight rays' traversals, one node of each in turn, so that their cache misses
 //! overlap.
 //!
 //! Slab tests run in `f32` on the outward-rounded node boxes and are made conservative as in
 //! Ize 2013 ("Robust BVH ray traversal", JCGT 2(2)): the exit distance is scaled by 1 + 2γ, with
 //! γ covering the roundings of the direction, its reciprocal, the subtraction and the product. The
-//! ray origin is replaced by two `f32` values strictly below and above it, and each slab plane is
-//! measured from the one that makes the interval wider, so the rounding of the origin is covered
-//! as well. A direction component of zero gives an infinite reciprocal; the strict bracketing
-//! keeps the plane distances non-zero when the origin is inside the slab, so no NaN appears where
-//! the box is hit.
+//! ray origin is replaced by two `f32` values strictly below and above it; minima planes are
+//! measured from the upper one and maxima planes from the lower one, which makes the interval
+//! wider whichever way the ray goes, so the rounding of the origin is covered as well. A direction
+//! component of zero gives an infinite reciprocal; the strict bracketing keeps the plane distances
+//! non-zero when the origin is inside the slab, so no NaN appears where the box is hit. Entry
+//! distances are limited to `f32::MAX`: boxes entered beyond it are not searched.
 
 use super::ray_triangle::{intersect, ShearedRay, TriangleHit};
-use super::{Bvh, Hit, Node, Ray, MAX_DEPTH, WIDTH};
+use super::{decode_ref, Bvh, Hit, Node, Ray, Slot, LEAF_TAG, MAX_DEPTH, WIDTH};
 use crate::geometry::{Aabb, DVec3};
 use glam::Vec4;
 
@@ -28,15 +30,11 @@ const EXIT_SCALE: f32 = 1.0 + 12.0 * f32::EPSILON;
 /// A ray prepared for `f32` slab tests against the boxes of a node.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SlabRay {
-    /// Per axis, the row of [`Node::bounds`] holding the near planes (the minima for a positive
-    /// direction, the maxima for a negative one) and the row holding the far planes.
-    near_row: [usize; 3],
-    far_row: [usize; 3],
-    /// Per axis, the origin to measure the near and the far plane from: of the two `f32` values
-    /// strictly below and above the origin, the one that makes the interval wider (the upper one
-    /// for minima planes, the lower one for maxima planes). Each value fills all four lanes.
-    near_origin: [Vec4; 3],
-    far_origin: [Vec4; 3],
+    /// Per axis, the two `f32` values strictly above and strictly below the origin, each in all
+    /// four lanes. Minima planes are measured from the upper one and maxima planes from the lower
+    /// one, so that the interval is the wider for it whichever way the ray goes.
+    above: [Vec4; 3],
+    below: [Vec4; 3],
     /// Reciprocal of the direction, per axis (±∞ for a zero component), in all four lanes.
     inv_dir: [Vec4; 3],
 }
@@ -45,22 +43,17 @@ impl SlabRay {
     pub(crate) fn new(ray: &Ray) -> SlabRay {
         let o = ray.origin.to_array();
         let d32 = ray.dir.to_array().map(|x| x as f32);
-        let (below, above) = (o.map(f32_strictly_below), o.map(f32_strictly_above));
-        let negative = d32.map(f32::is_sign_negative);
-        let pick =
-            |axis: usize, if_negative: f32, if_positive: f32| if negative[axis] { if_negative } else { if_positive };
         SlabRay {
-            near_row: [0, 1, 2].map(|a| if negative[a] { a + 3 } else { a }),
-            far_row: [0, 1, 2].map(|a| if negative[a] { a } else { a + 3 }),
-            near_origin: [0, 1, 2].map(|a| Vec4::splat(pick(a, below[a], above[a]))),
-            far_origin: [0, 1, 2].map(|a| Vec4::splat(pick(a, above[a], below[a]))),
+            above: o.map(|x| Vec4::splat(f32_above(x))),
+            below: o.map(|x| Vec4::splat(-f32_above(-x))),
             inv_dir: d32.map(|x| Vec4::splat(1.0 / x)),
         }
     }
 
     /// For each slot of `node`, the entry distance of the ray into its box if it meets it with t
     /// in [0, t_max] (conservatively), else +∞, and the mask of the slots met (bit i for slot i).
-    /// Four boxes at a time (SIMD lanes).
+    /// `t_max` is finite (see [`f32_limit`]): with +∞ the unused slots would be met too. Four boxes
+    /// at a time (SIMD lanes).
     #[inline(always)]
     pub(crate) fn entry(&self, node: &Node, t_max: f32) -> ([f32; WIDTH], u32) {
         let mut out = [0.0; WIDTH];
@@ -74,21 +67,25 @@ impl SlabRay {
     }
 
     /// [`SlabRay::entry`] for slots 4·quad .. 4·quad + 4.
+    ///
+    /// Along each axis the near plane is the nearer of the two (the minimum of their distances)
+    /// and the far plane the farther, whichever way the ray goes. A NaN (0·∞) arises only where
+    /// the direction has no component along an axis and the origin lies outside that slab, so the
+    /// ray misses the box: whatever the lane-wise min and max make of it, the box is missed or
+    /// conservatively kept. An unused slot (+∞ on every plane) is missed: its distances are all
+    /// +∞ along an axis the ray goes up, all −∞ along one it goes down.
     #[inline(always)]
     fn entry_quad(&self, node: &Node, quad: usize, t_max: f32) -> ([f32; 4], u32) {
         let b = &node.bounds;
         let row = |r: usize| Vec4::from_slice(&b[r][4 * quad..4 * quad + 4]);
-        let [onx, ony, onz] = self.near_origin;
-        let [ofx, ofy, ofz] = self.far_origin;
-        let [ix, iy, iz] = self.inv_dir;
-        // A NaN (0·∞) arises only where the origin lies outside a slab: whatever the lane-wise
-        // min/max make of it, that box is missed or conservatively kept.
-        let near_x = (row(self.near_row[0]) - onx) * ix;
-        let near_y = (row(self.near_row[1]) - ony) * iy;
-        let near_z = (row(self.near_row[2]) - onz) * iz;
-        let far_x = (row(self.far_row[0]) - ofx) * ix;
-        let far_y = (row(self.far_row[1]) - ofy) * iy;
-        let far_z = (row(self.far_row[2]) - ofz) * iz;
+        let plane = |axis: usize| {
+            let low = (row(axis) - self.above[axis]) * self.inv_dir[axis];
+            let high = (row(axis + 3) - self.below[axis]) * self.inv_dir[axis];
+            (low.min(high), low.max(high))
+        };
+        let (near_x, far_x) = plane(0);
+        let (near_y, far_y) = plane(1);
+        let (near_z, far_z) = plane(2);
         let near = near_x.max(near_y).max(near_z.max(Vec4::ZERO));
         let far = (far_x.min(far_y).min(far_z) * EXIT_SCALE).min(Vec4::splat(t_max));
         let met = near.cmple(far);
@@ -96,29 +93,28 @@ impl SlabRay {
     }
 }
 
+/// An `f32` strictly above `x`, within four steps of it: the nearest `f32` (a finite one) moved
+/// up by at least two steps. Cheaper than the next `f32` exactly, and wider bounds only make the
+/// slab test more conservative.
+#[inline(always)]
+fn f32_above(x: f64) -> f32 {
+    let f = (x as f32).clamp(-f32::MAX, f32::MAX);
+    // |f|·2⁻²² is at least two steps of f (one step is at most |f|·2⁻²³ for a normal f), and the
+    // smallest normal covers f = 0 and subnormals; the rounded sum is then at least one step
+    // above f, and x is within half a step of f (or beyond the largest f32, which the sum
+    // exceeds by rounding to +∞, or below the most negative one, which f already exceeds).
+    f + (f.abs() * (1.0 / 4_194_304.0) + f32::MIN_POSITIVE)
+}
+
+/// The `f32` limit on entry distances for a ray parameter `t` (> 0, or +∞): at or above `t`, and
+/// at most `f32::MAX`, so that an unused slot (entered at +∞) is never met. Boxes entered beyond
+/// `f32::MAX` direction lengths are therefore not searched.
+#[inline(always)]
+fn f32_limit(t: f64) -> f32 {
+    f32_above(t).min(f32::MAX)
+}
+
 // The four roundings below compute both candidates and select, without branches.
-
-/// The largest `f32` strictly below `x`.
-fn f32_strictly_below(x: f64) -> f32 {
-    let f = x as f32;
-    let down = f32_next_down(f);
-    if f as f64 >= x {
-        down
-    } else {
-        f
-    }
-}
-
-/// The smallest `f32` strictly above `x`.
-fn f32_strictly_above(x: f64) -> f32 {
-    let f = x as f32;
-    let up = f32_next_up(f);
-    if f as f64 <= x {
-        up
-    } else {
-        f
-    }
-}
 
 /// The smallest `f32` at or above `x`.
 pub(crate) fn f32_round_up(x: f64) -> f32 {
@@ -196,14 +192,15 @@ const SORTING_NETWORK: &[(usize, usize)] = match WIDTH {
 
 /// A pending child on the traversal stack, packed in 64 bits: the bits of the distance at which
 /// the ray enters its box (≥ 0 or +∞, so the bits order like the numbers) above, and the child's
-/// place, node index × [`WIDTH`] + slot, below. Sorting these keys sorts the children by distance.
+/// entry of its parent's [`Node::child`] below (a node's index, or a leaf). Sorting these keys
+/// sorts the children by distance.
 type Pending = u64;
 
 const NO_PENDING: Pending = 0;
 
 #[inline(always)]
-fn pending(t_enter: f32, node: usize, slot: usize) -> Pending {
-    (u64::from(t_enter.to_bits()) << 32) | (node * WIDTH + slot) as u64
+fn pending(t_enter: f32, child: u32) -> Pending {
+    (u64::from(t_enter.to_bits()) << 32) | u64::from(child)
 }
 
 #[inline(always)]
@@ -211,11 +208,25 @@ fn pending_t_enter(p: Pending) -> f32 {
     f32::from_bits((p >> 32) as u32)
 }
 
-/// The (node, slot) a pending entry names.
-#[inline(always)]
-fn pending_place(p: Pending) -> (usize, usize) {
-    let place = (p & 0xffff_ffff) as usize;
-    (place / WIDTH, place % WIDTH)
+/// A traversal stack: entries written at any depth the traversal reaches.
+trait Stack {
+    fn at(&mut self, depth: usize) -> &mut Pending;
+}
+
+impl Stack for [Pending; INLINE_STACK_SIZE] {
+    /// The depth wraps around (a power of two), which costs no bounds check; trees whose stack
+    /// would not fit take a heap stack instead, so it never wraps.
+    #[inline(always)]
+    fn at(&mut self, depth: usize) -> &mut Pending {
+        &mut self[depth % INLINE_STACK_SIZE]
+    }
+}
+
+impl Stack for Vec<Pending> {
+    #[inline(always)]
+    fn at(&mut self, depth: usize) -> &mut Pending {
+        &mut self[depth]
+    }
 }
 
 /// What a ray query does at the leaves it meets.
@@ -292,11 +303,11 @@ struct Traversal<Q, S> {
     done: bool,
 }
 
-impl<Q: LeafQuery, S: AsMut<[Pending]>> Traversal<Q, S> {
+impl<Q: LeafQuery, S: Stack> Traversal<Q, S> {
     fn new(bvh: &Bvh, ray: &Ray, t_max: f64, query: Q, stack: S) -> Self {
         let done = bvh.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0;
         let slab = SlabRay::new(ray);
-        Traversal { query, slab, limit: t_max, limit32: f32_round_up(t_max), stack, depth: 0, current: 0, done }
+        Traversal { query, slab, limit: t_max, limit32: f32_limit(t_max), stack, depth: 0, current: 0, done }
     }
 
     /// Tests the current node's children, pushes those met (farthest first, so the nearest pops
@@ -307,44 +318,65 @@ impl<Q: LeafQuery, S: AsMut<[Pending]>> Traversal<Q, S> {
         if self.done {
             return true;
         }
-        let stack = self.stack.as_mut();
         let node = &bvh.nodes[self.current];
         let (t, met) = self.slab.entry(node, self.limit32);
-        // Sort the children by entry distance without branches (a sorting network on the keys).
-        let mut keys: [Pending; WIDTH] = std::array::from_fn(|i| pending(t[i], self.current, i));
-        for &(i, j) in SORTING_NETWORK {
-            let (low, high) = (keys[i].min(keys[j]), keys[i].max(keys[j]));
-            keys[i] = low;
-            keys[j] = high;
-        }
         let count = met.count_ones() as usize;
-        // Push the children met, farthest first so that the nearest pops next. All WIDTH entries
-        // are written whatever the count (those past the new depth are never read), so that no
-        // branch depends on how many boxes were met.
-        for j in 0..WIDTH {
-            stack[self.depth + j] = keys[count.wrapping_sub(1 + j) % WIDTH];
-        }
-        self.depth += count;
-        while self.depth > 0 {
-            self.depth -= 1;
-            let top = stack[self.depth];
-            if pending_t_enter(top) > self.limit32 {
-                continue;
-            }
-            let (index, slot) = pending_place(top);
-            let (child, leaf_count) = (bvh.nodes[index].child[slot], bvh.nodes[index].count[slot]);
-            if leaf_count == 0 {
+        if count == 1 {
+            // One box met (half the nodes an incoherent ray visits): enter it at once.
+            let child = node.child[met.trailing_zeros() as usize];
+            if child & LEAF_TAG == 0 {
                 self.current = child as usize;
                 return false;
             }
-            if self.query.leaf(bvh, child as usize, leaf_count as usize, &mut self.limit) {
-                self.done = true;
+            if self.leaf(bvh, child) {
                 return true;
             }
-            self.limit32 = f32_round_up(self.limit);
+        } else if count > 1 {
+            // Sort the children by entry distance without branches (a sorting network on the keys).
+            let mut keys: [Pending; WIDTH] = std::array::from_fn(|i| pending(t[i], node.child[i]));
+            for &(i, j) in SORTING_NETWORK {
+                let (low, high) = (keys[i].min(keys[j]), keys[i].max(keys[j]));
+                keys[i] = low;
+                keys[j] = high;
+            }
+            // Push the children met, farthest first so that the nearest pops next. All WIDTH
+            // entries are written whatever the count (those past the new depth are never read).
+            for j in 0..WIDTH {
+                *self.stack.at(self.depth + j) = keys[count.wrapping_sub(1 + j) % WIDTH];
+            }
+            self.depth += count;
+        }
+        while self.depth > 0 {
+            self.depth -= 1;
+            let top = *self.stack.at(self.depth);
+            if pending_t_enter(top) > self.limit32 {
+                continue;
+            }
+            let child = top as u32;
+            if child & LEAF_TAG == 0 {
+                self.current = child as usize;
+                return false;
+            }
+            if self.leaf(bvh, child) {
+                return true;
+            }
         }
         self.done = true;
         true
+    }
+
+    /// Tests the leaf `child` (a [`Node::child`] entry) and narrows the limit; returns whether
+    /// the query is answered.
+    #[inline(always)]
+    fn leaf(&mut self, bvh: &Bvh, child: u32) -> bool {
+        if let Slot::Leaf { first, count } = decode_ref(child) {
+            if self.query.leaf(bvh, first, count, &mut self.limit) {
+                self.done = true;
+                return true;
+            }
+            self.limit32 = f32_limit(self.limit);
+        }
+        false
     }
 
     /// Starts over with another ray and query, keeping the stack's storage.
@@ -352,7 +384,7 @@ impl<Q: LeafQuery, S: AsMut<[Pending]>> Traversal<Q, S> {
         self.query = query;
         self.slab = SlabRay::new(ray);
         self.limit = t_max;
-        self.limit32 = f32_round_up(t_max);
+        self.limit32 = f32_limit(t_max);
         self.depth = 0;
         self.current = 0;
         self.done = bvh.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0;
@@ -459,12 +491,13 @@ pub(super) fn visit_overlapping(bvh: &Bvh, mut test: impl FnMut(&Aabb) -> bool, 
             if !test(&node.slot_aabb(slot)) {
                 continue;
             }
-            let (child, count) = (node.child[slot], node.count[slot]);
-            if count > 0 {
-                bvh.indices[child as usize..(child + count) as usize].iter().for_each(|&i| visit(i));
-            } else {
-                stack[depth] = child;
-                depth += 1;
+            match node.slot(slot) {
+                Slot::Leaf { first, count } => bvh.indices[first..first + count].iter().for_each(|&i| visit(i)),
+                Slot::Node(child) => {
+                    stack[depth] = child as u32;
+                    depth += 1;
+                }
+                Slot::Empty => {}
             }
         }
     }
@@ -493,24 +526,27 @@ pub(super) fn max_dot(bvh: &Bvh, dir: DVec3) -> f64 {
     if nodes.is_empty() {
         return best;
     }
-    // Pending (child, count, bound): depth first, the most promising child first.
-    let mut stack = [(0u32, 0u32, f64::INFINITY); STACK_SIZE];
+    // Pending (slot, bound): depth first, the most promising child first.
+    let mut stack = [(Slot::Node(0), f64::INFINITY); STACK_SIZE];
     let mut depth = 1;
     while depth > 0 {
         depth -= 1;
-        let (child, count, bound) = stack[depth];
+        let (slot, bound) = stack[depth];
         if bound < best {
             continue;
         }
-        if count > 0 {
-            for tri in &bvh.triangles[child as usize..(child + count) as usize] {
-                for v in tri {
-                    best = best.max(dir.dot(*v));
+        let node = match slot {
+            Slot::Leaf { first, count } => {
+                for tri in &bvh.triangles[first..first + count] {
+                    for v in tri {
+                        best = best.max(dir.dot(*v));
+                    }
                 }
+                continue;
             }
-            continue;
-        }
-        let node = &nodes[child as usize];
+            Slot::Node(child) => &nodes[child],
+            Slot::Empty => continue,
+        };
         let mut slots = [(0.0, 0usize); WIDTH];
         let mut used = 0;
         for i in (0..WIDTH).filter(|&i| node.is_used(i)) {
@@ -520,7 +556,7 @@ pub(super) fn max_dot(bvh: &Bvh, dir: DVec3) -> f64 {
         slots[..used].sort_by(|a, b| a.0.total_cmp(&b.0));
         for &(slot_bound, slot) in &slots[..used] {
             if slot_bound >= best {
-                stack[depth] = (node.child[slot], node.count[slot], slot_bound);
+                stack[depth] = (node.slot(slot), slot_bound);
                 depth += 1;
             }
         }
@@ -535,8 +571,14 @@ mod tests {
     #[test]
     fn strict_brackets_and_outward_rounding() {
         for x in [0.0, -0.0, 1.0, -1.0, 0.1, -0.1, 1e-40, 3.0e38, 20.000_000_000_1, f64::from(f32::MAX)] {
-            let (lo, hi) = (f32_strictly_below(x), f32_strictly_above(x));
+            let (lo, hi) = (-f32_above(-x), f32_above(x));
             assert!((lo as f64) < x && x < hi as f64, "{x}: {lo} {hi}");
+            // Within four steps of the nearest f32.
+            let near = x as f32;
+            let steps = |a: f32, b: f32| (a.to_bits() as i64 - b.to_bits() as i64).abs();
+            if near.abs() >= f32::MIN_POSITIVE && near.abs() < f32::MAX / 2.0 {
+                assert!(steps(hi, near) <= 4 && steps(lo, near) <= 4, "{x}: {lo} {near} {hi}");
+            }
             let (down, up) = (f32_round_down(x), f32_round_up(x));
             assert!((down as f64) <= x && x <= up as f64);
             if x == x as f32 as f64 {
@@ -544,6 +586,21 @@ mod tests {
                 assert_eq!(up as f64, x);
             }
         }
+        // Numbers of every magnitude an f32 holds, and between f32s.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            let mantissa = 1.0 + (state >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = (state % 250) as i32 - 125;
+            let x = if state & (1 << 10) == 0 { mantissa } else { -mantissa } * 2f64.powi(exponent);
+            assert!(((-f32_above(-x)) as f64) < x && x < f32_above(x) as f64, "{x}");
+            assert!(f32_limit(x.abs()) as f64 >= x.abs());
+        }
+        // Beyond the range of f32: the brackets stay ordered and finite where they can.
+        for x in [1e39, -1e39, 1e300, -1e300] {
+            assert!(((-f32_above(-x)) as f64) < x && x < f32_above(x) as f64, "{x}");
+        }
+        assert_eq!(f32_limit(f64::INFINITY), f32::MAX);
         assert_eq!(f32_round_up(f64::INFINITY), f32::INFINITY);
         assert_eq!(f32_round_up(1e300), f32::INFINITY);
         assert_eq!(f32_round_down(1e300), f32::MAX);
@@ -563,8 +620,7 @@ mod tests {
             n.bounds[axis][0] = min[axis];
             n.bounds[axis + 3][0] = max[axis];
         }
-        n.child[0] = 0;
-        n.count[0] = 1;
+        n.child[0] = super::super::leaf_ref(0, 1);
         n
     }
 
@@ -583,21 +639,46 @@ mod tests {
         // Rays lying in a face plane, parallel to it: the face belongs to the box.
         for origin in [DVec3::new(-1.0, 1.0, 0.5), DVec3::new(-1.0, 0.0, 0.5), DVec3::new(-1.0, 1.0, 1.0)] {
             for dir in [DVec3::X, DVec3::new(1.0, -0.0, 0.0)] {
-                let t = SlabRay::new(&Ray { origin, dir }).entry_one(&unit, f32::INFINITY);
+                let t = SlabRay::new(&Ray { origin, dir }).entry_one(&unit, f32::MAX);
                 assert!((0.99..=1.0).contains(&t), "{origin} {dir}: {t}");
             }
         }
         // Parallel rays outside the slab miss.
         let above = Ray { origin: DVec3::new(-1.0, 1.5, 0.5), dir: DVec3::X };
-        assert_eq!(SlabRay::new(&above).entry_one(&unit, f32::INFINITY), f32::INFINITY);
+        assert_eq!(SlabRay::new(&above).entry_one(&unit, f32::MAX), f32::INFINITY);
         // A box behind the origin, or beyond t_max, is missed; one around the origin is entered at 0.
         let r = SlabRay::new(&Ray { origin: DVec3::new(2.0, 0.5, 0.5), dir: DVec3::X });
-        assert_eq!(r.entry_one(&unit, f32::INFINITY), f32::INFINITY);
+        assert_eq!(r.entry_one(&unit, f32::MAX), f32::INFINITY);
         let r = SlabRay::new(&Ray { origin: DVec3::new(-3.0, 0.5, 0.5), dir: DVec3::X });
         assert_eq!(r.entry_one(&unit, 2.5), f32::INFINITY);
         assert!(r.entry_one(&unit, 3.0) <= 3.0);
         let r = SlabRay::new(&Ray { origin: DVec3::splat(0.5), dir: -DVec3::Y });
         assert_eq!(r.entry_one(&unit, 1e-3), 0.0);
+    }
+
+    #[test]
+    fn unused_slots_are_never_met_whatever_the_direction() {
+        let unit = node([0.0; 3], [1.0; 3]);
+        let components = [-1.0, -0.0, 0.0, 1.0];
+        for x in components {
+            for y in components {
+                for z in components {
+                    let dir = DVec3::new(x, y, z);
+                    if dir == DVec3::ZERO {
+                        continue;
+                    }
+                    for origin in [DVec3::splat(0.5), DVec3::splat(-2.0), DVec3::new(0.5, 0.5, 3.0)] {
+                        for limit in [f32_limit(f64::INFINITY), f32_limit(10.0)] {
+                            // entry_one asserts that no unused slot is met.
+                            let t = SlabRay::new(&Ray { origin, dir }).entry_one(&unit, limit);
+                            if origin == DVec3::splat(0.5) {
+                                assert_eq!(t, 0.0, "{dir}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]
@@ -607,7 +688,7 @@ mod tests {
         let origin = DVec3::new(-1e6, 0.999_999, 5.0 - 1e-9);
         let target = DVec3::new(1.0, 0.999_999, 5.0);
         let dir = target - origin;
-        let t = SlabRay::new(&Ray { origin, dir }).entry_one(&flat, f32::INFINITY);
+        let t = SlabRay::new(&Ray { origin, dir }).entry_one(&flat, f32::MAX);
         assert!(t <= 1.0, "{t}");
     }
 }

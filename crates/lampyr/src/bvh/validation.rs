@@ -1,6 +1,6 @@
 //! The hierarchy's invariants, checked by walking it.
 
-use super::{Bvh, Node, EMPTY_SLOT, MAX_DEPTH, WIDTH};
+use super::{Bvh, Node, Slot, MAX_DEPTH, WIDTH};
 use crate::geometry::Aabb;
 
 /// Checks that every triangle lies in exactly one leaf, that the leaf order is a permutation of
@@ -70,11 +70,11 @@ fn check_slot(
     covered: &mut [bool],
     descend: &mut impl FnMut(usize, Aabb),
 ) -> Result<(), String> {
-    let (child, count) = (node.child[slot], node.count[slot]);
     let b = node.slot_aabb(slot);
-    if child == EMPTY_SLOT {
-        if count != 0 || !b.is_empty() {
-            return Err(format!("node {index}: unused slot {slot} holds {count} triangles or a box {b:?}"));
+    let kind = node.slot(slot);
+    if kind == Slot::Empty {
+        if (0..6).any(|row| node.bounds[row][slot] != f32::INFINITY) {
+            return Err(format!("node {index}: unused slot {slot} has a box {b:?}"));
         }
         return Ok(());
     }
@@ -84,14 +84,17 @@ fn check_slot(
     if !(parent.min.cmple(b.min).all() && b.max.cmple(parent.max).all()) {
         return Err(format!("node {index}, slot {slot}: box {b:?} is not inside its parent's {parent:?}"));
     }
-    if count == 0 {
-        if child as usize <= index || child as usize >= bvh.nodes.len() {
-            return Err(format!("node {index}, slot {slot}: child node {child} of {}", bvh.nodes.len()));
+    let (first, count) = match kind {
+        Slot::Node(child) => {
+            if child <= index || child >= bvh.nodes.len() {
+                return Err(format!("node {index}, slot {slot}: child node {child} of {}", bvh.nodes.len()));
+            }
+            descend(child, b);
+            return Ok(());
         }
-        descend(child as usize, b);
-        return Ok(());
-    }
-    let (first, count) = (child as usize, count as usize);
+        Slot::Leaf { first, count } => (first, count),
+        Slot::Empty => return Ok(()),
+    };
     if first + count > bvh.triangles.len() {
         return Err(format!(
             "node {index}, slot {slot}: leaf holds slots {first}..{} of {}",
