@@ -195,6 +195,18 @@ def triangle_area(vertices: np.ndarray, triangles) -> float:
     return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
 
 
+def write_spiral(lampyr: Path, out: Path, log: Log):
+    """Writes `out/spiral.obj`: lampyr's spiral lamp, turned base-up and lifted 1 m, polygons split
+    into triangles so that every tool reads the same triangles. Returns its vertices and groups."""
+    raw = out / "spiral_raw.obj"
+    out.mkdir(parents=True, exist_ok=True)
+    run([lampyr, "lamp", "spiral", "--preset", "23W", "--segments-around", "17", "-o", raw], log)
+    vertices, groups = triangulated_groups(raw.read_text())
+    vertices = np.c_[vertices[:, 0], -vertices[:, 1], 1.0 - vertices[:, 2]]  # rotation by π about x, +1 m
+    write_obj(out / "spiral.obj", vertices, groups)
+    return vertices, groups
+
+
 def build_cases(lampyr: Path, out: Path, grid_flat: int, grid_spiral: int, reference_points: int,
                 log: Log) -> list[Case]:
     """Writes every input file and computes the references."""
@@ -230,13 +242,7 @@ def build_cases(lampyr: Path, out: Path, grid_flat: int, grid_spiral: int, refer
         "closed form (the emitter less the blocker's projection onto its plane)",
         blockers=[out / "blocker.obj"]))
 
-    # The spiral: lampyr's mesh, turned base-up and lifted 1 m, polygons split into triangles so that
-    # both tools read the same triangles.
-    raw = out / "spiral_raw.obj"
-    run([lampyr, "lamp", "spiral", "--preset", "23W", "--segments-around", "17", "-o", raw], log)
-    vertices, groups = triangulated_groups(raw.read_text())
-    vertices = np.c_[vertices[:, 0], -vertices[:, 1], 1.0 - vertices[:, 2]]  # rotation by π about x, +1 m
-    write_obj(out / "spiral.obj", vertices, groups)
+    vertices, groups = write_spiral(lampyr, out, log)
     write_obj(out / "spiral_mm.obj", vertices, groups, MM)
     tube = next(g for g in groups if g[0] == "tube")
     tube_exitance = SPIRAL_FLUX / triangle_area(vertices, tube[2])

@@ -112,7 +112,8 @@ def rays_section(results) -> str:
         embree = next(r for r in res["rows"] if r["engine"] == "embreex")
         rows = []
         for r in res["rows"]:
-            name = "embreex (`rtcIntersect1`)" if r["engine"] == "embreex" else "lampyr (`closest_hit_batch`)"
+            name = {"embreex": "embreex (`rtcIntersect1`)", "baseline": "lampyr, baseline build"}.get(
+                r["engine"].split("_")[0], "lampyr (`closest_hit_batch`)")
             rows.append([name, r["threads"], rate(r["rays_per_s"]), f"{r['rays_per_s'] / embree['rays_per_s']:.2f}",
                          rate(r["rays_per_cpu_s"]), f"{r['rays_per_cpu_s'] / embree['rays_per_cpu_s']:.2f}",
                          f"{1e3 * r['build_s']:.0f} ms"])
