@@ -132,6 +132,10 @@ fn split_by_line(poly: &[P2], a: P2, b: P2, inside: &mut Vec<P2>, outside: &mut 
     }
 }
 
+fn beam_key(x: DVec3, n: DVec3, target: &[DVec3]) -> [DVec3; 4] {
+    [x, n, target[0], target[target.len() - 1]]
+}
+
 /// Scratch space and the result of the visible-part clipping: the visible region of a convex target
 /// polygon as convex pieces in its own plane.
 #[derive(Default)]
@@ -145,6 +149,11 @@ pub struct VisibleRegion {
     origin: DVec3,
     axis_u: DVec3,
     axis_v: DVec3,
+    /// The half-spaces bounding the beam over the target from a viewpoint, as (origin, inward
+    /// normal), in the order they clip, and what they were computed for (viewpoint, its normal,
+    /// the target's first and last corners).
+    beam: Vec<(DVec3, DVec3)>,
+    beam_from: Option<[DVec3; 4]>,
     /// Whether any blocker removed part of the target.
     pub occluded: bool,
 }
@@ -163,7 +172,38 @@ impl VisibleRegion {
         self.pieces.clear();
         let piece: Vec<P2> = target.iter().map(|&p| self.world_to_plane(p)).collect();
         self.pieces.push(piece);
+        self.beam_from = None;
         self.occluded = false;
+    }
+
+    /// The half-spaces of the beam from `x` (normal `n`) over `target`: strictly in front of the
+    /// target's plane (a neighbour in that plane shades nothing), away from x's own depth (a part
+    /// at the viewpoint's depth would project to infinity), strictly above x's tangent plane (a
+    /// surface in that plane, the source's own plate, hides nothing that x sees), and inside the
+    /// side plane through x and each edge of the target.
+    fn set_beam(&mut self, x: DVec3, n: DVec3, target: &[DVec3], target_normal: DVec3) {
+        self.beam.clear();
+        let depth_x = target_normal.dot(x - target[0]);
+        let clearance = 1e-9 * depth_x;
+        self.beam.push((target[0] + target_normal * clearance, target_normal));
+        self.beam.push((x - target_normal * clearance, -target_normal));
+        self.beam.push((x + n * clearance, n));
+        let centroid = target.iter().copied().sum::<DVec3>() / target.len() as f64;
+        let target_size = target.iter().fold(0.0f64, |m, p| m.max((*p - centroid).length()));
+        for k in 0..target.len() {
+            let p = target[k];
+            let q = target[(k + 1) % target.len()];
+            // A (near) zero-length edge has no side plane of its own; the others bound the beam.
+            if (q - p).length() <= 1e-9 * target_size {
+                continue;
+            }
+            let side_normal = (q - x).cross(p - x);
+            // Inward: the side of the target's centroid, strictly inside a convex target (a
+            // neighbouring corner may lie on this very plane).
+            let inward = if side_normal.dot(centroid - x) < 0.0 { -side_normal } else { side_normal };
+            self.beam.push((x, inward));
+        }
+        self.beam_from = Some(beam_key(x, n, target));
     }
 
     fn world_to_plane(&self, p: DVec3) -> P2 {
@@ -182,41 +222,24 @@ impl VisibleRegion {
         if self.pieces.is_empty() {
             return;
         }
-        // Keep the part of the blocker inside the pyramid from x over the target, strictly
-        // between the tangent plane of x and the target's plane.
+        // Keep the part of the blocker inside the beam from x over the target. A blocker wholly
+        // outside one of its half-spaces would be clipped away whole: it is left at once.
+        if self.beam_from != Some(beam_key(x, n, target)) {
+            self.set_beam(x, n, target, target_normal);
+        }
+        if self.beam.iter().any(|&(o, m)| blocker.iter().all(|&v| m.dot(v - o) < 0.0)) {
+            return;
+        }
         let depth_x = target_normal.dot(x - target[0]);
         let mut a = std::mem::take(&mut self.clip_a);
         let mut b = std::mem::take(&mut self.clip_b);
         a.clear();
         a.extend_from_slice(blocker);
-        // Strictly in front of the target's plane (a neighbour in that plane shades nothing) ...
-        let clearance = 1e-9 * depth_x;
-        clip_polygon(&a, target[0] + target_normal * clearance, target_normal, &mut b);
-        std::mem::swap(&mut a, &mut b);
-        // ... away from x's own depth: a part at the viewpoint's depth would project to infinity ...
-        clip_polygon(&a, x - target_normal * clearance, -target_normal, &mut b);
-        std::mem::swap(&mut a, &mut b);
-        // ... and strictly above x's tangent plane: a surface in that plane (the source's own
-        // plate) hides nothing that x sees.
-        clip_polygon(&a, x + n * clearance, n, &mut b);
-        std::mem::swap(&mut a, &mut b);
-        let centroid = target.iter().copied().sum::<DVec3>() / target.len() as f64;
-        let target_size = target.iter().fold(0.0f64, |m, p| m.max((*p - centroid).length()));
-        for k in 0..target.len() {
+        for &(origin, normal) in &self.beam {
             if a.len() < 3 {
                 break;
             }
-            let p = target[k];
-            let q = target[(k + 1) % target.len()];
-            // A (near) zero-length edge has no side plane of its own; the others bound the beam.
-            if (q - p).length() <= 1e-9 * target_size {
-                continue;
-            }
-            let side_normal = (q - x).cross(p - x);
-            // Inward: the side of the target's centroid, strictly inside a convex target (a
-            // neighbouring corner may lie on this very plane).
-            let inward = if side_normal.dot(centroid - x) < 0.0 { -side_normal } else { side_normal };
-            clip_polygon(&a, x, inward, &mut b);
+            clip_polygon(&a, origin, normal, &mut b);
             std::mem::swap(&mut a, &mut b);
         }
         if a.len() >= 3 {

@@ -15,7 +15,7 @@ use super::occlusion::Occluders;
 use super::point::PointMethodParams;
 use super::quadrature::for_each_triangle_point;
 use super::Method;
-use crate::geometry::DVec3;
+use crate::geometry::{Aabb, DVec3};
 use crate::patch::Patch;
 use crate::progress::{Progress, Silent};
 use crate::Scene;
@@ -174,11 +174,17 @@ fn pair_analytic(
         return 0.0;
     }
     let (Some(pc), Some(qc)) = (front_part(p, q[0], nq), front_part(q, p[0], np)) else { return 0.0 };
-    if !occluders.may_block(&pc, np, &qc, nq) {
+    // The occluders in the pair's shaft, once for every quadrature point: each beam below lies
+    // in the shaft, and the others hide nothing of it.
+    let mut blockers = Vec::new();
+    occluders.in_shaft(&pc, np, &qc, nq, &mut blockers);
+    if blockers.is_empty() {
         return polygon_area_factor(&pc, &qc).max(0.0);
     }
     // Shaded: quadrature over the source triangles with the visible part of each target triangle.
     tally.shaded_pairs += 1;
+    let boxes: Vec<Aabb> =
+        blockers.iter().map(|&k| Aabb::from_points(occluders.blocker(k).1.iter().copied())).collect();
     let mut region = VisibleRegion::default();
     let mut total = 0.0;
     for src in from.triangles {
@@ -189,7 +195,7 @@ fn pair_analytic(
             for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| {
                 let mut f = 0.0;
                 for (t, tri) in to.triangles.iter().enumerate() {
-                    f += visible_factor(occluders, &mut region, x, np, tri, nq, to.ids[t]);
+                    f += visible_factor_among(occluders, &blockers, &boxes, &mut region, x, np, tri, nq, to.ids[t]);
                 }
                 total += w * f;
             });
@@ -218,6 +224,39 @@ pub fn visible_factor(
             region.subtract_blocker(x, n, &target, tri_normal, blocker);
         }
     });
+    if region.occluded {
+        region.form_factor(x, n)
+    } else {
+        lambert_polygon(x, n, &target)
+    }
+}
+
+/// [`visible_factor`] with only `blockers` (indices for [`Occluders::blocker`], with their boxes)
+/// shading: those in the shaft of a pair whose beams all lie in it.
+#[allow(clippy::too_many_arguments)]
+fn visible_factor_among(
+    occluders: &Occluders,
+    blockers: &[u32],
+    boxes: &[Aabb],
+    region: &mut VisibleRegion,
+    x: DVec3,
+    n: DVec3,
+    tri: &[DVec3; 3],
+    tri_normal: DVec3,
+    tri_id: u32,
+) -> f64 {
+    if tri_normal.dot(x - tri[0]) <= 0.0 {
+        return 0.0;
+    }
+    let Some(target) = front_part(tri, x, n) else { return 0.0 };
+    region.reset(&target, tri_normal);
+    let beam = Aabb::from_points(target.iter().copied().chain([x]));
+    for (&k, bounds) in blockers.iter().zip(boxes) {
+        let (id, blocker) = occluders.blocker(k);
+        if id != tri_id && bounds.overlaps(&beam) {
+            region.subtract_blocker(x, n, &target, tri_normal, blocker);
+        }
+    }
     if region.occluded {
         region.form_factor(x, n)
     } else {

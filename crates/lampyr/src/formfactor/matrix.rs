@@ -187,7 +187,7 @@ fn sampled_matrix(
 
 /// Blocks of rows computed apart, each on one thread, in a fixed number whatever the threads so
 /// that every sum is taken in one order.
-const CHUNKS: usize = 8;
+const CHUNKS: usize = 32;
 
 /// Work items between two looks at `progress`: few enough locks, often enough to stop soon.
 const BATCH: usize = 256;

@@ -1,6 +1,9 @@
 //! Which triangles can hide part of one polygon from another (shaft culling, Haines & Wallace
 //! 1991), and which triangles lie in the beam from a point to a polygon.
 //!
+//! A triangle may shade a pair of polygons only if its plane passes between their corners and it
+//! meets their shaft, the convex hull of both (tested against the hull's faces).
+//!
 //! A triangle whose plane has the whole scene on one side (a face of a convex enclosure, a
 //! lone plate) can never block a segment between two scene points; such triangles are left out
 //! of the occluder set once, so convex enclosures need no visibility work at all.
@@ -10,6 +13,39 @@ use rustc_hash::FxHashMap;
 use crate::bvh::Bvh;
 use crate::geometry::{Aabb, DVec3};
 use crate::Scene;
+
+/// The planes of the faces of the convex hull of two convex polygons other than their own planes,
+/// as (a point, outward unit normal): each goes through an edge of one polygon and a corner of the
+/// other, with every corner of both at most `eps` outside it. Two convex polygons' hull has no other
+/// faces (a face through an edge of each is found from the edge and either end of the other).
+fn shaft_planes(p: &[DVec3], q: &[DVec3], eps: f64) -> Vec<(DVec3, DVec3)> {
+    let mut planes = Vec::new();
+    for (a_poly, b_poly) in [(p, q), (q, p)] {
+        for k in 0..a_poly.len() {
+            let (a, b) = (a_poly[k], a_poly[(k + 1) % a_poly.len()]);
+            for &v in b_poly {
+                let normal = (b - a).cross(v - a);
+                let length = normal.length();
+                if length <= 1e-12 * (b - a).length() * (v - a).length() || length == 0.0 {
+                    continue;
+                }
+                let m = normal / length;
+                let (mut above, mut below) = (false, false);
+                for w in p.iter().chain(q) {
+                    let d = m.dot(*w - a);
+                    above |= d > eps;
+                    below |= d < -eps;
+                }
+                match (above, below) {
+                    (false, _) => planes.push((a, m)),
+                    (true, false) => planes.push((a, -m)),
+                    (true, true) => {}
+                }
+            }
+        }
+    }
+    planes
+}
 
 /// The scene's triangles that may block, with a BVH over them.
 pub struct Occluders {
@@ -88,14 +124,42 @@ impl Occluders {
     /// Whether some triangle may hide part of polygon `q` from polygon `p` (conservative:
     /// `false` is certain). `p` faces along `np`, `q` along `nq`; each lies in front of the other.
     pub fn may_block(&self, p: &[DVec3], np: DVec3, q: &[DVec3], nq: DVec3) -> bool {
-        let Some(bvh) = &self.bvh else { return false };
-        let shaft = Aabb::from_points(p.iter().chain(q).copied());
+        let mut any = false;
+        self.visit_shaft(p, np, q, nq, |_| {
+            any = true;
+            false
+        });
+        any
+    }
+
+    /// The occluders that may hide part of polygon `q` from polygon `p` (as [`Self::may_block`]
+    /// decides: every other one hides nothing of it), as indices for [`Self::blocker`], into `out`.
+    pub fn in_shaft(&self, p: &[DVec3], np: DVec3, q: &[DVec3], nq: DVec3, out: &mut Vec<u32>) {
+        out.clear();
+        self.visit_shaft(p, np, q, nq, |k| {
+            out.push(k);
+            true
+        });
+    }
+
+    /// Occluder `k` (an index from [`Self::in_shaft`]): its scene triangle index and corners.
+    pub fn blocker(&self, k: u32) -> (u32, &[DVec3; 3]) {
+        (self.ids[k as usize], &self.corners[k as usize])
+    }
+
+    /// Calls `found(k)` for each occluder `k` that may hide part of `q` from `p`, until it returns
+    /// false: one whose box meets the pair's, not behind either polygon's plane, whose plane
+    /// passes between their corners, and that meets their shaft.
+    fn visit_shaft(&self, p: &[DVec3], np: DVec3, q: &[DVec3], nq: DVec3, mut found: impl FnMut(u32) -> bool) {
+        let Some(bvh) = &self.bvh else { return };
+        let bounds = Aabb::from_points(p.iter().chain(q).copied());
         let eps = tolerance(p.iter().chain(q).copied());
-        let blocked = std::cell::Cell::new(false);
+        let going = std::cell::Cell::new(true);
+        let mut hull: Option<Vec<(DVec3, DVec3)>> = None;
         bvh.visit_overlapping(
-            |b| !blocked.get() && b.overlaps(&shaft),
+            |b| going.get() && b.overlaps(&bounds),
             |k| {
-                if blocked.get() {
+                if !going.get() {
                     return;
                 }
                 let tri = &self.corners[k as usize];
@@ -112,12 +176,18 @@ impl Occluders {
                     pos |= s > eps;
                     neg |= s < -eps;
                 }
-                if pos && neg {
-                    blocked.set(true);
+                if !(pos && neg) {
+                    return;
                 }
+                // The triangle's plane passes between the polygons' corners; it can block only
+                // if the triangle meets the shaft, the convex hull of both polygons.
+                let planes = hull.get_or_insert_with(|| shaft_planes(p, q, eps));
+                if planes.iter().any(|&(o, m)| tri.iter().all(|v| m.dot(*v - o) > eps)) {
+                    return;
+                }
+                going.set(found(k));
             },
         );
-        blocked.get()
     }
 
     /// Calls `visit(scene_index, corners)` for each occluder whose box meets the box of the beam
@@ -126,5 +196,65 @@ impl Occluders {
         let Some(bvh) = &self.bvh else { return };
         let beam = Aabb::from_points(target.iter().copied().chain([x]));
         bvh.visit_overlapping(|b| b.overlaps(&beam), |k| visit(self.ids[k as usize], &self.corners[k as usize]));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formfactor::test_scenes::{mesh_of, scene};
+
+    fn v(x: f64, y: f64, z: f64) -> DVec3 {
+        DVec3::new(x, y, z)
+    }
+
+    /// A floor square [0, 1]² facing up, a ceiling square [2, 3] × [0, 1] one metre above facing
+    /// down, and a small horizontal plate at half height from x = x0 to x0 + 0.6 (in the pair's
+    /// bounding box wherever x0 is in [0, 2.4], in their shaft only where it is in (0.4, 2)).
+    fn pair_with_plate(x0: f64) -> (Occluders, Vec<DVec3>, Vec<DVec3>) {
+        let floor = vec![v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(1.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
+        let ceiling = vec![v(2.0, 0.0, 1.0), v(2.0, 1.0, 1.0), v(3.0, 1.0, 1.0), v(3.0, 0.0, 1.0)];
+        let plate = vec![v(x0, 0.2, 0.5), v(x0 + 0.6, 0.2, 0.5), v(x0 + 0.6, 0.8, 0.5)];
+        let mesh = mesh_of(&[floor.clone(), ceiling.clone(), plate]);
+        (Occluders::new(&scene(&[&mesh])), floor, ceiling)
+    }
+
+    #[test]
+    fn a_plate_in_the_shaft_may_block() {
+        // At half height the shaft spans x from 1 to 2.
+        for x0 in [0.5, 1.2, 1.9] {
+            let (occluders, floor, ceiling) = pair_with_plate(x0);
+            assert!(occluders.len() >= 1);
+            assert!(occluders.may_block(&floor, DVec3::Z, &ceiling, -DVec3::Z), "plate from x = {x0}");
+        }
+    }
+
+    #[test]
+    fn a_plate_beside_the_shaft_cannot_block() {
+        // In the pair's bounding box and between the polygons' planes, but outside their hull.
+        for x0 in [0.0, 0.35, 2.05, 2.4] {
+            let (occluders, floor, ceiling) = pair_with_plate(x0);
+            assert!(occluders.len() >= 1);
+            assert!(!occluders.may_block(&floor, DVec3::Z, &ceiling, -DVec3::Z), "plate from x = {x0}");
+        }
+    }
+
+    #[test]
+    fn shaft_planes_hold_both_polygons_and_cut_off_the_outside() {
+        let floor = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(1.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
+        let ceiling = [v(2.0, 0.0, 1.0), v(2.0, 1.0, 1.0), v(3.0, 1.0, 1.0), v(3.0, 0.0, 1.0)];
+        let planes = shaft_planes(&floor, &ceiling, 1e-12);
+        // The slanted prism's four sides: 2z ≤ x ≤ 1 + 2z and 0 ≤ y ≤ 1.
+        assert!(planes.len() >= 4);
+        for &(o, m) in &planes {
+            for w in floor.iter().chain(&ceiling) {
+                assert!(m.dot(*w - o) <= 1e-12, "corner {w} outside the plane through {o} along {m}");
+            }
+        }
+        let outside = |p: DVec3| planes.iter().any(|&(o, m)| m.dot(p - o) > 1e-9);
+        assert!(!outside(v(1.5, 0.5, 0.5)));
+        assert!(outside(v(0.5, 0.5, 0.5)));
+        assert!(outside(v(1.5, 1.2, 0.5)));
+        assert!(outside(v(2.5, 0.5, 0.5)));
     }
 }
