@@ -34,6 +34,11 @@ pub fn clip_polygon(poly: &[DVec3], origin: DVec3, normal: DVec3, out: &mut Vec<
         return;
     }
     let dist = |p: DVec3| normal.dot(p - origin);
+    // Wholly inside (the common case for a blocker and most planes of a beam): kept as it is.
+    if poly.iter().all(|&p| dist(p) >= 0.0) {
+        out.extend_from_slice(poly);
+        return;
+    }
     let mut prev = poly[poly.len() - 1];
     let mut d_prev = dist(prev);
     for &cur in poly {
@@ -93,8 +98,8 @@ fn strictly_convex(poly: &mut Vec<P2>, tol: f64) {
             let b = poly[k];
             let c = poly[(k + 1) % n];
             let (ab, bc) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-            let len_ab = ab[0].hypot(ab[1]);
-            let len_bc = bc[0].hypot(bc[1]);
+            let len_ab = (ab[0] * ab[0] + ab[1] * ab[1]).sqrt();
+            let len_bc = (bc[0] * bc[0] + bc[1] * bc[1]).sqrt();
             let cross = ab[0] * bc[1] - ab[1] * bc[0];
             if len_ab <= tol || len_bc <= tol || cross <= tol * (len_ab + len_bc) {
                 poly.remove(k);

@@ -181,10 +181,12 @@ fn pair_analytic(
     if blockers.is_empty() {
         return polygon_area_factor(&pc, &qc).max(0.0);
     }
-    // Shaded: quadrature over the source triangles with the visible part of each target triangle.
+    // Shaded: quadrature over the source triangles with the visible part of the target, clipped
+    // whole where its outline is convex, else triangle by triangle. The occluders that hold the
+    // target's own triangles lie in its plane and shade nothing of it.
     tally.shaded_pairs += 1;
-    let boxes: Vec<Aabb> =
-        blockers.iter().map(|&k| Aabb::from_points(occluders.blocker(k).1.iter().copied())).collect();
+    let own: Vec<u32> = to.ids.iter().filter_map(|&t| occluders.of_triangle(t)).collect();
+    let whole = strictly_convex_about(q, nq);
     let mut region = VisibleRegion::default();
     let mut total = 0.0;
     for src in from.triangles {
@@ -193,10 +195,14 @@ fn pair_analytic(
         tally.used(m);
         for k in 1..sp.len() - 1 {
             for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| {
-                let mut f = 0.0;
-                for (t, tri) in to.triangles.iter().enumerate() {
-                    f += visible_factor_among(occluders, &blockers, &boxes, &mut region, x, np, tri, nq, to.ids[t]);
-                }
+                let f = if whole {
+                    visible_factor_among(occluders, &blockers, &mut region, x, np, q, nq, &own)
+                } else {
+                    to.triangles
+                        .iter()
+                        .map(|tri| visible_factor_among(occluders, &blockers, &mut region, x, np, tri, nq, &own))
+                        .sum()
+                };
                 total += w * f;
             });
         }
@@ -219,8 +225,9 @@ pub fn visible_factor(
     }
     let Some(target) = front_part(tri, x, n) else { return 0.0 };
     region.reset(&target, tri_normal);
-    occluders.for_each_in_beam(x, &target, |id, blocker| {
-        if id != tri_id {
+    let own = occluders.of_triangle(tri_id);
+    occluders.for_each_in_beam(x, &target, |k, blocker| {
+        if Some(k) != own {
             region.subtract_blocker(x, n, &target, tri_normal, blocker);
         }
     });
@@ -231,30 +238,39 @@ pub fn visible_factor(
     }
 }
 
-/// [`visible_factor`] with only `blockers` (indices for [`Occluders::blocker`], with their boxes)
-/// shading: those in the shaft of a pair whose beams all lie in it.
+/// Whether the planar loop `poly` is strictly convex and counter-clockwise about `normal`.
+fn strictly_convex_about(poly: &[DVec3], normal: DVec3) -> bool {
+    let n = poly.len();
+    n >= 3
+        && (0..n).all(|k| {
+            let (a, b, c) = (poly[k], poly[(k + 1) % n], poly[(k + 2) % n]);
+            (b - a).cross(c - b).dot(normal) > 0.0
+        })
+}
+
+/// [`visible_factor`] to the convex polygon `target` with only `blockers` (indices for
+/// [`Occluders::blocker`]) shading, less the occluders `own` (those in the target's plane): the
+/// blockers in the shaft of a pair whose beams all lie in it.
 #[allow(clippy::too_many_arguments)]
 fn visible_factor_among(
     occluders: &Occluders,
     blockers: &[u32],
-    boxes: &[Aabb],
     region: &mut VisibleRegion,
     x: DVec3,
     n: DVec3,
-    tri: &[DVec3; 3],
-    tri_normal: DVec3,
-    tri_id: u32,
+    target: &[DVec3],
+    target_normal: DVec3,
+    own: &[u32],
 ) -> f64 {
-    if tri_normal.dot(x - tri[0]) <= 0.0 {
+    if target_normal.dot(x - target[0]) <= 0.0 {
         return 0.0;
     }
-    let Some(target) = front_part(tri, x, n) else { return 0.0 };
-    region.reset(&target, tri_normal);
+    let Some(target) = front_part(target, x, n) else { return 0.0 };
+    region.reset(&target, target_normal);
     let beam = Aabb::from_points(target.iter().copied().chain([x]));
-    for (&k, bounds) in blockers.iter().zip(boxes) {
-        let (id, blocker) = occluders.blocker(k);
-        if id != tri_id && bounds.overlaps(&beam) {
-            region.subtract_blocker(x, n, &target, tri_normal, blocker);
+    for &k in blockers {
+        if !own.contains(&k) && occluders.bounds(k).overlaps(&beam) {
+            region.subtract_blocker(x, n, &target, target_normal, occluders.blocker(k));
         }
     }
     if region.occluded {

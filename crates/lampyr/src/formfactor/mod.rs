@@ -8,6 +8,7 @@ pub mod analytic;
 pub mod area;
 pub mod closed_form;
 pub mod contour;
+pub mod coplanar;
 pub mod hemicube;
 pub mod hemisphere;
 pub mod matrix;

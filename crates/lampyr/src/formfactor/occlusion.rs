@@ -1,5 +1,6 @@
 //! Which triangles can hide part of one polygon from another (shaft culling, Haines & Wallace
-//! 1991), and which triangles lie in the beam from a point to a polygon.
+//! 1991), and which lie in the beam from a point to a polygon; the triangles of a plane are
+//! merged into convex polygons first, so that each of those is tested and clipped once.
 //!
 //! A triangle may shade a pair of polygons only if its plane passes between their corners and it
 //! meets their shaft, the convex hull of both (tested against the hull's faces).
@@ -47,13 +48,20 @@ fn shaft_planes(p: &[DVec3], q: &[DVec3], eps: f64) -> Vec<(DVec3, DVec3)> {
     planes
 }
 
-/// The scene's triangles that may block, with a BVH over them.
+/// The scene's triangles that may block, each plane's merged into convex polygons
+/// ([`super::coplanar`]: a wall of grid patches blocks as one rectangle), with a BVH over the
+/// polygons' boxes.
 pub struct Occluders {
+    /// Over one degenerate triangle per polygon, the diagonal of its box (only its node boxes are
+    /// used: polygon `k` is the BVH's triangle `k`).
     bvh: Option<Bvh>,
-    /// Scene index of each occluder.
-    ids: Vec<u32>,
-    corners: Vec<[DVec3; 3]>,
+    /// Polygon `k`'s corners are `corners[starts[k]..starts[k + 1]]`.
+    starts: Vec<u32>,
+    corners: Vec<DVec3>,
     normals: Vec<DVec3>,
+    boxes: Vec<Aabb>,
+    /// The polygon holding each scene triangle, `u32::MAX` where it cannot block.
+    of_triangle: Vec<u32>,
 }
 
 fn tolerance(points: impl IntoIterator<Item = DVec3>) -> f64 {
@@ -73,10 +81,11 @@ impl Occluders {
         let bounds = scene.bvh.bounds();
         let bounds = viewpoints.map_or(bounds, |v| bounds.union(v));
         let eps = tolerance([bounds.min, bounds.max]);
-        // Patches of one wall share a plane: decide each distinct plane once.
+        // Patches of one wall share a plane: decide each distinct plane once, and gather the
+        // triangles of each plane that can block, in the order planes are first met.
         let key_step = eps.max(f64::MIN_POSITIVE);
-        let mut planes: FxHashMap<[i64; 4], bool> = FxHashMap::default();
-        let mut ids = Vec::new();
+        let mut planes: FxHashMap<[i64; 4], Option<usize>> = FxHashMap::default();
+        let mut groups: Vec<Vec<u32>> = Vec::new();
         for (t, tri) in scene.triangles.iter().enumerate() {
             let n = scene.normals[t];
             if n == DVec3::ZERO {
@@ -89,7 +98,7 @@ impl Occluders {
                 (n.z * 1e9).round() as i64,
                 (d / key_step).round() as i64,
             ];
-            let can_block = *planes.entry(key).or_insert_with(|| {
+            let group = *planes.entry(key).or_insert_with(|| {
                 // The support function of the scene and of the viewpoints' box corners.
                 let support = |dir: DVec3| {
                     let boxed = viewpoints.map_or(f64::NEG_INFINITY, |v| {
@@ -101,24 +110,48 @@ impl Occluders {
                 };
                 let all_behind = support(n) <= d + eps;
                 let all_in_front = -support(-n) >= d - eps;
-                !(all_behind || all_in_front)
+                (!(all_behind || all_in_front)).then(|| {
+                    groups.push(Vec::new());
+                    groups.len() - 1
+                })
             });
-            if can_block {
-                ids.push(t as u32);
+            if let Some(g) = group {
+                groups[g].push(t as u32);
             }
         }
-        let corners: Vec<[DVec3; 3]> = ids.iter().map(|&t| scene.triangles[t as usize]).collect();
-        let normals = ids.iter().map(|&t| scene.normals[t as usize]).collect();
-        let bvh = (!corners.is_empty()).then(|| Bvh::build(&corners));
-        Occluders { bvh, ids, corners, normals }
+        let mut occluders = Occluders {
+            bvh: None,
+            starts: vec![0],
+            corners: Vec::new(),
+            normals: Vec::new(),
+            boxes: Vec::new(),
+            of_triangle: vec![u32::MAX; scene.triangles.len()],
+        };
+        for group in &groups {
+            let normal = scene.normals[group[0] as usize];
+            let tris: Vec<[DVec3; 3]> = group.iter().map(|&t| scene.triangles[t as usize]).collect();
+            for merged in super::coplanar::merge_coplanar(&tris, normal) {
+                let k = occluders.normals.len() as u32;
+                for &t in &merged.triangles {
+                    occluders.of_triangle[group[t as usize] as usize] = k;
+                }
+                occluders.boxes.push(Aabb::from_points(merged.corners.iter().copied()));
+                occluders.corners.extend(merged.corners);
+                occluders.starts.push(occluders.corners.len() as u32);
+                occluders.normals.push(normal);
+            }
+        }
+        let diagonals: Vec<[DVec3; 3]> = occluders.boxes.iter().map(|b| [b.min, b.max, b.max]).collect();
+        occluders.bvh = (!diagonals.is_empty()).then(|| Bvh::build(&diagonals));
+        occluders
     }
 
-    /// Number of triangles that can block.
+    /// Number of occluding polygons.
     pub fn len(&self) -> usize {
-        self.ids.len()
+        self.normals.len()
     }
     pub fn is_empty(&self) -> bool {
-        self.ids.is_empty()
+        self.normals.is_empty()
     }
 
     /// Whether some triangle may hide part of polygon `q` from polygon `p` (conservative:
@@ -142,9 +175,19 @@ impl Occluders {
         });
     }
 
-    /// Occluder `k` (an index from [`Self::in_shaft`]): its scene triangle index and corners.
-    pub fn blocker(&self, k: u32) -> (u32, &[DVec3; 3]) {
-        (self.ids[k as usize], &self.corners[k as usize])
+    /// Occluder `k`'s corners (a convex polygon, m).
+    pub fn blocker(&self, k: u32) -> &[DVec3] {
+        &self.corners[self.starts[k as usize] as usize..self.starts[k as usize + 1] as usize]
+    }
+
+    /// Occluder `k`'s bounding box, m.
+    pub fn bounds(&self, k: u32) -> &Aabb {
+        &self.boxes[k as usize]
+    }
+
+    /// The occluder holding scene triangle `t`, if it can block (a target never shades itself).
+    pub fn of_triangle(&self, t: u32) -> Option<u32> {
+        self.of_triangle.get(t as usize).copied().filter(|&k| k != u32::MAX)
     }
 
     /// Calls `found(k)` for each occluder `k` that may hide part of `q` from `p`, until it returns
@@ -159,16 +202,16 @@ impl Occluders {
         bvh.visit_overlapping(
             |b| going.get() && b.overlaps(&bounds),
             |k| {
-                if !going.get() {
+                if !going.get() || !self.boxes[k as usize].overlaps(&bounds) {
                     return;
                 }
-                let tri = &self.corners[k as usize];
-                let behind = |origin: DVec3, n: DVec3| tri.iter().all(|v| n.dot(*v - origin) <= eps);
+                let polygon = self.blocker(k);
+                let behind = |origin: DVec3, n: DVec3| polygon.iter().all(|v| n.dot(*v - origin) <= eps);
                 if behind(p[0], np) || behind(q[0], nq) {
                     return;
                 }
                 let nk = self.normals[k as usize];
-                let side = |v: &DVec3| nk.dot(*v - tri[0]);
+                let side = |v: &DVec3| nk.dot(*v - polygon[0]);
                 let mut pos = false;
                 let mut neg = false;
                 for v in p.iter().chain(q) {
@@ -179,10 +222,10 @@ impl Occluders {
                 if !(pos && neg) {
                     return;
                 }
-                // The triangle's plane passes between the polygons' corners; it can block only
-                // if the triangle meets the shaft, the convex hull of both polygons.
+                // The polygon's plane passes between the pair's corners; it can block only if
+                // it meets the shaft, the convex hull of both.
                 let planes = hull.get_or_insert_with(|| shaft_planes(p, q, eps));
-                if planes.iter().any(|&(o, m)| tri.iter().all(|v| m.dot(*v - o) > eps)) {
+                if planes.iter().any(|&(o, m)| polygon.iter().all(|v| m.dot(*v - o) > eps)) {
                     return;
                 }
                 going.set(found(k));
@@ -190,12 +233,19 @@ impl Occluders {
         );
     }
 
-    /// Calls `visit(scene_index, corners)` for each occluder whose box meets the box of the beam
-    /// from `x` to polygon `target`.
-    pub fn for_each_in_beam(&self, x: DVec3, target: &[DVec3], mut visit: impl FnMut(u32, &[DVec3; 3])) {
+    /// Calls `visit(k, corners)` for each occluder `k` whose box meets the box of the beam from
+    /// `x` to polygon `target`.
+    pub fn for_each_in_beam(&self, x: DVec3, target: &[DVec3], mut visit: impl FnMut(u32, &[DVec3])) {
         let Some(bvh) = &self.bvh else { return };
         let beam = Aabb::from_points(target.iter().copied().chain([x]));
-        bvh.visit_overlapping(|b| b.overlaps(&beam), |k| visit(self.ids[k as usize], &self.corners[k as usize]));
+        bvh.visit_overlapping(
+            |b| b.overlaps(&beam),
+            |k| {
+                if self.boxes[k as usize].overlaps(&beam) {
+                    visit(k, self.blocker(k))
+                }
+            },
+        );
     }
 }
 
