@@ -193,6 +193,9 @@ def main():
     print(f"{mesh}: {obj.faces()} faces ({scene_patches} of the block), block {side:g} m", file=sys.stderr)
     if args.write_only:
         return
+    if not args.lampyr.is_file():
+        raise SystemExit(f"{args.lampyr}: no lampyr binary there; build it with `cargo build --release` "
+                         "or name one with --lampyr")
     out = args.out / "F.npz"
     command = [str(args.lampyr), "view-factor-matrix", str(mesh), "--tolerance", str(args.tolerance),
                "--threshold", str(args.threshold), "-o", str(out)]

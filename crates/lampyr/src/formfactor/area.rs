@@ -13,7 +13,7 @@ use super::contour::polygon_area_factor;
 use super::methods::point_method;
 use super::occlusion::Occluders;
 use super::point::PointMethodParams;
-use super::quadrature::for_each_triangle_point;
+use super::quadrature::{for_each_sub_triangle, for_each_triangle_point, TRIANGLE_DEGREE5};
 use super::Method;
 use crate::geometry::{Aabb, DVec3};
 use crate::patch::Patch;
@@ -154,6 +154,84 @@ impl Quadrature {
     }
 }
 
+/// What a polygon pair needs: its value (nothing shades it), or quadrature over the source with
+/// the shaft's blockers.
+enum PairSetup {
+    Value(f64),
+    /// The shaft's blockers, and the front parts of the source and the target.
+    Shaded {
+        blockers: Vec<u32>,
+        source: Vec<DVec3>,
+        target: Vec<DVec3>,
+    },
+}
+
+fn pair_setup(occluders: &Occluders, from: &PolygonSide<'_>, to: &PolygonSide<'_>) -> PairSetup {
+    let (p, np, q, nq) = (from.outline, from.normal, to.outline, to.normal);
+    // Each must have some part strictly in front of the other's plane: coplanar polygons
+    // (a two-sided plate's faces) exchange nothing.
+    let eps = crate::geometry::length_tolerance(&crate::geometry::Aabb::from_points(p.iter().chain(q).copied()), 1e-12);
+    let strictly_in_front =
+        |poly: &[DVec3], origin: DVec3, normal: DVec3| poly.iter().any(|v| normal.dot(*v - origin) > eps);
+    if !strictly_in_front(p, q[0], nq) || !strictly_in_front(q, p[0], np) {
+        return PairSetup::Value(0.0);
+    }
+    let (Some(pc), Some(qc)) = (front_part(p, q[0], nq), front_part(q, p[0], np)) else {
+        return PairSetup::Value(0.0);
+    };
+    // The occluders in the pair's shaft, once for every quadrature point: each beam below lies
+    // in the shaft, and the others hide nothing of it.
+    let mut blockers = Vec::new();
+    occluders.in_shaft(&pc, np, &qc, nq, &mut blockers);
+    if blockers.is_empty() {
+        return PairSetup::Value(polygon_area_factor(&pc, &qc).max(0.0));
+    }
+    PairSetup::Shaded { blockers, source: pc, target: qc }
+}
+
+/// F from a point of a shaded pair's source to the visible part of its target: clipped whole
+/// where the target's outline is convex, else triangle by triangle. The occluders that hold the
+/// target's own triangles lie in its plane and shade nothing of it.
+struct ShadedTarget<'a> {
+    occluders: &'a Occluders,
+    blockers: Vec<u32>,
+    own: Vec<u32>,
+    whole: bool,
+    to: PolygonSide<'a>,
+    source_normal: DVec3,
+    region: VisibleRegion,
+}
+
+impl<'a> ShadedTarget<'a> {
+    fn new(occluders: &'a Occluders, blockers: Vec<u32>, from: &PolygonSide<'_>, to: PolygonSide<'a>) -> Self {
+        ShadedTarget {
+            occluders,
+            blockers,
+            own: to.ids.iter().filter_map(|&t| occluders.of_triangle(t)).collect(),
+            whole: strictly_convex_about(to.outline, to.normal),
+            to,
+            source_normal: from.normal,
+            region: VisibleRegion::default(),
+        }
+    }
+
+    /// F from `x` to the visible part of the target, or with `hidden`, to the part hidden.
+    fn at(&mut self, x: DVec3, hidden: bool) -> f64 {
+        let (n, nq) = (self.source_normal, self.to.normal);
+        let (occluders, blockers, own) = (self.occluders, &self.blockers[..], &self.own[..]);
+        if self.whole {
+            visible_factor_among(occluders, blockers, &mut self.region, x, n, self.to.outline, nq, own, hidden)
+        } else {
+            let region = &mut self.region;
+            let mut f = 0.0;
+            for tri in self.to.triangles {
+                f += visible_factor_among(occluders, blockers, region, x, n, tri, nq, own, hidden);
+            }
+            f
+        }
+    }
+}
+
 /// [`polygon_pair_analytic`] with each shaded source's subdivision (given or chosen) as `refine`
 /// says, counting in `tally`.
 fn pair_analytic(
@@ -164,50 +242,193 @@ fn pair_analytic(
     refine: Subdivision,
     tally: &mut Quadrature,
 ) -> f64 {
-    let (p, np, q, nq) = (from.outline, from.normal, to.outline, to.normal);
-    // Each must have some part strictly in front of the other's plane: coplanar polygons
-    // (a two-sided plate's faces) exchange nothing.
-    let eps = crate::geometry::length_tolerance(&crate::geometry::Aabb::from_points(p.iter().chain(q).copied()), 1e-12);
-    let strictly_in_front =
-        |poly: &[DVec3], origin: DVec3, normal: DVec3| poly.iter().any(|v| normal.dot(*v - origin) > eps);
-    if !strictly_in_front(p, q[0], nq) || !strictly_in_front(q, p[0], np) {
-        return 0.0;
-    }
-    let (Some(pc), Some(qc)) = (front_part(p, q[0], nq), front_part(q, p[0], np)) else { return 0.0 };
-    // The occluders in the pair's shaft, once for every quadrature point: each beam below lies
-    // in the shaft, and the others hide nothing of it.
-    let mut blockers = Vec::new();
-    occluders.in_shaft(&pc, np, &qc, nq, &mut blockers);
-    if blockers.is_empty() {
-        return polygon_area_factor(&pc, &qc).max(0.0);
-    }
-    // Shaded: quadrature over the source triangles with the visible part of the target, clipped
-    // whole where its outline is convex, else triangle by triangle. The occluders that hold the
-    // target's own triangles lie in its plane and shade nothing of it.
+    let blockers = match pair_setup(occluders, &from, &to) {
+        PairSetup::Value(v) => return v,
+        PairSetup::Shaded { blockers, .. } => blockers,
+    };
     tally.shaded_pairs += 1;
-    let own: Vec<u32> = to.ids.iter().filter_map(|&t| occluders.of_triangle(t)).collect();
-    let whole = strictly_convex_about(q, nq);
-    let mut region = VisibleRegion::default();
+    let (q0, nq, qc) = (to.outline[0], to.normal, to.outline);
+    let mut target = ShadedTarget::new(occluders, blockers, &from, to);
     let mut total = 0.0;
     for src in from.triangles {
-        let Some(sp) = front_part(src, q[0], nq) else { continue };
-        let m = refine.of(subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc))));
+        let Some(sp) = front_part(src, q0, nq) else { continue };
+        let m = refine.of(subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, qc))));
         tally.used(m);
         for k in 1..sp.len() - 1 {
-            for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| {
-                let f = if whole {
-                    visible_factor_among(occluders, &blockers, &mut region, x, np, q, nq, &own)
-                } else {
-                    to.triangles
-                        .iter()
-                        .map(|tri| visible_factor_among(occluders, &blockers, &mut region, x, np, tri, nq, &own))
-                        .sum()
-                };
-                total += w * f;
-            });
+            for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| total += w * target.at(x, false));
         }
     }
     total
+}
+
+/// Most cells of one shaded pair split beyond the first (each split costs 112 points): a pair
+/// the shadows' edges cross at length stops there, its estimate saying how far it got.
+const MAX_SPLITS: usize = 64;
+
+/// A cell of the adaptive quadrature: a triangle, the rule's value on its four halves and the
+/// change from the rule's value on it whole (its error estimate).
+struct Cell {
+    error: f64,
+    corners: [DVec3; 3],
+    halves: [f64; 4],
+}
+
+impl PartialEq for Cell {
+    fn eq(&self, other: &Self) -> bool {
+        self.error.total_cmp(&other.error).is_eq()
+    }
+}
+impl Eq for Cell {}
+impl PartialOrd for Cell {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Cell {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.error.total_cmp(&other.error)
+    }
+}
+
+/// The four triangles of `c` cut at its edges' midpoints.
+fn halves(c: &[DVec3; 3]) -> [[DVec3; 3]; 4] {
+    let (ab, bc, ca) = ((c[0] + c[1]) * 0.5, (c[1] + c[2]) * 0.5, (c[2] + c[0]) * 0.5);
+    [[c[0], ab, ca], [ab, c[1], bc], [ca, bc, c[2]], [ab, bc, ca]]
+}
+
+/// The degree-5 rule on triangle `c`.
+fn rule(c: &[DVec3; 3], mut f: impl FnMut(DVec3) -> f64) -> f64 {
+    let area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).length();
+    let mut sum = 0.0;
+    for (bary, w) in TRIANGLE_DEGREE5 {
+        sum += w * f(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2]);
+    }
+    area * sum
+}
+
+/// Most planes a shaded pair's source is cut along ([`contact_planes`]).
+const MAX_CUTS: usize = 8;
+
+/// The planes of the blockers that stand on the source (meet its plane within its box without
+/// lying in it) and cut it: along such a line the hidden part of the target jumps (on one side
+/// the blocker hides what is beyond it, on the other what is before), which no rule integrates
+/// well, so the source is cut there first.
+fn contact_planes(occluders: &Occluders, blockers: &[u32], source: &[DVec3], normal: DVec3) -> Vec<(DVec3, DVec3)> {
+    let bounds = Aabb::from_points(source.iter().copied());
+    let eps = crate::geometry::length_tolerance(&bounds, 1e-9);
+    let grown = Aabb { min: bounds.min - DVec3::splat(eps), max: bounds.max + DVec3::splat(eps) };
+    let mut cuts: Vec<(DVec3, DVec3)> = Vec::new();
+    for &k in blockers {
+        if cuts.len() == MAX_CUTS {
+            break;
+        }
+        if !occluders.bounds(k).overlaps(&grown) {
+            continue;
+        }
+        let corners = occluders.blocker(k);
+        let height = |v: &DVec3| normal.dot(*v - source[0]);
+        let (low, high) =
+            corners.iter().map(height).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), h| (a.min(h), b.max(h)));
+        if low > eps || high < -eps || (low >= -eps && high <= eps) {
+            continue;
+        }
+        let (origin, n) = (corners[0], occluders.normal(k));
+        let side = |v: &DVec3| n.dot(*v - origin);
+        let cuts_it = source.iter().any(|v| side(v) > eps) && source.iter().any(|v| side(v) < -eps);
+        let known = cuts.iter().any(|&(o, m)| (m.dot(n).abs() - 1.0).abs() < 1e-12 && m.dot(origin - o).abs() <= eps);
+        if cuts_it && !known {
+            cuts.push((origin, n));
+        }
+    }
+    cuts
+}
+
+/// Convex polygon `poly` cut along each of `planes` (origin, normal) into convex pieces.
+fn cut_by(poly: Vec<DVec3>, planes: &[(DVec3, DVec3)]) -> Vec<Vec<DVec3>> {
+    let mut pieces = vec![poly];
+    for &(origin, n) in planes {
+        let mut next = Vec::with_capacity(pieces.len() * 2);
+        for piece in pieces {
+            for normal in [n, -n] {
+                let mut out = Vec::new();
+                clip_polygon(&piece, origin, normal, &mut out);
+                if out.len() >= 3 && polygon_area(&out) > 0.0 {
+                    next.push(out);
+                }
+            }
+        }
+        pieces = next;
+    }
+    pieces
+}
+
+/// [`pair_analytic`] to a relative `tolerance` or an absolute error `allowed` (m², whichever is
+/// the larger), with its error estimate, m².
+///
+/// A shaded pair is the pair in full view (the exact contour integral) less the integral over the
+/// source of F to the part of the target hidden at each point. That part is 0 wherever nothing
+/// is hidden and has no singularity where the patches touch (the full view's integrand does):
+/// only the shadows' edges, where it has kinks, are hard. The source is cut into cells (half the
+/// chosen subdivision), each cell's degree-5 rule compared with the rule on its four halves, and
+/// the cell with the largest change split, until the changes sum to what is allowed (or
+/// [`MAX_SPLITS`] splits): only the cells the shadows' edges cross are split.
+fn pair_analytic_within(
+    occluders: &Occluders,
+    from: PolygonSide<'_>,
+    to: PolygonSide<'_>,
+    tolerance: f64,
+    allowed: f64,
+    tally: &mut Quadrature,
+) -> (f64, f64) {
+    let (blockers, full) = match pair_setup(occluders, &from, &to) {
+        PairSetup::Value(v) => return (v, super::pair_rule::CONTOUR_ERROR * v),
+        PairSetup::Shaded { blockers, source, target } => (blockers, polygon_area_factor(&source, &target).max(0.0)),
+    };
+    tally.shaded_pairs += 1;
+    let (q0, nq, qc) = (to.outline[0], to.normal, to.outline);
+    let mut target = ShadedTarget::new(occluders, blockers, &from, to);
+    let cell = |corners: [DVec3; 3], whole: f64, target: &mut ShadedTarget<'_>| {
+        let parts = halves(&corners).map(|h| rule(&h, |x| target.at(x, true)));
+        Cell { error: (parts.iter().sum::<f64>() - whole).abs(), corners, halves: parts }
+    };
+    let mut cells = std::collections::BinaryHeap::new();
+    let mut area = 0.0;
+    let cuts = contact_planes(occluders, &target.blockers, from.outline, from.normal);
+    for src in from.triangles {
+        let Some(sp) = front_part(src, q0, nq) else { continue };
+        let m = auto_subdivision(diameter(&sp), polygon_distance(&sp, qc)).div_ceil(2);
+        tally.used(2 * m);
+        for piece in cut_by(sp, &cuts) {
+            for k in 1..piece.len() - 1 {
+                area += 0.5 * (piece[k] - piece[0]).cross(piece[k + 1] - piece[0]).length();
+                for_each_sub_triangle(piece[0], piece[k], piece[k + 1], m, |c| {
+                    let whole = rule(&c, |x| target.at(x, true));
+                    cells.push(cell(c, whole, &mut target));
+                });
+            }
+        }
+    }
+    let mut hidden: f64 = cells.iter().map(|c: &Cell| c.halves.iter().sum::<f64>()).sum();
+    let mut error: f64 = cells.iter().map(|c| c.error).sum();
+    // The contour integral's own error, and below 1e-14 of the source's area (F_ij to 1e-14)
+    // what is left is rounding.
+    let floor = allowed.max(1e-14 * area) + super::pair_rule::CONTOUR_ERROR * full;
+    let mut splits = 0;
+    while error > tolerance * (full - hidden) && error > floor && splits < MAX_SPLITS {
+        let Some(worst) = cells.pop() else { break };
+        splits += 1;
+        error -= worst.error;
+        for (c, whole) in halves(&worst.corners).into_iter().zip(worst.halves) {
+            let split = cell(c, whole, &mut target);
+            hidden += split.halves.iter().sum::<f64>() - whole;
+            error += split.error;
+            cells.push(split);
+        }
+    }
+    // The sums above drift by rounding as cells are split: afresh.
+    let hidden: f64 = cells.iter().map(|c| c.halves.iter().sum::<f64>()).sum();
+    let error: f64 = cells.iter().map(|c| c.error).sum::<f64>() + super::pair_rule::CONTOUR_ERROR * full;
+    ((full - hidden).max(0.0), error)
 }
 
 /// F from a differential area at x (normal n) to the visible part of triangle `tri`.
@@ -250,7 +471,8 @@ fn strictly_convex_about(poly: &[DVec3], normal: DVec3) -> bool {
 
 /// [`visible_factor`] to the convex polygon `target` with only `blockers` (indices for
 /// [`Occluders::blocker`]) shading, less the occluders `own` (those in the target's plane): the
-/// blockers in the shaft of a pair whose beams all lie in it.
+/// blockers in the shaft of a pair whose beams all lie in it. With `hidden`, F to the part they
+/// hide instead (0 where they hide nothing).
 #[allow(clippy::too_many_arguments)]
 fn visible_factor_among(
     occluders: &Occluders,
@@ -261,6 +483,7 @@ fn visible_factor_among(
     target: &[DVec3],
     target_normal: DVec3,
     own: &[u32],
+    hidden: bool,
 ) -> f64 {
     if target_normal.dot(x - target[0]) <= 0.0 {
         return 0.0;
@@ -273,10 +496,11 @@ fn visible_factor_among(
             region.subtract_blocker(x, n, &target, target_normal, occluders.blocker(k));
         }
     }
-    if region.occluded {
-        region.form_factor(x, n)
-    } else {
-        lambert_polygon(x, n, &target)
+    match (region.occluded, hidden) {
+        (false, false) => lambert_polygon(x, n, &target),
+        (false, true) => 0.0,
+        (true, false) => region.form_factor(x, n),
+        (true, true) => (lambert_polygon(x, n, &target) - region.form_factor(x, n)).max(0.0),
     }
 }
 
@@ -302,6 +526,20 @@ fn patch_pair_with(
     tally: &mut Quadrature,
 ) -> f64 {
     let mut sum = 0.0;
+    for_each_polygon_pair(i, j, j_ids, |from, to| {
+        sum += pair_analytic(occluders, from, to, subdivision, refine, tally)
+    });
+    sum
+}
+
+/// Calls `f(from, to)` for each polygon of `i` with each polygon of `j` (a patch of several
+/// outlines is one polygon per triangle).
+fn for_each_polygon_pair<'a>(
+    i: &'a Patch,
+    j: &'a Patch,
+    j_ids: &'a [u32],
+    mut f: impl FnMut(PolygonSide<'a>, PolygonSide<'a>),
+) {
     let split_i = i.polygons.len() > 1;
     let split_j = j.polygons.len() > 1;
     for (a, pa) in i.polygons.iter().enumerate() {
@@ -314,35 +552,49 @@ fn patch_pair_with(
             };
             let from = PolygonSide { outline: pa, normal: i.normal, triangles: tris_a, ids: &[] };
             let to = PolygonSide { outline: qb, normal: j.normal, triangles: tris_b, ids: ids_b };
-            sum += pair_analytic(occluders, from, to, subdivision, refine, tally);
+            f(from, to);
         }
     }
-    sum
 }
 
-/// [`patch_pair_analytic`] with an estimate of its error, m²: where something shades the pair,
-/// the change when the source's subdivision is halved, or doubled where it is 1 already (the
-/// quadrature's error falls with the subdivision: the change bounds the finer one's); where
-/// nothing does, the contour integral's
-/// ([`super::pair_rule::CONTOUR_ERROR`]).
+/// [`patch_pair_analytic`] with an estimate of its error, m². Where nothing shades the pair, the
+/// contour integral's error ([`super::pair_rule::CONTOUR_ERROR`]). Where something does: with
+/// the subdivision chosen, adaptive quadrature to the relative `tolerance` or to an absolute
+/// error `allowed`, m², whichever is the larger ([`pair_analytic_within`]; a matrix with a
+/// threshold allows the tolerance of it, the entries below it being dropped); with a subdivision given, the change when it is halved, or doubled
+/// where it is 1 already (the quadrature's error falls with the subdivision: the change bounds
+/// the finer one's).
 pub fn patch_pair_analytic_estimated(
     occluders: &Occluders,
     i: &Patch,
     j: &Patch,
     j_ids: &[u32],
     subdivision: Option<usize>,
+    tolerance: f64,
+    allowed: f64,
 ) -> (f64, f64) {
+    let Some(given) = subdivision else {
+        let mut tally = Quadrature::default();
+        let (mut value, mut error) = (0.0, 0.0);
+        let allowed = allowed / (i.polygons.len() * j.polygons.len()) as f64;
+        for_each_polygon_pair(i, j, j_ids, |from, to| {
+            let (v, e) = pair_analytic_within(occluders, from, to, tolerance, allowed, &mut tally);
+            value += v;
+            error += e;
+        });
+        return (value, error);
+    };
     let mut tally = Quadrature::default();
-    let value = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::AsChosen, &mut tally);
+    let value = patch_pair_with(occluders, i, j, j_ids, Some(given), Subdivision::AsChosen, &mut tally);
     if tally.shaded_pairs == 0 {
         return (value, super::pair_rule::CONTOUR_ERROR * value);
     }
-    if tally.subdivision.1 <= 1 {
+    if given <= 1 {
         let fine =
-            patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Doubled, &mut Quadrature::default());
+            patch_pair_with(occluders, i, j, j_ids, Some(given), Subdivision::Doubled, &mut Quadrature::default());
         return (fine, (value - fine).abs());
     }
-    let coarse = patch_pair_with(occluders, i, j, j_ids, subdivision, Subdivision::Halved, &mut Quadrature::default());
+    let coarse = patch_pair_with(occluders, i, j, j_ids, Some(given), Subdivision::Halved, &mut Quadrature::default());
     (value, (value - coarse).abs())
 }
 

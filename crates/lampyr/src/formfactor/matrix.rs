@@ -465,6 +465,9 @@ fn analytic_blocks(
                         pj,
                         &pj.triangle_indices,
                         params.source_subdivision,
+                        tolerance,
+                        // Entries at or below the threshold are dropped: to the tolerance of it.
+                        tolerance * threshold * areas[i].min(areas[j]),
                     )
                 }
                 UNSHADED_SLOT => {
@@ -887,6 +890,47 @@ mod tests {
         // Looser is cheaper: fewer contour integrals.
         let loose = at(1e-3).stats;
         assert!(loose.rules > 0 && loose.distinct_contours * 2 < reference.stats.distinct_contours, "{loose:?}");
+    }
+
+    /// Two squares a unit apart facing each other, cut by a wall touching both along a line
+    /// (off their middles, and off any line the cells of the quadrature have): each side of one
+    /// sees only the side of the other beyond the wall's foot, so the shaded pair is exactly
+    /// the sum of the two pairs of sides in full view (contour integrals).
+    #[test]
+    fn a_shaded_pair_meets_the_tolerance_and_its_estimate_covers_its_error() {
+        use crate::formfactor::contour::polygon_area_factor;
+        use crate::formfactor::test_scenes::mesh_of;
+        let v = DVec3::new;
+        let (source, target) = (0usize, 1usize);
+        let w = 0.3;
+        let mesh = mesh_of(&[
+            vec![v(-1.0, -1.0, 0.0), v(1.0, -1.0, 0.0), v(1.0, 1.0, 0.0), v(-1.0, 1.0, 0.0)],
+            vec![v(-1.0, -1.0, 1.0), v(-1.0, 1.0, 1.0), v(1.0, 1.0, 1.0), v(1.0, -1.0, 1.0)],
+            vec![v(w, -1.5, 0.0), v(w, 1.5, 0.0), v(w, 1.5, 1.0), v(w, -1.5, 1.0)],
+        ]);
+        let side = |x0: f64, x1: f64| {
+            polygon_area_factor(
+                &[v(x0, -1.0, 0.0), v(x1, -1.0, 0.0), v(x1, 1.0, 0.0), v(x0, 1.0, 0.0)],
+                &[v(x0, -1.0, 1.0), v(x0, 1.0, 1.0), v(x1, 1.0, 1.0), v(x1, -1.0, 1.0)],
+            )
+        };
+        let exact = (side(-1.0, w) + side(w, 1.0)) / 4.0;
+        let list = patches_of(&mesh);
+        let scene = Scene::new(&[&mesh]);
+        let mut previous = f64::INFINITY;
+        for tolerance in [1e-2, 1e-4, 1e-8] {
+            let options = MatrixOptions { tolerance, ..Default::default() };
+            let m = view_factor_matrix_sparse(&scene, &list, &AreaParams::default(), &options, &Silent).unwrap();
+            assert_eq!(m.stats.pairs_direct, 3, "{:?}", m.stats);
+            let row = m.indptr[source]..m.indptr[source + 1];
+            let k = row.clone().find(|&k| m.indices[k] as usize == target).expect("an entry");
+            let error = (m.values[k] - exact).abs();
+            let estimate = m.row_errors.as_ref().unwrap()[source];
+            assert!(error <= tolerance * exact, "tolerance {tolerance}: {:.6} against {exact:.6}", m.values[k]);
+            assert!(error <= estimate, "tolerance {tolerance}: error {error:.2e}, estimate {estimate:.2e}");
+            assert!(estimate <= previous, "tolerance {tolerance}: estimate {estimate:.2e}");
+            previous = estimate;
+        }
     }
 
     #[test]

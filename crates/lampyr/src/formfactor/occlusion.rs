@@ -180,6 +180,11 @@ impl Occluders {
         &self.corners[self.starts[k as usize] as usize..self.starts[k as usize + 1] as usize]
     }
 
+    /// Occluder `k`'s unit normal.
+    pub fn normal(&self, k: u32) -> DVec3 {
+        self.normals[k as usize]
+    }
+
     /// Occluder `k`'s bounding box, m.
     pub fn bounds(&self, k: u32) -> &Aabb {
         &self.boxes[k as usize]

@@ -25,31 +25,33 @@ pub const TRIANGLE_DEGREE5: [([f64; 3], f64); 7] = {
     ]
 };
 
-/// Calls `f(point, weight)` for the points of a degree-5 rule on each of the m² congruent
-/// sub-triangles of triangle (a, b, c); the weights sum to the triangle's area.
-pub fn for_each_triangle_point(a: DVec3, b: DVec3, c: DVec3, m: usize, mut f: impl FnMut(DVec3, f64)) {
+/// Calls `f(corners)` for each of the m² congruent sub-triangles of triangle (a, b, c): rows of
+/// upright ones (a corner, then the steps along ab and ac) and the inverted ones between them.
+pub fn for_each_sub_triangle(a: DVec3, b: DVec3, c: DVec3, m: usize, mut f: impl FnMut([DVec3; 3])) {
     let m = m.max(1);
-    let area = 0.5 * (b - a).cross(c - a).length();
-    let sub_area = area / (m * m) as f64;
     let step_u = (b - a) / m as f64;
     let step_v = (c - a) / m as f64;
     for i in 0..m {
         for j in 0..m - i {
             let p = a + step_u * i as f64 + step_v * j as f64;
-            // The upright sub-triangle (p, p + u, p + v).
-            let corners = [p, p + step_u, p + step_v];
-            for (bary, w) in TRIANGLE_DEGREE5 {
-                f(corners[0] * bary[0] + corners[1] * bary[1] + corners[2] * bary[2], w * sub_area);
-            }
-            // The inverted one (p + u, p + u + v, p + v), when inside.
+            f([p, p + step_u, p + step_v]);
             if i + j + 1 < m {
-                let corners = [p + step_u, p + step_u + step_v, p + step_v];
-                for (bary, w) in TRIANGLE_DEGREE5 {
-                    f(corners[0] * bary[0] + corners[1] * bary[1] + corners[2] * bary[2], w * sub_area);
-                }
+                f([p + step_u, p + step_u + step_v, p + step_v]);
             }
         }
     }
+}
+
+/// Calls `f(point, weight)` for the points of a degree-5 rule on each of the m² congruent
+/// sub-triangles of triangle (a, b, c); the weights sum to the triangle's area.
+pub fn for_each_triangle_point(a: DVec3, b: DVec3, c: DVec3, m: usize, mut f: impl FnMut(DVec3, f64)) {
+    let m = m.max(1);
+    let sub_area = 0.5 * (b - a).cross(c - a).length() / (m * m) as f64;
+    for_each_sub_triangle(a, b, c, m, |corners| {
+        for (bary, w) in TRIANGLE_DEGREE5 {
+            f(corners[0] * bary[0] + corners[1] * bary[1] + corners[2] * bary[2], w * sub_area);
+        }
+    });
 }
 
 /// Nodes of the tanh-sinh rule on [0, 1] (Takahasi & Mori 1974): (x, 1 − x, weight).
