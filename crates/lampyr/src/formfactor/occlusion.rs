@@ -279,7 +279,7 @@ mod tests {
         // At half height the shaft spans x from 1 to 2.
         for x0 in [0.5, 1.2, 1.9] {
             let (occluders, floor, ceiling) = pair_with_plate(x0);
-            assert!(occluders.len() >= 1);
+            assert_eq!(occluders.len(), 1, "the plate alone can block");
             assert!(occluders.may_block(&floor, DVec3::Z, &ceiling, -DVec3::Z), "plate from x = {x0}");
         }
     }
@@ -289,7 +289,7 @@ mod tests {
         // In the pair's bounding box and between the polygons' planes, but outside their hull.
         for x0 in [0.0, 0.35, 2.05, 2.4] {
             let (occluders, floor, ceiling) = pair_with_plate(x0);
-            assert!(occluders.len() >= 1);
+            assert_eq!(occluders.len(), 1, "the plate alone can block");
             assert!(!occluders.may_block(&floor, DVec3::Z, &ceiling, -DVec3::Z), "plate from x = {x0}");
         }
     }
