@@ -33,6 +33,15 @@ BUNDLE_SIZE = 64
 BUNDLE_LIFT_M = 2e-5
 
 
+def write_rays(out: Path, vertices, triangles, origins, directions):
+    """Writes a mesh and its rays as the peers read them: float32 points, int32 corners."""
+    out.mkdir(parents=True, exist_ok=True)
+    np.save(out / "vertices.npy", vertices.astype(np.float32))
+    np.save(out / "triangles.npy", triangles.astype(np.int32))
+    np.save(out / "origins.npy", origins.astype(np.float32))
+    np.save(out / "directions.npy", directions.astype(np.float32))
+
+
 def spiral_rays(obj: Path, count: int, out: Path):
     """Writes the spiral lamp's mesh and `count` rays from the grid of z = 0 towards its tube."""
     vertices, groups = triangulated_groups(obj.read_text())
@@ -50,11 +59,7 @@ def spiral_rays(obj: Path, count: int, out: Path):
     origins = np.c_[rng.uniform(-1.0, 1.0, (count, 2)), np.zeros(count)]
     directions = targets - origins
     directions /= np.linalg.norm(directions, axis=1)[:, None]
-    out.mkdir(parents=True, exist_ok=True)
-    np.save(out / "vertices.npy", vertices.astype(np.float32))
-    np.save(out / "triangles.npy", triangles.astype(np.int32))
-    np.save(out / "origins.npy", origins.astype(np.float32))
-    np.save(out / "directions.npy", directions.astype(np.float32))
+    write_rays(out, vertices, triangles, origins, directions)
 
 
 def spiral_bundles(obj: Path, count: int, out: Path):
@@ -88,11 +93,7 @@ def spiral_bundles(obj: Path, count: int, out: Path):
     t2 = np.cross(normal, t1)
     directions = local[:, :1] * t1 + local[:, 1:2] * t2 + local[:, 2:] * normal
     directions /= np.linalg.norm(directions, axis=1)[:, None]
-    out.mkdir(parents=True, exist_ok=True)
-    np.save(out / "vertices.npy", vertices.astype(np.float32))
-    np.save(out / "triangles.npy", triangles.astype(np.int32))
-    np.save(out / "origins.npy", origins.astype(np.float32))
-    np.save(out / "directions.npy", directions.astype(np.float32))
+    write_rays(out, vertices, triangles, origins, directions)
 
 
 def embree_scene(data: Path):
