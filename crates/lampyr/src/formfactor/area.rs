@@ -242,17 +242,17 @@ fn pair_analytic(
     refine: Subdivision,
     tally: &mut Quadrature,
 ) -> f64 {
-    let blockers = match pair_setup(occluders, &from, &to) {
+    let (blockers, qc) = match pair_setup(occluders, &from, &to) {
         PairSetup::Value(v) => return v,
-        PairSetup::Shaded { blockers, .. } => blockers,
+        PairSetup::Shaded { blockers, target, .. } => (blockers, target),
     };
     tally.shaded_pairs += 1;
-    let (q0, nq, qc) = (to.outline[0], to.normal, to.outline);
+    let (q0, nq) = (to.outline[0], to.normal);
     let mut target = ShadedTarget::new(occluders, blockers, &from, to);
     let mut total = 0.0;
     for src in from.triangles {
         let Some(sp) = front_part(src, q0, nq) else { continue };
-        let m = refine.of(subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, qc))));
+        let m = refine.of(subdivision.unwrap_or_else(|| auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc))));
         tally.used(m);
         for k in 1..sp.len() - 1 {
             for_each_triangle_point(sp[0], sp[k], sp[k + 1], m, |x, w| total += w * target.at(x, false));
@@ -265,12 +265,12 @@ fn pair_analytic(
 /// the shadows' edges cross at length stops there, its estimate saying how far it got.
 const MAX_SPLITS: usize = 64;
 
-/// A cell of the adaptive quadrature: a triangle, the rule's value on its four halves and the
+/// A cell of the adaptive quadrature: a triangle, the rule's value on its four quarters and the
 /// change from the rule's value on it whole (its error estimate).
 struct Cell {
     error: f64,
     corners: [DVec3; 3],
-    halves: [f64; 4],
+    quarters: [f64; 4],
 }
 
 impl PartialEq for Cell {
@@ -291,7 +291,7 @@ impl Ord for Cell {
 }
 
 /// The four triangles of `c` cut at its edges' midpoints.
-fn halves(c: &[DVec3; 3]) -> [[DVec3; 3]; 4] {
+fn quarters(c: &[DVec3; 3]) -> [[DVec3; 3]; 4] {
     let (ab, bc, ca) = ((c[0] + c[1]) * 0.5, (c[1] + c[2]) * 0.5, (c[2] + c[0]) * 0.5);
     [[c[0], ab, ca], [ab, c[1], bc], [ca, bc, c[2]], [ab, bc, ca]]
 }
@@ -369,7 +369,7 @@ fn cut_by(poly: Vec<DVec3>, planes: &[(DVec3, DVec3)]) -> Vec<Vec<DVec3>> {
 /// source of F to the part of the target hidden at each point. That part is 0 wherever nothing
 /// is hidden and has no singularity where the patches touch (the full view's integrand does):
 /// only the shadows' edges, where it has kinks, are hard. The source is cut into cells (half the
-/// chosen subdivision), each cell's degree-5 rule compared with the rule on its four halves, and
+/// chosen subdivision), each cell's degree-5 rule compared with the rule on its four quarters, and
 /// the cell with the largest change split, until the changes sum to what is allowed (or
 /// [`MAX_SPLITS`] splits): only the cells the shadows' edges cross are split.
 fn pair_analytic_within(
@@ -380,23 +380,25 @@ fn pair_analytic_within(
     allowed: f64,
     tally: &mut Quadrature,
 ) -> (f64, f64) {
-    let (blockers, full) = match pair_setup(occluders, &from, &to) {
+    let (blockers, full, qc) = match pair_setup(occluders, &from, &to) {
         PairSetup::Value(v) => return (v, super::pair_rule::CONTOUR_ERROR * v),
-        PairSetup::Shaded { blockers, source, target } => (blockers, polygon_area_factor(&source, &target).max(0.0)),
+        PairSetup::Shaded { blockers, source, target } => {
+            (blockers, polygon_area_factor(&source, &target).max(0.0), target)
+        }
     };
     tally.shaded_pairs += 1;
-    let (q0, nq, qc) = (to.outline[0], to.normal, to.outline);
+    let (q0, nq) = (to.outline[0], to.normal);
     let mut target = ShadedTarget::new(occluders, blockers, &from, to);
     let cell = |corners: [DVec3; 3], whole: f64, target: &mut ShadedTarget<'_>| {
-        let parts = halves(&corners).map(|h| rule(&h, |x| target.at(x, true)));
-        Cell { error: (parts.iter().sum::<f64>() - whole).abs(), corners, halves: parts }
+        let parts = quarters(&corners).map(|h| rule(&h, |x| target.at(x, true)));
+        Cell { error: (parts.iter().sum::<f64>() - whole).abs(), corners, quarters: parts }
     };
     let mut cells = std::collections::BinaryHeap::new();
     let mut area = 0.0;
     let cuts = contact_planes(occluders, &target.blockers, from.outline, from.normal);
     for src in from.triangles {
         let Some(sp) = front_part(src, q0, nq) else { continue };
-        let m = auto_subdivision(diameter(&sp), polygon_distance(&sp, qc)).div_ceil(2);
+        let m = auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc)).div_ceil(2);
         tally.used(2 * m);
         for piece in cut_by(sp, &cuts) {
             for k in 1..piece.len() - 1 {
@@ -408,7 +410,7 @@ fn pair_analytic_within(
             }
         }
     }
-    let mut hidden: f64 = cells.iter().map(|c: &Cell| c.halves.iter().sum::<f64>()).sum();
+    let mut hidden: f64 = cells.iter().map(|c: &Cell| c.quarters.iter().sum::<f64>()).sum();
     let mut error: f64 = cells.iter().map(|c| c.error).sum();
     // The contour integral's own error, and below 1e-14 of the source's area (F_ij to 1e-14)
     // what is left is rounding.
@@ -418,15 +420,15 @@ fn pair_analytic_within(
         let Some(worst) = cells.pop() else { break };
         splits += 1;
         error -= worst.error;
-        for (c, whole) in halves(&worst.corners).into_iter().zip(worst.halves) {
+        for (c, whole) in quarters(&worst.corners).into_iter().zip(worst.quarters) {
             let split = cell(c, whole, &mut target);
-            hidden += split.halves.iter().sum::<f64>() - whole;
+            hidden += split.quarters.iter().sum::<f64>() - whole;
             error += split.error;
             cells.push(split);
         }
     }
     // The sums above drift by rounding as cells are split: afresh.
-    let hidden: f64 = cells.iter().map(|c| c.halves.iter().sum::<f64>()).sum();
+    let hidden: f64 = cells.iter().map(|c| c.quarters.iter().sum::<f64>()).sum();
     let error: f64 = cells.iter().map(|c| c.error).sum::<f64>() + super::pair_rule::CONTOUR_ERROR * full;
     ((full - hidden).max(0.0), error)
 }
@@ -561,9 +563,9 @@ fn for_each_polygon_pair<'a>(
 /// contour integral's error ([`super::pair_rule::CONTOUR_ERROR`]). Where something does: with
 /// the subdivision chosen, adaptive quadrature to the relative `tolerance` or to an absolute
 /// error `allowed`, m², whichever is the larger ([`pair_analytic_within`]; a matrix with a
-/// threshold allows the tolerance of it, the entries below it being dropped); with a subdivision given, the change when it is halved, or doubled
-/// where it is 1 already (the quadrature's error falls with the subdivision: the change bounds
-/// the finer one's).
+/// threshold allows the tolerance of it, the entries below it being dropped); with a
+/// subdivision given, the change when it is halved, or doubled where it is 1 already (the
+/// quadrature's error falls with the subdivision: the change bounds the finer one's).
 pub fn patch_pair_analytic_estimated(
     occluders: &Occluders,
     i: &Patch,
