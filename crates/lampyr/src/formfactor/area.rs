@@ -13,7 +13,7 @@ use super::contour::polygon_area_factor;
 use super::methods::point_method;
 use super::occlusion::Occluders;
 use super::point::PointMethodParams;
-use super::quadrature::{for_each_sub_triangle, for_each_triangle_point, TRIANGLE_DEGREE5};
+use super::quadrature::{for_each_sub_triangle, for_each_triangle_point, quarters, triangle_rule};
 use super::Method;
 use crate::geometry::{Aabb, DVec3};
 use crate::patch::Patch;
@@ -196,20 +196,34 @@ struct ShadedTarget<'a> {
     occluders: &'a Occluders,
     blockers: Vec<u32>,
     own: Vec<u32>,
-    whole: bool,
-    to: PolygonSide<'a>,
+    /// The convex parts clipped, in front of the source's plane (every point of the source lies
+    /// in it, so they are the same for all): the target's, or each of its triangles'.
+    parts: Vec<Vec<DVec3>>,
+    target_normal: DVec3,
     source_normal: DVec3,
     region: VisibleRegion,
 }
 
 impl<'a> ShadedTarget<'a> {
-    fn new(occluders: &'a Occluders, blockers: Vec<u32>, from: &PolygonSide<'_>, to: PolygonSide<'a>) -> Self {
+    /// `front` is the target's part in front of the source's plane.
+    fn new(
+        occluders: &'a Occluders,
+        blockers: Vec<u32>,
+        from: &PolygonSide<'_>,
+        to: &PolygonSide<'_>,
+        front: Vec<DVec3>,
+    ) -> Self {
+        let parts = if strictly_convex_about(to.outline, to.normal) {
+            vec![front]
+        } else {
+            to.triangles.iter().filter_map(|tri| front_part(tri, from.outline[0], from.normal)).collect()
+        };
         ShadedTarget {
             occluders,
             blockers,
             own: to.ids.iter().filter_map(|&t| occluders.of_triangle(t)).collect(),
-            whole: strictly_convex_about(to.outline, to.normal),
-            to,
+            parts,
+            target_normal: to.normal,
             source_normal: from.normal,
             region: VisibleRegion::default(),
         }
@@ -217,18 +231,14 @@ impl<'a> ShadedTarget<'a> {
 
     /// F from `x` to the visible part of the target, or with `hidden`, to the part hidden.
     fn at(&mut self, x: DVec3, hidden: bool) -> f64 {
-        let (n, nq) = (self.source_normal, self.to.normal);
-        let (occluders, blockers, own) = (self.occluders, &self.blockers[..], &self.own[..]);
-        if self.whole {
-            visible_factor_among(occluders, blockers, &mut self.region, x, n, self.to.outline, nq, own, hidden)
-        } else {
-            let region = &mut self.region;
-            let mut f = 0.0;
-            for tri in self.to.triangles {
-                f += visible_factor_among(occluders, blockers, region, x, n, tri, nq, own, hidden);
-            }
-            f
+        // The scratch space apart from the rest, which it is used beside.
+        let mut region = std::mem::take(&mut self.region);
+        let mut f = 0.0;
+        for part in &self.parts {
+            f += visible_factor_among(self, &mut region, part, x, hidden);
         }
+        self.region = region;
+        f
     }
 }
 
@@ -248,7 +258,7 @@ fn pair_analytic(
     };
     tally.shaded_pairs += 1;
     let (q0, nq) = (to.outline[0], to.normal);
-    let mut target = ShadedTarget::new(occluders, blockers, &from, to);
+    let mut target = ShadedTarget::new(occluders, blockers, &from, &to, qc.clone());
     let mut total = 0.0;
     for src in from.triangles {
         let Some(sp) = front_part(src, q0, nq) else { continue };
@@ -288,22 +298,6 @@ impl Ord for Cell {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         self.error.total_cmp(&other.error)
     }
-}
-
-/// The four triangles of `c` cut at its edges' midpoints.
-fn quarters(c: &[DVec3; 3]) -> [[DVec3; 3]; 4] {
-    let (ab, bc, ca) = ((c[0] + c[1]) * 0.5, (c[1] + c[2]) * 0.5, (c[2] + c[0]) * 0.5);
-    [[c[0], ab, ca], [ab, c[1], bc], [ca, bc, c[2]], [ab, bc, ca]]
-}
-
-/// The degree-5 rule on triangle `c`.
-fn rule(c: &[DVec3; 3], mut f: impl FnMut(DVec3) -> f64) -> f64 {
-    let area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).length();
-    let mut sum = 0.0;
-    for (bary, w) in TRIANGLE_DEGREE5 {
-        sum += w * f(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2]);
-    }
-    area * sum
 }
 
 /// Most planes a shaded pair's source is cut along ([`contact_planes`]).
@@ -388,13 +382,13 @@ fn pair_analytic_within(
     };
     tally.shaded_pairs += 1;
     let (q0, nq) = (to.outline[0], to.normal);
-    let mut target = ShadedTarget::new(occluders, blockers, &from, to);
+    let mut target = ShadedTarget::new(occluders, blockers, &from, &to, qc.clone());
     let cell = |corners: [DVec3; 3], whole: f64, target: &mut ShadedTarget<'_>| {
-        let parts = quarters(&corners).map(|h| rule(&h, |x| target.at(x, true)));
+        let parts = quarters(&corners).map(|h| triangle_rule(&h, |x| target.at(x, true)));
         Cell { error: (parts.iter().sum::<f64>() - whole).abs(), corners, quarters: parts }
     };
     let mut cells = std::collections::BinaryHeap::new();
-    let mut area = 0.0;
+    let (mut area, mut hidden, mut error) = (0.0, 0.0, 0.0);
     let cuts = contact_planes(occluders, &target.blockers, from.outline, from.normal);
     for src in from.triangles {
         let Some(sp) = front_part(src, q0, nq) else { continue };
@@ -404,14 +398,15 @@ fn pair_analytic_within(
             for k in 1..piece.len() - 1 {
                 area += 0.5 * (piece[k] - piece[0]).cross(piece[k + 1] - piece[0]).length();
                 for_each_sub_triangle(piece[0], piece[k], piece[k + 1], m, |c| {
-                    let whole = rule(&c, |x| target.at(x, true));
-                    cells.push(cell(c, whole, &mut target));
+                    let whole = triangle_rule(&c, |x| target.at(x, true));
+                    let first = cell(c, whole, &mut target);
+                    hidden += first.quarters.iter().sum::<f64>();
+                    error += first.error;
+                    cells.push(first);
                 });
             }
         }
     }
-    let mut hidden: f64 = cells.iter().map(|c: &Cell| c.quarters.iter().sum::<f64>()).sum();
-    let mut error: f64 = cells.iter().map(|c| c.error).sum();
     // The contour integral's own error, and below 1e-14 of the source's area (F_ij to 1e-14)
     // what is left is rounding.
     let floor = allowed.max(1e-14 * area) + super::pair_rule::CONTOUR_ERROR * full;
@@ -454,10 +449,17 @@ pub fn visible_factor(
             region.subtract_blocker(x, n, &target, tri_normal, blocker);
         }
     });
-    if region.occluded {
-        region.form_factor(x, n)
-    } else {
-        lambert_polygon(x, n, &target)
+    seen(region, x, n, &target, false)
+}
+
+/// F from `x` (normal `n`) to what `region` left of convex polygon `target` after its blockers
+/// were subtracted, or with `hidden`, to what they took (0 where they took nothing).
+fn seen(region: &VisibleRegion, x: DVec3, n: DVec3, target: &[DVec3], hidden: bool) -> f64 {
+    match (region.occluded, hidden) {
+        (false, false) => lambert_polygon(x, n, target),
+        (false, true) => 0.0,
+        (true, false) => region.form_factor(x, n),
+        (true, true) => (lambert_polygon(x, n, target) - region.form_factor(x, n)).max(0.0),
     }
 }
 
@@ -471,39 +473,29 @@ fn strictly_convex_about(poly: &[DVec3], normal: DVec3) -> bool {
         })
 }
 
-/// [`visible_factor`] to the convex polygon `target` with only `blockers` (indices for
-/// [`Occluders::blocker`]) shading, less the occluders `own` (those in the target's plane): the
-/// blockers in the shaft of a pair whose beams all lie in it. With `hidden`, F to the part they
-/// hide instead (0 where they hide nothing).
-#[allow(clippy::too_many_arguments)]
+/// [`visible_factor`] from `x` on a shaded pair's source to one convex `part` of its target in
+/// front of the source's plane, with only the pair's blockers (those in its shaft, in which every
+/// beam of the pair lies) shading, less those in the target's plane. With `hidden`, F to the part
+/// they hide instead.
 fn visible_factor_among(
-    occluders: &Occluders,
-    blockers: &[u32],
+    target: &ShadedTarget<'_>,
     region: &mut VisibleRegion,
+    part: &[DVec3],
     x: DVec3,
-    n: DVec3,
-    target: &[DVec3],
-    target_normal: DVec3,
-    own: &[u32],
     hidden: bool,
 ) -> f64 {
-    if target_normal.dot(x - target[0]) <= 0.0 {
+    let (n, part_normal) = (target.source_normal, target.target_normal);
+    if part_normal.dot(x - part[0]) <= 0.0 {
         return 0.0;
     }
-    let Some(target) = front_part(target, x, n) else { return 0.0 };
-    region.reset(&target, target_normal);
-    let beam = Aabb::from_points(target.iter().copied().chain([x]));
-    for &k in blockers {
-        if !own.contains(&k) && occluders.bounds(k).overlaps(&beam) {
-            region.subtract_blocker(x, n, &target, target_normal, occluders.blocker(k));
+    region.reset(part, part_normal);
+    let beam = Aabb::from_points(part.iter().copied().chain([x]));
+    for &k in &target.blockers {
+        if !target.own.contains(&k) && target.occluders.bounds(k).overlaps(&beam) {
+            region.subtract_blocker(x, n, part, part_normal, target.occluders.blocker(k));
         }
     }
-    match (region.occluded, hidden) {
-        (false, false) => lambert_polygon(x, n, &target),
-        (false, true) => 0.0,
-        (true, false) => region.form_factor(x, n),
-        (true, true) => (lambert_polygon(x, n, &target) - region.form_factor(x, n)).max(0.0),
-    }
+    seen(region, x, n, part, hidden)
 }
 
 /// A_i F_ij, m², between two patches, with every triangle of the scene shading, by the analytic

@@ -54,6 +54,22 @@ pub fn for_each_triangle_point(a: DVec3, b: DVec3, c: DVec3, m: usize, mut f: im
     });
 }
 
+/// The degree-5 rule on triangle `c`: ∫ f over it.
+pub fn triangle_rule(c: &[DVec3; 3], mut f: impl FnMut(DVec3) -> f64) -> f64 {
+    let area = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).length();
+    let mut sum = 0.0;
+    for (bary, w) in TRIANGLE_DEGREE5 {
+        sum += w * f(c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2]);
+    }
+    area * sum
+}
+
+/// The four triangles of `c` cut at its edges' midpoints.
+pub fn quarters(c: &[DVec3; 3]) -> [[DVec3; 3]; 4] {
+    let (ab, bc, ca) = ((c[0] + c[1]) * 0.5, (c[1] + c[2]) * 0.5, (c[2] + c[0]) * 0.5);
+    [[c[0], ab, ca], [ab, c[1], bc], [ca, bc, c[2]], [ab, bc, ca]]
+}
+
 /// Nodes of the tanh-sinh rule on [0, 1] (Takahasi & Mori 1974): (x, 1 − x, weight).
 /// Computing 1 − x apart keeps full precision near the upper end.
 fn tanh_sinh_nodes() -> &'static [(f64, f64, f64)] {
