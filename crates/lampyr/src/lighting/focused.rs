@@ -57,9 +57,10 @@ pub struct FocusedView {
     clipped: Vec<DVec3>,
     candidates: Vec<u32>,
     order: Vec<(f64, u32)>,
-    /// Pixels each source triangle wins, and of those the ones beside an occlusion boundary.
+    /// Pixels each source triangle wins, and of those the ones beside an occlusion boundary: across
+    /// from a neighbour in the row and across from one in the column.
     won: Vec<u32>,
-    boundary: Vec<u32>,
+    boundary: Vec<[u32; 2]>,
     entries: Vec<Entry>,
     /// Per source triangle, its index in `entries` (`u32::MAX`: none).
     entry_of: Vec<u32>,
@@ -69,13 +70,16 @@ pub struct FocusedView {
 }
 
 /// One emitting triangle's factor in full view, its share from the pixels and the standard error
-/// of its contribution M F share, lx.
+/// of its contribution M F share, lx; for a sliver (a triangle that wins no pixel beside a
+/// boundary), the error its neighbours' boundary pixels already count, which becomes its own once
+/// they are clipped.
 #[derive(Clone, Copy)]
 struct Entry {
     t: u32,
     f: f64,
     share: f64,
     error: f64,
+    sliver: f64,
 }
 
 impl FocusedView {
@@ -143,13 +147,16 @@ impl FocusedView {
     ///
     /// Each triangle's visible share is first taken from the pixels: the pixels it wins over the
     /// pixels it covers. Its error comes from the pixels beside an occlusion boundary that crosses
-    /// it (b of them, each off by up to half its area either way, of one sign along a straight
-    /// boundary that runs with the pixel rows): a standard error of b / √12 pixels. A triangle that
-    /// wins no pixel beside one a boundary crosses may show a sliver between pixel centres and
-    /// counts as crossed along its width. Then whole clusters of triangles, those with the largest
-    /// errors of M_t F_t first, are clipped exactly until [`ERROR_SIGMAS`] standard errors of what
-    /// is left, summed in quadrature, are at most the tolerance times the illuminance. The estimate
-    /// returned is that remainder. Points so close that the view is a hemicube's five faces are
+    /// it, each off by up to half its area either way: of one sign along a boundary that runs with
+    /// the pixel rows (b such pixels, a standard error of b / √12 pixels), and varying along one that
+    /// climbs across them (h pixels across the rows, v across the columns: max(h, v) / √(min(h, v) +
+    /// 1) / √12). A triangle that wins no pixel beside one a boundary crosses may show a sliver
+    /// between pixel centres, as crossed along its width; its neighbour's boundary pixels already
+    /// count that error, so it counts only once the neighbour is clipped (and then the sliver is
+    /// clipped too). Then whole clusters of triangles, those with the largest errors of M_t F_t
+    /// first, are clipped exactly until [`ERROR_SIGMAS`] standard errors of what is left, summed in
+    /// quadrature, are at most the tolerance times the illuminance. The estimate returned is that
+    /// remainder. Points so close that the view is a hemicube's five faces are
     /// not clipped: their estimate may exceed the tolerance. With tolerance 0 every triangle with
     /// something nearer over its box is clipped.
     pub fn factors(&mut self, scene: &LightScene, x: DVec3, n: DVec3, mut sink: impl FnMut(usize, f64)) -> f64 {
@@ -175,7 +182,7 @@ impl FocusedView {
         self.won.clear();
         self.won.resize(source_len, 0);
         self.boundary.clear();
-        self.boundary.resize(source_len, 0);
+        self.boundary.resize(source_len, [0, 0]);
 
         let cube = d * (60f64).to_radians().sin() <= g.radius;
         if cube {
@@ -252,8 +259,10 @@ impl FocusedView {
                 // The right and upper neighbours: where two surfaces that do not touch meet, the
                 // farther one has an occlusion boundary between the two pixel centres.
                 let (i, j) = (p % columns, p / columns);
-                for q in
-                    [(i + 1 < columns).then_some(p + 1), (j + 1 < rows).then_some(p + columns)].into_iter().flatten()
+                for (across, q) in [(i + 1 < columns).then_some(p + 1), (j + 1 < rows).then_some(p + columns)]
+                    .into_iter()
+                    .enumerate()
+                    .filter_map(|(k, q)| Some((k, q?)))
                 {
                     let other = raster.items[q];
                     if other == item || other == EMPTY {
@@ -265,7 +274,7 @@ impl FocusedView {
                     }
                     let farther = if raster.depth[p] < raster.depth[q] { t } else { o };
                     if farther < source_len && counted[farther] {
-                        boundary[farther] += 1;
+                        boundary[farther][across] += 1;
                     }
                 }
             }
@@ -290,7 +299,7 @@ impl FocusedView {
                 let share = pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]);
                 // Mean weight of a won pixel, to turn pixel counts into the share's units.
                 let pixel = if won[t] > 0 { visible[t] / won[t] as f64 } else { covered[t] };
-                (share, boundary_error(boundary[t] as f64) * pixel / covered[t])
+                (share, oriented_boundary_error(boundary[t]) * pixel / covered[t])
             } else {
                 // Too small to cover a pixel centre: seen or hidden by its centroid's pixel.
                 (pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]), 0.5)
@@ -322,15 +331,17 @@ impl FocusedView {
             }
             total += g.exitance[t] * f * share;
             entry_of[t] = entries.len() as u32;
-            entries.push(Entry { t: t as u32, f, share, error: g.exitance[t] * f * sigma.min(1.0) });
+            entries.push(Entry { t: t as u32, f, share, error: g.exitance[t] * f * sigma.min(1.0), sliver: 0.0 });
         }
 
         // A triangle that wins no pixel beside one that a boundary crosses may show a sliver
-        // between the pixel centres: it counts as crossed along its width.
+        // between the pixel centres, as crossed along its width. The boundary pixels of the
+        // neighbour that won those centres count that error already (the pixel pairs across the
+        // boundary are its), so the sliver's is kept aside until that neighbour is clipped.
         for entry in entries.iter_mut().filter(|_| !cube) {
             let t = entry.t as usize;
             if won[t] == 0 && covered[t] > 0.0 && entry.error == 0.0 {
-                let beside = g.neighbours[t].iter().any(|&o| o != u32::MAX && boundary[o as usize] > 0);
+                let beside = g.neighbours[t].iter().any(|&o| o != u32::MAX && boundary[o as usize] != [0, 0]);
                 // Its covered pixels, counted (weighed ones over the weight at its centroid).
                 let count = if weighted[t] {
                     let raster = &faces[0].raster;
@@ -343,7 +354,7 @@ impl FocusedView {
                 };
                 if beside && count >= 1.0 {
                     let crossing = (2.0 * count).sqrt().ceil();
-                    entry.error = g.exitance[t] * entry.f * (boundary_error(crossing) / count).min(1.0);
+                    entry.sliver = g.exitance[t] * entry.f * (boundary_error(crossing) / count).min(1.0);
                 }
             }
         }
@@ -372,7 +383,7 @@ impl FocusedView {
         if !cube && !exact_all {
             for entry in entries.iter_mut() {
                 let t = entry.t as usize;
-                if entry.error == 0.0 && entry.share < 1.0 && covered[t] > 0.0 {
+                if entry.error == 0.0 && entry.sliver == 0.0 && entry.share < 1.0 && covered[t] > 0.0 {
                     // Only nothing nearer at all counts: a sliver's share is left to its cluster, with
                     // the neighbour that won its pixel.
                     if exact_share!(t, true, Clip::NothingNearer) == Some(1.0) {
@@ -406,15 +417,38 @@ impl FocusedView {
                 if !exact_all && variance <= (*tolerance * total / ERROR_SIGMAS).powi(2) {
                     break;
                 }
-                for &t in &g.order[g.clusters[k as usize].members.clone()] {
+                let members = &g.order[g.clusters[k as usize].members.clone()];
+                for &t in members {
                     let Some(entry) = entries.get_mut(entry_of[t as usize] as usize) else { continue };
                     let t = t as usize;
-                    let clip = if won[t] == 0 && entry.error > 0.0 { Clip::Slivers } else { Clip::Triangle };
+                    let clip = if won[t] == 0 && entry.sliver > 0.0 { Clip::Slivers } else { Clip::Triangle };
                     if let Some(share) = exact_share!(t, covered[t] > 0.0, clip) {
                         variance -= entry.error * entry.error;
                         total += g.exitance[t] * entry.f * (share - entry.share);
                         entry.share = share;
                         entry.error = 0.0;
+                        entry.sliver = 0.0;
+                    }
+                }
+                // The slivers beside the clipped triangles, in other clusters: their error is now
+                // their own.
+                for &t in members {
+                    for &o in &g.neighbours[t as usize] {
+                        let Some(entry) = entries.get_mut(*entry_of.get(o as usize).unwrap_or(&u32::MAX) as usize)
+                        else {
+                            continue;
+                        };
+                        if entry.sliver == 0.0 {
+                            continue;
+                        }
+                        let o = o as usize;
+                        if let Some(share) = exact_share!(o, covered[o] > 0.0, Clip::Slivers) {
+                            total += g.exitance[o] * entry.f * (share - entry.share);
+                            entry.share = share;
+                        } else {
+                            variance += entry.sliver * entry.sliver;
+                        }
+                        entry.sliver = 0.0;
                     }
                 }
             }
@@ -638,6 +672,19 @@ fn draw_clipped(q: &[DVec3; 3], near: f64, raster: &mut Raster, item: u32, clipp
 /// the pixel rows): uniform over ±pixels / 2.
 fn boundary_error(pixels: f64) -> f64 {
     pixels / 12f64.sqrt()
+}
+
+/// The standard error, in pixels, of the visible area counted on one triangle whose boundary
+/// pixels are `[across a row, across a column]`: h of them beside a neighbour in the row (the
+/// boundary runs up the image there) and v beside one in the column (it runs along the rows). A
+/// boundary along the rows (h = 0) puts every pixel centre at the same offset from it, and its v
+/// errors add up: [`boundary_error`] of v. One that also climbs h rows steps to a new offset at each,
+/// so its errors add up only along the h + 1 runs between steps and the runs are off by amounts
+/// that do not depend on each other: max(h, v) / √(min(h, v) + 1) / √12. Boundaries of any slope
+/// are between these two (along the columns, with v = 0, as along the rows).
+fn oriented_boundary_error([h, v]: [u32; 2]) -> f64 {
+    let (long, short) = (h.max(v) as f64, h.min(v) as f64);
+    boundary_error(long) / (short + 1.0).sqrt()
 }
 
 /// The visible share from pixels alone: the weight of the pixels a triangle wins over the weight

@@ -43,7 +43,7 @@ impl Piece {
         }
         let mut piece = Piece { corners: [[0.0; 2]; MAX_CORNERS], len: corners.len() };
         piece.corners[..corners.len()].copy_from_slice(corners);
-        let (area, _) = piece.area_centroid_signed();
+        let area = piece.signed_area();
         if !positive(area.abs()) {
             return None;
         }
@@ -53,13 +53,14 @@ impl Piece {
         Some(piece)
     }
 
-    fn area_centroid_signed(&self) -> (f64, Point2) {
+    /// The signed area, positive counter-clockwise.
+    fn signed_area(&self) -> f64 {
         let p = self.points();
         let mut a = 0.0;
         for k in 1..p.len() - 1 {
             a += 0.5 * cross(p[0], p[k], p[k + 1]);
         }
-        (a, p[0])
+        a
     }
 
     /// The corners, counter-clockwise.
@@ -86,10 +87,19 @@ impl Piece {
 
     /// The parts with e(p) = a·p + c ≥ 0 and < 0 (Sutherland–Hodgman on both sides).
     fn split(&self, normal: Point2, offset: f64) -> Result<(Option<Piece>, Option<Piece>), Overflow> {
-        let mut inside = Piece { corners: [[0.0; 2]; MAX_CORNERS], len: 0 };
-        let mut outside = inside;
         let p = self.points();
         let e = |q: Point2| normal[0] * q[0] + normal[1] * q[1] + offset;
+        let keep = |piece: Piece| (piece.len >= 3 && piece.signed_area() > 0.0).then_some(piece);
+        // Wholly on one side (the common case): the piece as it is.
+        let inside_corners = p.iter().filter(|&&q| e(q) >= 0.0).count();
+        if inside_corners == p.len() {
+            return Ok((keep(*self), None));
+        }
+        if inside_corners == 0 {
+            return Ok((None, keep(*self)));
+        }
+        let mut inside = Piece { corners: [[0.0; 2]; MAX_CORNERS], len: 0 };
+        let mut outside = inside;
         for k in 0..p.len() {
             let (a, b) = (p[k], p[(k + 1) % p.len()]);
             let (ea, eb) = (e(a), e(b));
@@ -109,7 +119,6 @@ impl Piece {
         if inside.len > MAX_CORNERS || outside.len > MAX_CORNERS {
             return Err(Overflow);
         }
-        let keep = |piece: Piece| (piece.len >= 3 && piece.area_centroid().0 > 0.0).then_some(piece);
         Ok((keep(inside), keep(outside)))
     }
 

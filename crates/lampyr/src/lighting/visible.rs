@@ -130,6 +130,9 @@ impl Refine<'_> {
                     if !self.found.contains(&w) && !self.rejected.contains(&w) {
                         // Only a winner whose image meets the target's box can hide part of it.
                         if self.box_meets(w, [s_lo, s_hi, t_lo, t_hi]) {
+                            if clip == Clip::NothingNearer {
+                                return None; // something nearer shows in its box
+                            }
                             self.found.push(w);
                         } else {
                             self.rejected.push(w);
