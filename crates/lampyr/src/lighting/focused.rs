@@ -149,8 +149,8 @@ impl FocusedView {
     /// pixels it covers. Its error comes from the pixels beside an occlusion boundary that crosses
     /// it, each off by up to half its area either way: of one sign along a boundary that runs with
     /// the pixel rows (b such pixels, a standard error of b / √12 pixels), and varying along one that
-    /// climbs across them (h pixels across the rows, v across the columns: max(h, v) / √(min(h, v) +
-    /// 1) / √12). A triangle that wins no pixel beside one a boundary crosses may show a sliver
+    /// climbs across them (h pixels across the rows, v across the columns: a standard error of
+    /// max(h, v) / √(min(h, v) + 1) / √12). A triangle that wins no pixel beside one a boundary crosses may show a sliver
     /// between pixel centres, as crossed along its width; its neighbour's boundary pixels already
     /// count that error, so it counts only once the neighbour is clipped (and then the sliver is
     /// clipped too). Then whole clusters of triangles, those with the largest errors of M_t F_t

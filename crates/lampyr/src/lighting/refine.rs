@@ -69,6 +69,7 @@ impl Piece {
     }
 
     /// Area and centroid.
+    #[cfg(test)]
     pub fn area_centroid(&self) -> (f64, Point2) {
         let p = self.points();
         let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
