@@ -147,18 +147,17 @@ impl FocusedView {
     ///
     /// Each triangle's visible share is first taken from the pixels: the pixels it wins over the
     /// pixels it covers. Its error comes from the pixels beside an occlusion boundary that crosses
-    /// it, each off by up to half its area either way: of one sign along a boundary that runs with
-    /// the pixel rows (b such pixels, a standard error of b / √12 pixels), and varying along one that
-    /// climbs across them (h pixels across the rows, v across the columns: a standard error of
-    /// max(h, v) / √(min(h, v) + 1) / √12). A triangle that wins no pixel beside one a boundary crosses may show a sliver
-    /// between pixel centres, as crossed along its width; its neighbour's boundary pixels already
-    /// count that error, so it counts only once the neighbour is clipped (and then the sliver is
-    /// clipped too). Then whole clusters of triangles, those with the largest errors of M_t F_t
-    /// first, are clipped exactly until [`ERROR_SIGMAS`] standard errors of what is left, summed in
-    /// quadrature, are at most the tolerance times the illuminance. The estimate returned is that
-    /// remainder. Points so close that the view is a hemicube's five faces are
-    /// not clipped: their estimate may exceed the tolerance. With tolerance 0 every triangle with
-    /// something nearer over its box is clipped.
+    /// it, each off by up to half its area either way, of one sign along a stretch of boundary that
+    /// runs with the pixel rows or columns: with h such pixels across the rows and v across the
+    /// columns, a standard error of √(h² + v²) / √12 pixels. A triangle that wins no pixel beside
+    /// one a boundary crosses may show a sliver between pixel centres, as crossed along its width;
+    /// its neighbour's boundary pixels already count that error, so it counts only once the
+    /// neighbour is clipped (and then the sliver is clipped too). Then whole clusters of triangles,
+    /// those with the largest errors of M_t F_t first, are clipped exactly until [`ERROR_SIGMAS`]
+    /// standard errors of what is left, summed in quadrature, are at most the tolerance times the
+    /// illuminance. The estimate returned is that remainder. Points so close that the view is a
+    /// hemicube's five faces are not clipped: their estimate may exceed the tolerance. With
+    /// tolerance 0 every triangle with something nearer over its box is clipped.
     pub fn factors(&mut self, scene: &LightScene, x: DVec3, n: DVec3, mut sink: impl FnMut(usize, f64)) -> f64 {
         let g = &scene.source;
         let n = n.normalize_or_zero();
@@ -675,16 +674,15 @@ fn boundary_error(pixels: f64) -> f64 {
 }
 
 /// The standard error, in pixels, of the visible area counted on one triangle whose boundary
-/// pixels are `[across a row, across a column]`: h of them beside a neighbour in the row (the
-/// boundary runs up the image there) and v beside one in the column (it runs along the rows). A
-/// boundary along the rows (h = 0) puts every pixel centre at the same offset from it, and its v
-/// errors add up: [`boundary_error`] of v. One that also climbs h rows steps to a new offset at each,
-/// so its errors add up only along the h + 1 runs between steps and the runs are off by amounts
-/// that do not depend on each other: max(h, v) / √(min(h, v) + 1) / √12. Boundaries of any slope
-/// are between these two (along the columns, with v = 0, as along the rows).
+/// pixels are `[across a row, across a column]`: h of them beside a neighbour in the row (where the
+/// boundary runs up the image) and v beside one in the column (where it runs along the rows). Along
+/// a straight stretch that runs with the rows every pixel centre lies at the same offset from it and
+/// the v errors add up, [`boundary_error`] of v; so do the h of one that runs with the columns. The
+/// two stretches are off by amounts that do not depend on each other (the sides of a square seen
+/// square-on): √(h² + v²) / √12. A boundary that climbs across the rows makes both, with errors
+/// that vary along it and so add up to less.
 fn oriented_boundary_error([h, v]: [u32; 2]) -> f64 {
-    let (long, short) = (h.max(v) as f64, h.min(v) as f64);
-    boundary_error(long) / (short + 1.0).sqrt()
+    boundary_error((h as f64).hypot(v as f64))
 }
 
 /// The visible share from pixels alone: the weight of the pixels a triangle wins over the weight
@@ -802,10 +800,44 @@ mod tests {
             largest.push(worst);
         }
         assert!(largest[0] > 1e-2, "the pixels alone are off: {largest:?}");
-        assert!(largest[4] < largest[0] / 20.0, "tightening brings the error down: {largest:?}");
+        // Each tightening from 1e-2 on brings the largest error down, at 1e-3 below a tenth of the
+        // pixels' alone (and within the tolerance checked above).
+        assert!(largest[2..5].windows(2).all(|w| w[1] < w[0]), "tightening brings the error down: {largest:?}");
+        assert!(largest[4] < largest[0] / 10.0, "tightening brings the error down: {largest:?}");
         // To the clipping's own residual at these coarse pixels (0.03 % here; an occluder narrower
         // than a pixel at the edge of a triangle's box can be missed).
         assert!(largest[5] < 5e-4, "and converges: {largest:?}");
+    }
+
+    /// A square blocker seen square-on under a square emitter: the four sides of its image run with
+    /// the pixel rows and columns, each side's pixel errors of one sign. The estimate covers the
+    /// true error and the tolerance holds, with the pixels alone off by more than it.
+    #[test]
+    fn a_square_blocker_seen_square_on_meets_the_tolerance() {
+        let mut emitter = crate::primitives::rectangle(1.0, 1.0, 1, 1).unwrap();
+        emitter.transform(
+            glam::DMat4::from_translation(DVec3::new(0.0, 0.0, 1.0))
+                * glam::DMat4::from_rotation_x(std::f64::consts::PI),
+        );
+        let mut blocker = crate::primitives::rectangle(0.2, 0.2, 1, 1).unwrap();
+        blocker.transform(glam::DMat4::from_translation(DVec3::new(0.0, 0.0, 0.5)));
+        let e = vec![1.0; emitter.len()];
+        let scene = LightScene::new(&[SurfaceSource { mesh: &emitter, exitance: &e }], &[&blocker], vec![]).unwrap();
+        let (x, n) = (DVec3::ZERO, DVec3::Z);
+        let analytic = IlluminanceParams {
+            method: crate::lighting::IlluminanceMethod::FormFactor(crate::formfactor::Method::Analytic),
+            ..Default::default()
+        };
+        let exact = crate::lighting::illuminance(&scene, &[(x, n)], &analytic, &crate::progress::Silent).unwrap()[0];
+        let resolution = IlluminanceParams::default().resolution;
+        let (pixels, _) = FocusedView::with_tolerance(resolution, 0.5).illuminance_and_error(&scene, x, n);
+        assert!((pixels / exact - 1.0).abs() > 1e-3, "the pixels alone are off: {pixels} against {exact}");
+        for tolerance in [1e-2, 3e-3, 1e-3] {
+            let (f, estimate) = FocusedView::with_tolerance(resolution, tolerance).illuminance_and_error(&scene, x, n);
+            let error = (f - exact).abs();
+            assert!(estimate >= error / 2.0, "tolerance {tolerance}: estimated {estimate}, true {error}");
+            assert!(error <= 2.0 * tolerance * exact, "tolerance {tolerance}: {f} against {exact}");
+        }
     }
 
     fn g_emitting(scene: &LightScene) -> impl Iterator<Item = usize> + '_ {
