@@ -298,7 +298,7 @@ impl FocusedView {
                 let share = pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]);
                 // Mean weight of a won pixel, to turn pixel counts into the share's units.
                 let pixel = if won[t] > 0 { visible[t] / won[t] as f64 } else { covered[t] };
-                (share, oriented_boundary_error(boundary[t]) * pixel / covered[t])
+                (share, stretches_error(boundary[t]) * pixel / covered[t])
             } else {
                 // Too small to cover a pixel centre: seen or hidden by its centroid's pixel.
                 (pixel_share(covered[t], visible[t], faces, x, g.centroids[t], g.sizes[t]), 0.5)
@@ -679,9 +679,10 @@ fn boundary_error(pixels: f64) -> f64 {
 /// a straight stretch that runs with the rows every pixel centre lies at the same offset from it and
 /// the v errors add up, [`boundary_error`] of v; so do the h of one that runs with the columns. The
 /// two stretches are off by amounts that do not depend on each other (the sides of a square seen
-/// square-on): √(h² + v²) / √12. A boundary that climbs across the rows makes both, with errors
-/// that vary along it and so add up to less.
-fn oriented_boundary_error([h, v]: [u32; 2]) -> f64 {
+/// square-on): √(h² + v²) / √12. A slanted straight boundary makes both: at 45°, with h = v = n,
+/// every pixel centre again lies at the same offset from it and its errors add up to n / √12, within
+/// the estimate; at slopes between, they vary along it and add up to less.
+fn stretches_error([h, v]: [u32; 2]) -> f64 {
     boundary_error((h as f64).hypot(v as f64))
 }
 
@@ -809,9 +810,10 @@ mod tests {
         assert!(largest[5] < 5e-4, "and converges: {largest:?}");
     }
 
-    /// A square blocker seen square-on under a square emitter: the four sides of its image run with
-    /// the pixel rows and columns, each side's pixel errors of one sign. The estimate covers the
-    /// true error and the tolerance holds, with the pixels alone off by more than it.
+    /// A square blocker seen square-on under a square emitter, and turned by 45°: the sides of its
+    /// image run with the pixel rows and columns, or along their diagonals, each side's pixel errors
+    /// of one sign. The estimate covers the true error and the tolerance holds, with the pixels
+    /// alone off by more than it.
     #[test]
     fn a_square_blocker_seen_square_on_meets_the_tolerance() {
         let mut emitter = crate::primitives::rectangle(1.0, 1.0, 1, 1).unwrap();
@@ -819,24 +821,42 @@ mod tests {
             glam::DMat4::from_translation(DVec3::new(0.0, 0.0, 1.0))
                 * glam::DMat4::from_rotation_x(std::f64::consts::PI),
         );
-        let mut blocker = crate::primitives::rectangle(0.2, 0.2, 1, 1).unwrap();
-        blocker.transform(glam::DMat4::from_translation(DVec3::new(0.0, 0.0, 0.5)));
         let e = vec![1.0; emitter.len()];
-        let scene = LightScene::new(&[SurfaceSource { mesh: &emitter, exitance: &e }], &[&blocker], vec![]).unwrap();
         let (x, n) = (DVec3::ZERO, DVec3::Z);
         let analytic = IlluminanceParams {
             method: crate::lighting::IlluminanceMethod::FormFactor(crate::formfactor::Method::Analytic),
             ..Default::default()
         };
-        let exact = crate::lighting::illuminance(&scene, &[(x, n)], &analytic, &crate::progress::Silent).unwrap()[0];
         let resolution = IlluminanceParams::default().resolution;
-        let (pixels, _) = FocusedView::with_tolerance(resolution, 0.5).illuminance_and_error(&scene, x, n);
-        assert!((pixels / exact - 1.0).abs() > 1e-3, "the pixels alone are off: {pixels} against {exact}");
-        for tolerance in [1e-2, 3e-3, 1e-3] {
-            let (f, estimate) = FocusedView::with_tolerance(resolution, tolerance).illuminance_and_error(&scene, x, n);
-            let error = (f - exact).abs();
-            assert!(estimate >= error / 2.0, "tolerance {tolerance}: estimated {estimate}, true {error}");
-            assert!(error <= 2.0 * tolerance * exact, "tolerance {tolerance}: {f} against {exact}");
+        for turn in [0.0, 45f64.to_radians()] {
+            let mut blocker = crate::primitives::rectangle(0.2, 0.2, 1, 1).unwrap();
+            blocker.transform(
+                glam::DMat4::from_translation(DVec3::new(0.0, 0.0, 0.5)) * glam::DMat4::from_rotation_z(turn),
+            );
+            let scene =
+                LightScene::new(&[SurfaceSource { mesh: &emitter, exitance: &e }], &[&blocker], vec![]).unwrap();
+            let exact =
+                crate::lighting::illuminance(&scene, &[(x, n)], &analytic, &crate::progress::Silent).unwrap()[0];
+            let (pixels, _) = FocusedView::with_tolerance(resolution, 0.5).illuminance_and_error(&scene, x, n);
+            assert!(
+                (pixels / exact - 1.0).abs() > 1e-3,
+                "turned {turn}: the pixels alone are off: {pixels} against {exact}"
+            );
+            for tolerance in [0.5, 1e-2, 3e-3, 1e-3] {
+                let (f, estimate) =
+                    FocusedView::with_tolerance(resolution, tolerance).illuminance_and_error(&scene, x, n);
+                let error = (f - exact).abs();
+                assert!(
+                    estimate >= error / 2.0,
+                    "turned {turn}, tolerance {tolerance}: estimated {estimate}, true {error}"
+                );
+                if tolerance < 0.5 {
+                    assert!(
+                        error <= 2.0 * tolerance * exact,
+                        "turned {turn}, tolerance {tolerance}: {f} against {exact}"
+                    );
+                }
+            }
         }
     }
 
