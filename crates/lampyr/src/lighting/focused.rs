@@ -747,7 +747,7 @@ mod tests {
 
     /// Σ F over the emitting triangles by exact beam clipping.
     fn exact(scene: &LightScene, x: DVec3, n: DVec3) -> f64 {
-        let occluders = Occluders::new(&scene.scene);
+        let occluders = Occluders::with_viewpoints(&scene.scene, Some(crate::geometry::Aabb::from_points([x])));
         let mut region = VisibleRegion::default();
         g_emitting(scene)
             .map(|t| {
@@ -823,10 +823,6 @@ mod tests {
         );
         let e = vec![1.0; emitter.len()];
         let (x, n) = (DVec3::ZERO, DVec3::Z);
-        let analytic = IlluminanceParams {
-            method: crate::lighting::IlluminanceMethod::FormFactor(crate::formfactor::Method::Analytic),
-            ..Default::default()
-        };
         let resolution = IlluminanceParams::default().resolution;
         for turn in [0.0, 45f64.to_radians()] {
             let mut blocker = crate::primitives::rectangle(0.2, 0.2, 1, 1).unwrap();
@@ -835,8 +831,7 @@ mod tests {
             );
             let scene =
                 LightScene::new(&[SurfaceSource { mesh: &emitter, exitance: &e }], &[&blocker], vec![]).unwrap();
-            let exact =
-                crate::lighting::illuminance(&scene, &[(x, n)], &analytic, &crate::progress::Silent).unwrap()[0];
+            let exact = exact(&scene, x, n);
             let (pixels, _) = FocusedView::with_tolerance(resolution, 0.5).illuminance_and_error(&scene, x, n);
             assert!(
                 (pixels / exact - 1.0).abs() > 1e-3,
