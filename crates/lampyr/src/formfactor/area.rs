@@ -395,8 +395,8 @@ fn pair_analytic_within(
         let m = auto_subdivision(diameter(&sp), polygon_distance(&sp, &qc)).div_ceil(2);
         tally.used(2 * m);
         for piece in cut_by(sp, &cuts) {
+            area += polygon_area(&piece);
             for k in 1..piece.len() - 1 {
-                area += 0.5 * (piece[k] - piece[0]).cross(piece[k + 1] - piece[0]).length();
                 for_each_sub_triangle(piece[0], piece[k], piece[k + 1], m, |c| {
                     let whole = triangle_rule(&c, |x| target.at(x, true));
                     let first = cell(c, whole, &mut target);

@@ -433,8 +433,8 @@ impl FocusedView {
                 // their own.
                 for &t in members {
                     for &o in &g.neighbours[t as usize] {
-                        let Some(entry) = entries.get_mut(*entry_of.get(o as usize).unwrap_or(&u32::MAX) as usize)
-                        else {
+                        // `o` is u32::MAX across an open edge: no entry.
+                        let Some(entry) = entry_of.get(o as usize).and_then(|&e| entries.get_mut(e as usize)) else {
                             continue;
                         };
                         if entry.sliver == 0.0 {
@@ -683,7 +683,7 @@ fn boundary_error(pixels: f64) -> f64 {
 /// every pixel centre again lies at the same offset from it and its errors add up to n / √12, within
 /// the estimate; at slopes between, they vary along it and add up to less.
 fn stretches_error([h, v]: [u32; 2]) -> f64 {
-    boundary_error((h as f64).hypot(v as f64))
+    boundary_error(((h as f64) * (h as f64) + (v as f64) * (v as f64)).sqrt())
 }
 
 /// The visible share from pixels alone: the weight of the pixels a triangle wins over the weight
