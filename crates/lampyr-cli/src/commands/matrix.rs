@@ -236,10 +236,11 @@ pub fn run(args: Args) -> Result<()> {
         ("npy", _) => {
             write_atomic(&args.output, |w| {
                 w.write_all(&f64_matrix_header(n, n))?;
-                let mut bytes = Vec::with_capacity(n * 8);
+                let mut bytes = vec![0u8; n * 8];
                 matrix.for_each_dense_row(|row| {
-                    bytes.clear();
-                    bytes.extend(row.iter().flat_map(|v| v.to_le_bytes()));
+                    for (out, v) in bytes.chunks_exact_mut(8).zip(row) {
+                        out.copy_from_slice(&v.to_le_bytes());
+                    }
                     w.write_all(&bytes)
                 })
             })?;

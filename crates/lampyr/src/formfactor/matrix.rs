@@ -382,9 +382,8 @@ fn analytic_blocks(
 
     // A pair in full view: (A_i F_ij, its estimated error, whether by contour).
     let tolerance = options.tolerance;
-    let unshaded = |i: usize, j: usize| -> (f64, f64, bool) {
+    let unshaded_by = |i: usize, j: usize, (rule, e): (Rule, f64)| -> (f64, f64, bool) {
         let (pi, pj) = (&patches[i], &patches[j]);
-        let (rule, e) = rules.choose_for(i, j, (&pi.polygons[0], pi.normal), (&pj.polygons[0], pj.normal), tolerance);
         match rule {
             Rule::Gauss(m) => {
                 let v = rules.area_factor(i, pi.normal, j, pj.normal, m);
@@ -396,6 +395,7 @@ fn analytic_blocks(
             }
         }
     };
+    let unshaded = |i: usize, j: usize| unshaded_by(i, j, rules.choose_for(i, j, tolerance));
     // The pairs i < j: row i has n − i − 1. Blocks of rows with about equal numbers of pairs.
     let row_start = |i: usize| i * n - i * (i + 1) / 2;
     let pair_count = row_start(n);
@@ -502,15 +502,34 @@ fn analytic_blocks(
             .enumerate()
             .map(|(b, part)| -> crate::Result<Block> {
                 let mut block = new_block(b);
+                let (mut slots, mut in_view, mut choices) = (Vec::new(), Vec::new(), Vec::new());
                 for i in bounds_rows[b]..bounds_rows[b + 1] {
                     go_on(progress)?;
+                    // The row's pairs sorted first, the rules of those in full view chosen
+                    // together.
+                    slots.clear();
+                    in_view.clear();
                     for j in i + 1..n {
-                        let slot = match classify(i, j) {
+                        slots.push(match classify(i, j) {
                             PairWork::Zero => ZERO_SLOT,
-                            PairWork::Unshaded(_) => UNSHADED_SLOT,
+                            PairWork::Unshaded(_) => {
+                                in_view.push(j as u32);
+                                UNSHADED_SLOT
+                            }
                             PairWork::Direct => DIRECT_SLOT,
-                        };
-                        pair(&mut block, part, i, j, slot, &|_| unreachable!("no shared pairs when streaming"));
+                        });
+                    }
+                    rules.choose_row(i, &in_view, tolerance, &mut choices);
+                    let mut choice = choices.iter();
+                    for (j, &slot) in (i + 1..n).zip(&slots) {
+                        if slot == UNSHADED_SLOT {
+                            block.stats.pairs_unshaded += 1;
+                            let (v, e, contour) = unshaded_by(i, j, *choice.next().expect("a rule a pair in view"));
+                            count(&mut block.stats, contour);
+                            record(&mut block, part, i, j, v, e);
+                        } else {
+                            pair(&mut block, part, i, j, slot, &|_| unreachable!("no shared pairs when streaming"));
+                        }
                     }
                     block.starts.push(block.cols.len());
                     progress.advance((n - i - 1) as u64);

@@ -105,6 +105,11 @@ pub struct PatchRules {
     radius: Vec<f64>,
     /// Edges of each patch's outline.
     edges: Vec<u32>,
+    /// Each patch's plane (unit normal, and its dot with the outline's first corner) and its
+    /// outline's corners from `corner_starts[p]`, for the grazing factors.
+    planes: Vec<(DVec3, f64)>,
+    corners: Vec<DVec3>,
+    corner_starts: Vec<u32>,
 }
 
 /// Points of a polygon, coordinates apart.
@@ -155,7 +160,26 @@ impl PatchRules {
         }
         starts.push(points.w.len() as u32);
         let edges = patches.iter().map(|p| p.polygons[0].len() as u32).collect();
-        PatchRules { starts, x: points.x, y: points.y, z: points.z, weights: points.w, centre, radius, edges }
+        let planes = patches.iter().map(|p| (p.normal, p.normal.dot(p.polygons[0][0]))).collect();
+        let mut corners = Vec::new();
+        let mut corner_starts = vec![0];
+        for p in patches {
+            corners.extend_from_slice(&p.polygons[0]);
+            corner_starts.push(corners.len() as u32);
+        }
+        PatchRules {
+            starts,
+            x: points.x,
+            y: points.y,
+            z: points.z,
+            weights: points.w,
+            centre,
+            radius,
+            edges,
+            planes,
+            corners,
+            corner_starts,
+        }
     }
 
     fn range(&self, p: usize, m: usize) -> std::ops::Range<usize> {
@@ -169,27 +193,69 @@ impl PatchRules {
     }
 
     /// Gap between the bounding spheres of patches `i` and `j` over the larger radius.
+    #[inline]
     pub fn separation(&self, i: usize, j: usize) -> f64 {
         let gap = (self.centre[j] - self.centre[i]).length() - self.radius[i] - self.radius[j];
         gap / self.radius[i].max(self.radius[j]).max(f64::MIN_POSITIVE)
     }
 
-    /// [`choose`] for patches `i` (outline `pi`, unit normal `ni`) and `j` (`pj`, `nj`).
-    pub fn choose_for(
-        &self,
-        i: usize,
-        j: usize,
-        (pi, ni): (&[DVec3], DVec3),
-        (pj, nj): (&[DVec3], DVec3),
-        tolerance: f64,
-    ) -> (Rule, f64) {
+    /// [`choose`] for patches `i` and `j`, each wholly in front of the other.
+    pub fn choose_for(&self, i: usize, j: usize, tolerance: f64) -> (Rule, f64) {
         if !self.has_points(i) || !self.has_points(j) {
             return (Rule::Contour, contour_error(self.separation(i, j)));
         }
         let points = self.range(i, 1).len() * self.range(j, 1).len();
         let edges = (self.edges[i] * self.edges[j]) as usize;
-        let (gi, gj) = (grazing(pi, pj[0], nj), grazing(pj, pi[0], ni));
+        let (gi, gj) = (self.grazing(i, j), self.grazing(j, i));
         choose(self.separation(i, j), tolerance, points, edges, gi, gj)
+    }
+
+    /// [`PatchRules::choose_for`] for patch `i` and each of the patches `js` (each wholly in
+    /// front of `i`, and `i` in front of it), into `out`. The separations and grazing factors are
+    /// found first for all of them, a loop whose square roots and divisions run side by side.
+    pub fn choose_row(&self, i: usize, js: &[u32], tolerance: f64, out: &mut Vec<(Rule, f64)>) {
+        out.clear();
+        if !self.has_points(i) {
+            out.extend(js.iter().map(|&j| (Rule::Contour, contour_error(self.separation(i, j as usize)))));
+            return;
+        }
+        let geometry: Vec<[f64; 3]> = js
+            .iter()
+            .map(|&j| {
+                let j = j as usize;
+                [self.separation(i, j), self.grazing(i, j), self.grazing(j, i)]
+            })
+            .collect();
+        let points_i = self.range(i, 1).len();
+        out.extend(js.iter().zip(&geometry).map(|(&j, &[t, gi, gj])| {
+            let j = j as usize;
+            if !self.has_points(j) {
+                return (Rule::Contour, contour_error(t));
+            }
+            let edges = (self.edges[i] * self.edges[j]) as usize;
+            choose(t, tolerance, points_i * self.range(j, 1).len(), edges, gi, gj)
+        }));
+    }
+
+    /// [`grazing`] of patch `i`'s outline against patch `j`'s plane.
+    #[inline]
+    fn grazing(&self, i: usize, j: usize) -> f64 {
+        let (normal, offset) = self.planes[j];
+        let outline = &self.corners[self.corner_starts[i] as usize..self.corner_starts[i + 1] as usize];
+        // Plain comparisons (the heights are finite): cheaper than f64::min and max, which
+        // this runs for every pair.
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for v in outline {
+            let h = normal.dot(*v) - offset;
+            let h = if h > 0.0 { h } else { 0.0 };
+            lo = if h < lo { h } else { lo };
+            hi = if h > hi { h } else { hi };
+        }
+        if hi <= 0.0 {
+            1.0
+        } else {
+            (hi - lo) / (hi + lo)
+        }
     }
 
     /// A_i F_ij, m², by the m-point product rule over patches `i` (normal `ni`) and `j` (normal
@@ -207,6 +273,7 @@ impl PatchRules {
 /// `grazing_i`, `grazing_j`) whose estimate is at most `tolerance`, and that estimate: the product
 /// rule of the lowest order that meets it, unless that costs more than the contour integral.
 /// `points` is the product of the two patches' points at order 1, `edges` of their outlines' edges.
+#[inline]
 pub fn choose(t: f64, tolerance: f64, points: usize, edges: usize, grazing_i: f64, grazing_j: f64) -> (Rule, f64) {
     let contour = contour_error(t);
     if t > NEAR {
@@ -239,6 +306,46 @@ pub fn bounding_sphere(outline: &[DVec3]) -> (DVec3, f64) {
 /// planar patch (normal n_i) and y of another (n_j), coordinates and weights apart. On the planes,
 /// n_i · r = n_i · (y − x_0) depends on y alone and −n_j · r = n_j · (x − y_0) on x alone.
 fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3) -> f64 {
+    // The common sizes (both patches quadrilaterals or both triangles, at orders 1 to 4) with
+    // their sizes known, so that the loops unroll and run several points at once.
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match (xs[3].len(), ys[3].len()) {
+                $(($n, $n) => return kernel_sum_fixed::<$n, $n>(xs, ni, ys, nj),)*
+                _ => {}
+            }
+        };
+    }
+    fixed!(1 4 9 16 3 12 27);
+    kernel_sum_any(xs, ni, ys, nj)
+}
+
+/// [`kernel_sum`] for `P` points on the source and `Q` on the target.
+#[inline(never)]
+fn kernel_sum_fixed<const P: usize, const Q: usize>(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3) -> f64 {
+    let fixed = |s: &[f64]| -> [f64; P] { s.try_into().expect("P points") };
+    let (px, py, pz, pw) = (fixed(xs[0]), fixed(xs[1]), fixed(xs[2]), fixed(xs[3]));
+    let fixed = |s: &[f64]| -> [f64; Q] { s.try_into().expect("Q points") };
+    let (qx, qy, qz, qw) = (fixed(ys[0]), fixed(ys[1]), fixed(ys[2]), fixed(ys[3]));
+    let (x0, y0) = (DVec3::new(px[0], py[0], pz[0]), DVec3::new(qx[0], qy[0], qz[0]));
+    let heights: [f64; Q] = std::array::from_fn(|b| qw[b] * ni.dot(DVec3::new(qx[b], qy[b], qz[b]) - x0));
+    let mut sum = 0.0;
+    for a in 0..P {
+        let (ax, ay, az) = (px[a], py[a], pz[a]);
+        let height = nj.dot(DVec3::new(ax, ay, az) - y0);
+        let mut inner = 0.0;
+        for b in 0..Q {
+            let (dx, dy, dz) = (qx[b] - ax, qy[b] - ay, qz[b] - az);
+            let r2 = dx * dx + dy * dy + dz * dz;
+            inner += heights[b] / (r2 * r2);
+        }
+        sum += pw[a] * height * inner;
+    }
+    (sum / std::f64::consts::PI).max(0.0)
+}
+
+/// [`kernel_sum`] for any number of points.
+fn kernel_sum_any(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3) -> f64 {
     let ([px, py, pz, pw], [qx, qy, qz, qw]) = (xs, ys);
     if pw.is_empty() || qw.is_empty() {
         return 0.0;
@@ -471,6 +578,52 @@ mod tests {
             // The margin is real: the worst pair uses a good part of it, not a thousandth.
             assert!(worst > 0.05, "{corners} corners: the estimate is {:.0}× too loose", 1.0 / worst);
             eprintln!("{corners} corners: worst error / estimate {worst:.3}");
+        }
+    }
+
+    #[test]
+    fn the_fixed_size_sums_equal_the_general_one() {
+        for corners in [4, 3] {
+            let pairs = random_pairs(corners);
+            let patches: Vec<Patch> = pairs.iter().take(200).flat_map(|(a, b)| [a.clone(), b.clone()]).collect();
+            let rules = PatchRules::new(&patches);
+            let at = |p: usize, m: usize| {
+                let r = rules.range(p, m);
+                [&rules.x[r.clone()], &rules.y[r.clone()], &rules.z[r.clone()], &rules.weights[r]]
+            };
+            for k in 0..patches.len() / 2 {
+                let (i, j) = (2 * k, 2 * k + 1);
+                for m in 1..=MAX_ORDER {
+                    let (ni, nj) = (patches[i].normal, patches[j].normal);
+                    let fast = kernel_sum(at(i, m), ni, at(j, m), nj);
+                    let general = kernel_sum_any(at(i, m), ni, at(j, m), nj);
+                    assert!(
+                        (fast - general).abs() <= 1e-14 * general,
+                        "{corners} corners, m = {m}: {fast} against {general}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_row_chooses_as_each_pair_alone() {
+        let pairs = random_pairs(4);
+        let patches: Vec<Patch> = pairs.iter().take(300).flat_map(|(a, b)| [a.clone(), b.clone()]).collect();
+        let rules = PatchRules::new(&patches);
+        let mut out = Vec::new();
+        for tolerance in [1e-2, 1e-6, 1e-9] {
+            for k in 0..patches.len() / 2 {
+                let i = 2 * k;
+                // Every other patch of the set as a target of i (not all in front of it: the
+                // choice is arithmetic on their geometry, the same either way).
+                let js: Vec<u32> = (1..patches.len()).step_by(2).map(|j| j as u32).collect();
+                rules.choose_row(i, &js, tolerance, &mut out);
+                assert_eq!(out.len(), js.len());
+                for (&j, got) in js.iter().zip(&out) {
+                    assert_eq!(*got, rules.choose_for(i, j as usize, tolerance), "pair ({i}, {j}) at {tolerance}");
+                }
+            }
         }
     }
 

@@ -40,8 +40,13 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// [`write_atomically`] for output made piece by piece: `write` writes to a buffered temporary file,
-/// which is flushed, synced and renamed over `path` once `write` returns `Ok`. On any error the
-/// temporary file is removed and the error names `path`.
+/// which is flushed and renamed over `path` once `write` returns `Ok`. On any error the temporary
+/// file is removed and the error names `path`.
+///
+/// The file is not synced to disk before the rename: the rename alone keeps a process stopped at
+/// any moment (an error, Ctrl-C, a kill) from leaving a half-written file, and a sync would make
+/// every run wait for the disk (0.2 s for a 95 MB matrix on the development machine, twice the
+/// write itself). What a power cut leaves is the file system's to keep, as for any program's output.
 pub fn write_atomically_with(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
@@ -50,7 +55,8 @@ pub fn write_atomically_with(
     let result = (|| {
         let mut writer = BufWriter::new(File::create(&temporary)?);
         write(&mut writer)?;
-        writer.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        writer.flush()?;
+        drop(writer);
         std::fs::rename(&temporary, path)
     })();
     result.map_err(|e| {
