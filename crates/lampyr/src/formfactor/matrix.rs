@@ -305,7 +305,11 @@ fn analytic_blocks(
     let n = patches.len();
     let occluders = Occluders::new(scene);
     let Shapes { info, count, size, step } = Shapes::of(patches);
-    let quantize = |v: DVec3| [(v.x / step).round() as i64, (v.y / step).round() as i64, (v.z / step).round() as i64];
+    // Nearest lattice point by a cast, not f64::round (a call into libm on every pair without
+    // SSE4.1); halves may go either way, which any rounding of a difference known to an ulp allows.
+    let per_step = 1.0 / step;
+    let nearest = |x: f64| (x * per_step + 0.5f64.copysign(x)) as i64;
+    let quantize = |v: DVec3| [nearest(v.x), nearest(v.y), nearest(v.z)];
     // Pairs are shared only where outlines repeat (walls cut into grids); a mesh of outlines all
     // different (a jittered or organic mesh) has no translates to share.
     let share = Shapes::repeat(count, n);
