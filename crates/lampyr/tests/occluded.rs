@@ -202,7 +202,7 @@ fn point_under_blocked_disk(x: DVec3, phase: f64, blocker_down: bool, floor: boo
 fn point_under_a_disk_with_a_blocker_disk_matches_the_shadow_formula() {
     // For true disks F = r²/(h² + r²) − s²/(h² + s²) with s = a h2 / h1: 0.5 − 0.2 = 0.3; the
     // 64-gons give 0.300 024 at this point. Measured relative errors (facing down, facing up):
-    // analytic 1e-15; hemicube −2.3e-4, −2.3e-4; cubic tetrahedron +4.2e-4, +4.2e-4; hemisphere
+    // analytic 1e-15; hemicube +4.8e-5, +4.8e-5; cubic tetrahedron +4.2e-4, +4.2e-4; hemisphere
     // −2.8e-3, −2.8e-3.
     let tolerance = |m: Method| match m {
         Method::Analytic => 1e-12,

@@ -3,17 +3,19 @@
 //! cube centred on the point, and each pixel that sees a triangle's front side adds its delta form
 //! factor to that triangle.
 //!
-//! Local frame: z along the normal, x and y from [`orthonormal_basis`](crate::geometry::orthonormal_basis)
-//! of the normal (so the cube's turn about the normal is a fixed function of the normal: the same
-//! normal always gives the same pixels). The top face is the square [−1, 1]² of the plane z = 1,
-//! N × N pixels; the four side faces are the rectangles [−1, 1] × [0, 1] of the planes x = ±1 and
-//! y = ±1, N × N/2 pixels each: 3N² pixels of edge 2/N in all, 12 units of area.
+//! Cube frame: z along the normal, x and y the tangent and bitangent of
+//! [`orthonormal_basis`](crate::geometry::orthonormal_basis) of the normal turned about it by a
+//! fixed angle, atan(1/φ) = 31.7° with φ the golden ratio ([`hemicube_axes`]): the cube's turn is
+//! a fixed function of the normal, so the same normal always gives the same pixels. The top face is
+//! the square [−1, 1]² of the plane z = 1, N × N pixels; the four side faces are the rectangles
+//! [−1, 1] × [0, 1] of the planes x = ±1 and y = ±1, N × N/2 pixels each: 3N² pixels of edge 2/N
+//! in all, 12 units of area.
 //!
-//! A pixel counts when the ray through its centre meets a triangle (see the rasteriser
-//! for the fill rule). With N even no pixel centre lies on the planes x = 0 or y = 0 through the
-//! normal, so polygons that the point sits at a corner or edge of (axis-aligned with the frame) are
-//! sampled without ties; a polygon edge lying exactly in the diagonal plane x = y through the
-//! normal runs along a line of pixel centres, which the fill rule gives wholly to one side.
+//! A pixel counts when the ray through its centre meets a triangle (see the rasteriser for the
+//! fill rule, which gives a pixel centre on an edge shared by two triangles to exactly one). The
+//! turn keeps such ties away from meshes aligned with the frame: the orthonormal basis of an axis
+//! normal is made of axes, so without it the grid lines of a room's walls through the point would
+//! run along the rows and diagonals of pixel centres, each line of them given wholly to one side.
 
 use super::point::PointFormFactor;
 use super::raster::{Face, Partition, WeightedFaces};
@@ -86,7 +88,7 @@ impl Hemicube {
         let n = Hemicube::rounded_resolution(resolution);
         let faces = hemicube_faces(n);
         let pixel_area = (2.0 / n as f64).powi(2);
-        let mut faces = WeightedFaces::new(faces, Partition::Hemicube, |k, u, v| {
+        let mut faces = WeightedFaces::new(faces, Partition::Hemicube(hemicube_axes()), |k, u, v| {
             if k == 0 {
                 delta_form_factor_top(u, v, pixel_area)
             } else {
@@ -147,10 +149,27 @@ impl PointFormFactor for Hemicube {
     }
 }
 
-/// The five faces of a hemicube with `n` (even) pixels along the top face's edge.
+/// Tangent of the hemicube's turn about the normal, from the local frame's tangent: 1/φ, φ the
+/// golden ratio (a turn of 31.7°), the slope worst approximated by fractions of small whole
+/// numbers. An edge along the frame's tangent or bitangent (the grid lines of a wall the point
+/// lies on, through the eye) then runs along no line of pixel centres: a line through the top
+/// face's centre meets a pixel centre only where its slope is a ratio of odd numbers.
+const TURN_TANGENT: f64 = 0.618_033_988_749_894_9;
+
+/// The hemicube's x and y axes in the local frame (tangent, bitangent, normal): the tangent and
+/// bitangent turned about the normal by atan([`TURN_TANGENT`]).
+pub(crate) fn hemicube_axes() -> [DVec3; 2] {
+    let c = 1.0 / (1.0 + TURN_TANGENT * TURN_TANGENT).sqrt();
+    let s = TURN_TANGENT * c;
+    [DVec3::new(c, s, 0.0), DVec3::new(-s, c, 0.0)]
+}
+
+/// The five faces of a hemicube with `n` (even) pixels along the top face's edge, turned about
+/// the normal as [`hemicube_axes`].
 pub(crate) fn hemicube_faces(n: usize) -> Vec<Face> {
     let pixel = 2.0 / n as f64;
-    let top = Face { to_face: [DVec3::X, DVec3::Y, DVec3::Z], columns: n, rows: n, u_min: -1.0, v_min: -1.0, pixel };
+    let [x, y] = hemicube_axes();
+    let top = Face { to_face: [x, y, DVec3::Z], columns: n, rows: n, u_min: -1.0, v_min: -1.0, pixel };
     // Side faces: u across, v up the normal (z), w outwards.
     let side = |u: DVec3, w: DVec3| Face {
         to_face: [u, DVec3::Z, w],
@@ -160,13 +179,7 @@ pub(crate) fn hemicube_faces(n: usize) -> Vec<Face> {
         v_min: 0.0,
         pixel,
     };
-    vec![
-        top,
-        side(DVec3::Y, DVec3::X),
-        side(-DVec3::Y, -DVec3::X),
-        side(-DVec3::X, DVec3::Y),
-        side(DVec3::X, -DVec3::Y),
-    ]
+    vec![top, side(y, x), side(-y, -x), side(-x, y), side(x, -y)]
 }
 
 #[cfg(test)]
@@ -288,6 +301,60 @@ mod tests {
     }
 
     #[test]
+    fn a_diagonal_over_the_eye_splits_its_square_evenly() {
+        // A square above the point cut along its diagonal over the point: the two triangles are
+        // images of each other under a half-turn about the normal, as the pixel grid is, so each
+        // pixel of one has its image in the other, except the pixels whose centres lie on the
+        // diagonal. On an unturned cube the diagonal runs through a whole line of them, all given
+        // to one triangle: 2.1 % more to it at N = 64, 1.1 % at 128, 0.53 % at 256 (measured).
+        let a = 0.8;
+        // Wound clockwise seen from above: facing down, towards the point.
+        let square = [
+            vec![DVec3::new(-a, -a, 1.0), DVec3::new(a, a, 1.0), DVec3::new(a, -a, 1.0)],
+            vec![DVec3::new(-a, -a, 1.0), DVec3::new(-a, a, 1.0), DVec3::new(a, a, 1.0)],
+        ];
+        let s = scene(&[&mesh_of(&square[..1]), &mesh_of(&square[1..])]);
+        for n in [64, 128, 256] {
+            let mut cube = Hemicube::new(n, Weighting::DeltaFormFactor);
+            let f = factors_per_mesh(&mut cube, &s, DVec3::ZERO, DVec3::Z);
+            let exact = closed_form::parallel_rectangle_corner(a, a, 1.0);
+            assert!((f[0] + f[1] - 4.0 * exact).abs() < 2e-3 * 4.0 * exact, "N = {n}: {f:?} against {}", 4.0 * exact);
+            let imbalance = (f[0] - f[1]).abs() / (f[0] + f[1]);
+            assert!(imbalance < 5e-4, "N = {n}: {f:?}, {imbalance:.2e} more to one");
+        }
+    }
+
+    #[test]
+    fn a_gridded_room_loses_no_pixel() {
+        // A closed room's walls cut into a grid of cells, hemicubes at cells' centres and corners
+        // on every wall: every pixel sees a triangle (the fill rule gives a pixel centre on an
+        // edge two triangles share to one of them), so no hemicube sums to less than 1.
+        let size = DVec3::new(4.0, 3.0, 2.5);
+        let room = crate::primitives::box_mesh(size, [16, 12, 10], crate::primitives::Facing::Inward).unwrap();
+        let s = scene(&[&room]);
+        let n = 128;
+        let mut cube = Hemicube::new(n, Weighting::PixelCount);
+        let pixel = 1.0 / (3 * n * n) as f64;
+        let (mut lost, mut points, mut losing) = (0.0f64, 0, 0);
+        for patch in crate::patch::patches(&room).iter().step_by(3) {
+            let corner = patch.polygons[0][0];
+            for p in [patch.centroid, corner, (patch.centroid + corner) * 0.5] {
+                let inside = (0..3).all(|a| p[a].abs() < 0.5 * size[a] - 1e-9 || patch.normal[a] != 0.0);
+                if !inside {
+                    continue; // on an edge of the room, which then sees only part of it
+                }
+                let total: f64 = factors_per_mesh(&mut cube, &s, p, patch.normal).iter().sum();
+                let l = (1.0 - total) / pixel;
+                lost = lost.max(l);
+                losing += usize::from(l > 0.5);
+                points += 1;
+            }
+        }
+        eprintln!("{points} hemicubes, {losing} losing pixels, most lost by one: {lost}");
+        assert!(lost < 0.5, "a hemicube lost {lost} pixels");
+    }
+
+    #[test]
     fn triangles_below_the_tangent_plane_count_only_their_upper_part() {
         // A square wall standing across the tangent plane, from z = −1 to z = 1, at x = 1 facing the
         // point: only its upper half counts, which is the corner-rectangle case turned on its side
@@ -331,12 +398,13 @@ mod tests {
         // about a pixel per pixel of radius.)
         assert!((f - PI / 12.0).abs() < 5e-4, "{f}");
         assert!(f < 0.53 * disk_exact(1.0, 1.0, sides));
-        // Walls to the horizon: the four side faces of a unit cube, over-counted by half.
-        let walls: Vec<Vec<DVec3>> =
-            [(DVec3::X, DVec3::Y), (-DVec3::X, -DVec3::Y), (DVec3::Y, -DVec3::X), (-DVec3::Y, DVec3::X)]
-                .iter()
-                .map(|&(w, u)| vec![w - u, w - u + DVec3::Z, w + u + DVec3::Z, w + u])
-                .collect();
+        // Walls to the horizon: the four side faces of a unit cube turned as the hemicube is (its
+        // side faces), over-counted by half.
+        let [x, y] = hemicube_axes();
+        let walls: Vec<Vec<DVec3>> = [(x, y), (-x, -y), (y, -x), (-y, x)]
+            .iter()
+            .map(|&(w, u)| vec![w - u, w - u + DVec3::Z, w + u + DVec3::Z, w + u])
+            .collect();
         let walls = mesh_of(&walls);
         let s = scene(&[&walls]);
         let f = single(&mut count, &s);

@@ -77,8 +77,9 @@ pub(crate) enum Partition {
     /// No shortcut: every face's frustum is tested.
     #[cfg(test)]
     Unknown,
-    /// The hemicube's faces in the order top, +x, −x, +y, −y.
-    Hemicube,
+    /// The hemicube's faces in the order top, +x, −x, +y, −y, its x and y axes these (local frame,
+    /// perpendicular to the normal).
+    Hemicube([DVec3; 2]),
     /// The three faces of a cube's corner with these axes (local frame), face k along axis k.
     CubeCorner([DVec3; 3]),
 }
@@ -90,16 +91,17 @@ impl Partition {
         match self {
             #[cfg(test)]
             Partition::Unknown => None,
-            Partition::Hemicube => {
-                let (ax, ay) = (l.x.abs(), l.y.abs());
+            Partition::Hemicube(axes) => {
+                let (x, y) = (axes[0].dot(l), axes[1].dot(l));
+                let (ax, ay) = (x.abs(), y.abs());
                 if l.z < 0.0 {
                     None
                 } else if ax <= l.z && ay <= l.z {
                     (l.z >= near).then_some(0)
                 } else if ax >= ay {
-                    (ax >= near).then_some(if l.x >= 0.0 { 1 } else { 2 })
+                    (ax >= near).then_some(if x >= 0.0 { 1 } else { 2 })
                 } else {
-                    (ay >= near).then_some(if l.y >= 0.0 { 3 } else { 4 })
+                    (ay >= near).then_some(if y >= 0.0 { 3 } else { 4 })
                 }
             }
             Partition::CubeCorner(axes) => {
@@ -548,7 +550,7 @@ mod tests {
         let s = scene(&[&mesh_of(&polygons)]);
         let frame = [DVec3::X, DVec3::Y, DVec3::Z];
         let solids = [
-            (super::super::hemicube::hemicube_faces(32), Partition::Hemicube),
+            (super::super::hemicube::hemicube_faces(32), Partition::Hemicube(super::super::hemicube::hemicube_axes())),
             (
                 super::super::tetrahedron::tetrahedron_faces(24),
                 Partition::CubeCorner(super::super::tetrahedron::cube_axes()),

@@ -16,7 +16,7 @@
 
 use super::{Gpu, Projector, Solid};
 use crate::bvh::Ray;
-use crate::formfactor::hemicube::hemicube_faces;
+use crate::formfactor::hemicube::{hemicube_axes, hemicube_faces};
 use crate::formfactor::raster::{Face, ItemBuffer, Partition};
 use crate::formfactor::test_scenes::*;
 use crate::formfactor::tetrahedron::{cube_axes, tetrahedron_faces};
@@ -72,7 +72,7 @@ fn cases() -> Vec<Case> {
         cases.push(Case {
             solid: Solid::Hemicube { resolution: n, weighting: Weighting::DeltaFormFactor },
             faces: hemicube_faces(n),
-            partition: Partition::Hemicube,
+            partition: Partition::Hemicube(hemicube_axes()),
             weights: cube.weights().to_vec(),
         });
     }
