@@ -138,11 +138,13 @@ fn a_partial_blocker_lowers_the_view_factor_and_the_analytic_method_finds_it() {
 #[test]
 fn sampling_methods_match_the_exact_value_with_a_blocker() {
     // Measured relative errors (no blocker, centred, off-centre):
-    // hemicube −7.3e-4, +1.7e-4, −4.6e-4; cubic tetrahedron +8.9e-6, +1.1e-3, +3.4e-4;
-    // hemisphere +2.7e-4, +1.3e-3, +5.6e-4.
+    // hemicube −2.0e-5, +1.07e-3, +3.3e-4; cubic tetrahedron +8.9e-6, +1.07e-3, +3.4e-4;
+    // hemisphere +2.7e-4, +1.3e-3, +5.6e-4. (The centred blocker's +1.07e-3 is the same for both
+    // solids, turned about the normal so that the squares' edges cross their pixel rows: the
+    // source's quadrature over the shadow's kinks. An unturned hemicube, its pixel rows along the
+    // edges, gave −7.3e-4, +1.7e-4 and −4.6e-4.)
     let tolerance = |m: Method| match m {
-        Method::Hemicube => 1e-3,
-        Method::CubicTetrahedron => 1.5e-3,
+        Method::Hemicube | Method::CubicTetrahedron => 1.5e-3,
         _ => 2e-3,
     };
     let mut cases = vec![parallel_squares_blocked(None)];
