@@ -278,6 +278,23 @@ impl Bvh {
         traverse::visit_overlapping(self, test, visit)
     }
 
+    /// [`Bvh::visit_overlapping`] with the test told what each box holds, `test(box, leaf)` with
+    /// `leaf` the number of triangles of a leaf's box and 0 for a node's, and `visit` called with
+    /// the leaf order's range of each leaf entered (the order of [`Bvh::leaf_triangle`]).
+    pub(crate) fn visit_leaves(
+        &self,
+        test: impl FnMut(&Aabb, usize) -> bool,
+        visit: impl FnMut(std::ops::Range<usize>),
+    ) {
+        traverse::visit_leaves(self, test, visit)
+    }
+
+    /// The triangle at `slot` of the leaf order: its index in the input, and its corners, m.
+    #[inline]
+    pub(crate) fn leaf_triangle(&self, slot: usize) -> (u32, &[DVec3; 3]) {
+        (self.indices[slot], &self.triangles[slot])
+    }
+
     /// The support function of the scene: max over all triangle corners v of `dir · v` (m times
     /// the length of `dir`); −∞ when there are no triangles. Branch and bound on node boxes.
     pub fn max_dot(&self, dir: DVec3) -> f64 {

@@ -477,6 +477,16 @@ pub(super) fn any_hit_stream(bvh: &Bvh, rays: &[Ray], t_max: f64, out: &mut [boo
 }
 
 pub(super) fn visit_overlapping(bvh: &Bvh, mut test: impl FnMut(&Aabb) -> bool, mut visit: impl FnMut(u32)) {
+    visit_leaves(bvh, |b, _| test(b), |leaf| bvh.indices[leaf].iter().for_each(|&i| visit(i)))
+}
+
+/// [`visit_overlapping`] with the leaf's triangle count (0 for a node) given to `test`, and the
+/// leaf order's range of each leaf entered given to `visit`.
+pub(super) fn visit_leaves(
+    bvh: &Bvh,
+    mut test: impl FnMut(&Aabb, usize) -> bool,
+    mut visit: impl FnMut(std::ops::Range<usize>),
+) {
     let nodes = &bvh.nodes[..];
     if nodes.is_empty() {
         return;
@@ -488,11 +498,15 @@ pub(super) fn visit_overlapping(bvh: &Bvh, mut test: impl FnMut(&Aabb) -> bool, 
         let node = &nodes[stack[depth] as usize];
         // Slots in reverse so that the first is taken first.
         for slot in (0..WIDTH).rev().filter(|&i| node.is_used(i)) {
-            if !test(&node.slot_aabb(slot)) {
+            let kind = match node.slot(slot) {
+                Slot::Leaf { count, .. } => count,
+                _ => 0,
+            };
+            if !test(&node.slot_aabb(slot), kind) {
                 continue;
             }
             match node.slot(slot) {
-                Slot::Leaf { first, count } => bvh.indices[first..first + count].iter().for_each(|&i| visit(i)),
+                Slot::Leaf { first, count } => visit(first..first + count),
                 Slot::Node(child) => {
                     stack[depth] = child as u32;
                     depth += 1;

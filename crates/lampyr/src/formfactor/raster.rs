@@ -20,7 +20,7 @@
 //! Depth is the plane's 1/w = ((B−A)×(C−A))·d / det, affine in (s, t); nearer is larger.
 
 use super::point::FactorAccumulator;
-use crate::geometry::{orthonormal_basis, DVec3};
+use crate::geometry::{orthonormal_basis, Aabb, DVec3};
 use crate::Scene;
 
 /// Item-buffer entry of a pixel no triangle covers (has [`BACK`] set, so it is never gathered).
@@ -67,6 +67,8 @@ struct FaceSlot {
     planes: [DVec3; 5],
     /// The same six planes' normals in the local frame (for outcodes before any transform).
     local_planes: [DVec3; 6],
+    /// Lengths of the four side planes' normals of `planes`.
+    side_norms: [f64; 4],
 }
 
 /// How the faces share the directions above the tangent plane, when the solid is known: lets a
@@ -122,6 +124,22 @@ impl Partition {
     }
 }
 
+/// Least share of a scene's triangles that the hierarchy's culling must remove to be kept on:
+/// its tests and traversal cost about a tenth of drawing every triangle (measured on a ceiling
+/// grid and a room whose triangles all cover pixels).
+const CULLING_PAYS: f64 = 0.6;
+
+/// Renders that draw every triangle after one whose culling did not pay.
+const UNCULLED_RENDERS: u32 = 31;
+
+/// Fewest triangles of a leaf of the scene's hierarchy whose box is tested before they are drawn.
+const TESTED_LEAF: usize = 4;
+
+/// Largest bounding radius over distance of a box of the hierarchy that is tested, in pixel edges:
+/// a larger box is entered untested (one as large as a pixel mostly covers a centre, and a test
+/// costs about as much as drawing a triangle).
+const TESTED_BOX: f64 = 0.5;
+
 /// Bit of the near plane in an outcode.
 const NEAR_BIT: u32 = 1 << 5;
 
@@ -134,6 +152,14 @@ pub(crate) struct ItemBuffer {
     depth: Vec<f64>,
     /// Nearest triangle per pixel, with [`BACK`] when seen from behind, or [`EMPTY`].
     items: Vec<u32>,
+    /// The triangles of the scene's hierarchy that may cover a pixel centre (leaf order), kept
+    /// between calls.
+    seen: Vec<u32>,
+    /// Renders left that draw every triangle without culling ([`ItemBuffer::render`]).
+    unculled: u32,
+    /// [`TESTED_BOX`] times the largest pixel edge of the faces (face units at distance 1): a box
+    /// whose bounding sphere is larger than that for its distance is entered untested.
+    largest_pixel: f64,
 }
 
 impl ItemBuffer {
@@ -164,6 +190,7 @@ impl ItemBuffer {
                 ];
                 let slot = FaceSlot {
                     local_planes,
+                    side_norms: [0, 1, 2, 3].map(|k| planes[k].length()),
                     u_centres: (0..face.columns).map(|i| face.u_centre(i)).collect(),
                     v_centres: (0..face.rows).map(|j| face.v_centre(j)).collect(),
                     planes,
@@ -174,7 +201,16 @@ impl ItemBuffer {
                 slot
             })
             .collect();
-        ItemBuffer { slots, partition, depth: vec![0.0; offset], items: vec![EMPTY; offset] }
+        let largest_pixel = TESTED_BOX * slots.iter().map(|s| s.face.pixel).fold(0.0, f64::max);
+        ItemBuffer {
+            slots,
+            partition,
+            depth: vec![0.0; offset],
+            items: vec![EMPTY; offset],
+            seen: Vec::new(),
+            unculled: 0,
+            largest_pixel,
+        }
     }
 
     /// Number of pixels over all faces.
@@ -195,12 +231,50 @@ impl ItemBuffer {
 
     /// Renders every triangle of `scene` seen from `point`, with the local frame `frame` = (tangent,
     /// bitangent, normal) (world, orthonormal, right-handed).
+    ///
+    /// The scene's hierarchy culls the boxes that cover no pixel centre (a far or small part of
+    /// the scene falls between the centres) or lie below the tangent plane, and the triangles left
+    /// are drawn in the hierarchy's order, while that culls enough: where a render culls less than
+    /// [`CULLING_PAYS`] of the triangles, the next [`UNCULLED_RENDERS`] draw every triangle in the
+    /// scene's order. Either way the buffers come out the same (`culling_by_the_hierarchy_changes_nothing`).
     pub fn render(&mut self, scene: &Scene, point: DVec3, frame: [DVec3; 3]) {
+        if self.unculled > 0 {
+            self.unculled -= 1;
+            self.render_every_triangle(scene, point, frame);
+            return;
+        }
+        let mut seen = std::mem::take(&mut self.seen);
+        seen.clear();
+        // A leaf of a few triangles is drawn untested: its test would cost more than their culls.
+        let test = |b: &Aabb, leaf: usize| leaf != 0 && leaf < TESTED_LEAF || self.box_may_cover(b, point, &frame);
+        scene.bvh.visit_leaves(test, |leaf| seen.extend(leaf.start as u32..leaf.end as u32));
+        // In the hierarchy's own copy of the corners, whose leaf order the traversal follows.
+        self.draw(scene, seen.iter().map(|&slot| scene.bvh.leaf_triangle(slot as usize)), point, frame);
+        if ((scene.len() - seen.len()) as f64) < CULLING_PAYS * scene.len() as f64 {
+            self.unculled = UNCULLED_RENDERS;
+        }
+        self.seen = seen;
+    }
+
+    /// [`ItemBuffer::render`] drawing every triangle, in the scene's order.
+    pub fn render_every_triangle(&mut self, scene: &Scene, point: DVec3, frame: [DVec3; 3]) {
+        self.draw(scene, scene.triangles.iter().enumerate().map(|(id, t)| (id as u32, t)), point, frame);
+    }
+
+    /// Clears the buffers and draws `triangles` (each with its index in `scene`).
+    fn draw<'a>(
+        &mut self,
+        scene: &Scene,
+        triangles: impl Iterator<Item = (u32, &'a [DVec3; 3])>,
+        point: DVec3,
+        frame: [DVec3; 3],
+    ) {
         self.depth.fill(0.0);
         self.items.fill(EMPTY);
         debug_assert!(scene.len() < BACK as usize, "triangle ids share their top bit with the facing flag");
         let point_scale = point.abs().max_element();
-        for (id, tri) in scene.triangles.iter().enumerate() {
+        for (id, tri) in triangles {
+            let id = id as usize;
             // To the local frame; cull what lies wholly on or below the tangent plane.
             let to_local = |v: DVec3| {
                 let r = v - point;
@@ -214,7 +288,9 @@ impl ItemBuffer {
             if local.iter().all(|l| l.z <= tolerance) {
                 continue;
             }
-            let front = scene.normals[id].dot(point - tri[0]) > 0.0;
+            // From the corners (as the scene's normal is made, less its scaling): the normals in the
+            // scene's order would be a cache miss a triangle in the hierarchy's.
+            let front = crate::geometry::triangle_cross(tri[0], tri[1], tri[2]).dot(point - tri[0]) > 0.0;
             let tag = id as u32 | if front { 0 } else { BACK };
             let near = 1e-9 * extent;
             // The frustums do not overlap: a triangle wholly inside one touches no other.
@@ -232,6 +308,74 @@ impl ItemBuffer {
                 }
             }
         }
+    }
+
+    /// Whether a triangle inside box `b` (world) may cover a pixel centre, seen from `point` with
+    /// local frame `frame`: false only where no point of the box is above the tangent plane, or
+    /// where on every face the box's bounding sphere lies outside the face's frustum or projects
+    /// into bounds that hold no pixel centre. (A triangle covers a pixel when its ray meets the
+    /// triangle, at a point inside the box, whose projection then lies inside those bounds.)
+    fn box_may_cover(&self, b: &Aabb, point: DVec3, frame: &[DVec3; 3]) -> bool {
+        let rel = (b.min + b.max) * 0.5 - point;
+        let d = DVec3::new(frame[0].dot(rel), frame[1].dot(rel), frame[2].dot(rel));
+        let distance = d.length();
+        // The sphere about the box, widened for the rounding of the transform.
+        let r = (b.max - b.min).length() * 0.5 * (1.0 + 1e-9) + 1e-12 * distance;
+        if d.z + r <= 0.0 {
+            return false; // on or below the tangent plane: its triangles are culled one by one anyway
+        }
+        if r >= self.largest_pixel * distance {
+            return true; // larger than a pixel: its children are tested instead
+        }
+        // The face the centre's direction falls on decides alone where the sphere lies wholly
+        // inside its frustum (the frustums do not overlap); else every face is asked.
+        let home = self.partition.face_of(d, 0.0);
+        if let Some(k) = home {
+            let (covers, inside) = self.sphere_on_face(k, d, r);
+            if covers {
+                return true;
+            }
+            if inside {
+                return false;
+            }
+        }
+        (0..self.slots.len()).filter(|&k| Some(k) != home).any(|k| self.sphere_on_face(k, d, r).0)
+    }
+
+    /// Whether a sphere of radius `r` about local point `d` may cover a pixel centre of face `k`,
+    /// and whether it lies wholly inside the face's frustum (by the four sides).
+    #[inline]
+    fn sphere_on_face(&self, k: usize, d: DVec3, r: f64) -> (bool, bool) {
+        let slot = &self.slots[k];
+        let face = &slot.face;
+        let m = &face.to_face;
+        let f = DVec3::new(m[0].dot(d), m[1].dot(d), m[2].dot(d));
+        let mut inside = true;
+        for (p, n) in slot.planes[..4].iter().zip(&slot.side_norms) {
+            let distance = p.dot(f);
+            if distance < -r * n {
+                return (false, false); // wholly outside this face's frustum
+            }
+            inside &= distance >= r * n;
+        }
+        let (near, far) = (f.z - r, f.z + r);
+        if near <= 0.0 {
+            return (true, inside);
+        }
+        // The projection of the cube about the sphere: each bound from the nearer or farther
+        // depth by the sign of its numerator.
+        let bounds = |x: f64| {
+            let (lo, hi) = (x - r, x + r);
+            (lo / if lo < 0.0 { near } else { far }, hi / if hi > 0.0 { near } else { far })
+        };
+        let ((s_lo, s_hi), (t_lo, t_hi)) = (bounds(f.x), bounds(f.y));
+        let (pad, inv_pixel) = (1e-7, 1.0 / face.pixel);
+        let range = |lo: f64, hi: f64, start: f64, count: usize| {
+            integer_range((lo - start) * inv_pixel - 0.5 - pad, (hi - start) * inv_pixel - 0.5 + pad, count)
+        };
+        let covers =
+            range(s_lo, s_hi, face.u_min, face.columns).is_some() && range(t_lo, t_hi, face.v_min, face.rows).is_some();
+        (covers, inside)
     }
 
     /// Adds each pixel's weight to the triangle whose front side it sees. `weights` has one entry per
@@ -564,6 +708,53 @@ mod tests {
             assert_eq!(covered(&plain), covered(&quick));
             assert!(covered(&plain).iter().filter(|i| i.is_some()).count() > 100);
         }
+    }
+
+    #[test]
+    fn culling_by_the_hierarchy_changes_nothing() {
+        // Triangles of every size about the point, and a small dense sphere far off whose
+        // triangles mostly fall between pixel centres: the buffers drawn with and without the
+        // hierarchy's culling agree pixel for pixel, for both solids, from points inside the
+        // clutter, beside it and far from it.
+        let mut rng = crate::rng::Pcg32::from_key(11);
+        let mut r = |scale: f64| scale * (2.0 * rng.next_f64() - 1.0);
+        let mut polygons: Vec<Vec<DVec3>> = Vec::new();
+        for size in [0.02, 0.2, 1.0] {
+            for _ in 0..300 {
+                let c = DVec3::new(r(3.0), r(3.0), r(3.0));
+                polygons.push((0..3).map(|_| c + DVec3::new(r(size), r(size), r(size))).collect());
+            }
+        }
+        let mut sphere = crate::primitives::geodesic_sphere(0.05, 4).unwrap();
+        sphere.vertices.iter_mut().for_each(|v| *v += DVec3::new(0.3, -0.2, 1.5));
+        let s = scene(&[&mesh_of(&polygons), &sphere]);
+        let solids = [
+            (super::super::hemicube::hemicube_faces(64), Partition::Hemicube(super::super::hemicube::hemicube_axes())),
+            (
+                super::super::tetrahedron::tetrahedron_faces(48),
+                Partition::CubeCorner(super::super::tetrahedron::cube_axes()),
+            ),
+        ];
+        let mut culled_away = 0;
+        for (faces, partition) in solids {
+            let mut culled = ItemBuffer::new(faces.clone(), partition);
+            let mut every = ItemBuffer::new(faces, partition);
+            for (point, normal) in [
+                (DVec3::ZERO, DVec3::Z),
+                (DVec3::new(0.3, -0.2, 0.0), DVec3::new(0.1, 0.2, 1.0).normalize()),
+                (DVec3::new(2.5, 1.0, -0.5), DVec3::new(-1.0, 0.3, 0.2).normalize()),
+                (DVec3::new(0.3, -0.2, -6.0), DVec3::Z),
+            ] {
+                let (t, b) = orthonormal_basis(normal);
+                culled.unculled = 0; // culled whether it pays or not
+                culled.render(&s, point, [t, b, normal]);
+                every.render_every_triangle(&s, point, [t, b, normal]);
+                assert_eq!(covered(&culled), covered(&every), "from {point}");
+                culled_away += s.len() - culled.seen.len();
+            }
+        }
+        // The culling is real: far from the clutter most of the sphere is skipped.
+        assert!(culled_away > s.len(), "{culled_away} triangles culled in all");
     }
 
     #[test]
