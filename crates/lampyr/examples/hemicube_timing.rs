@@ -4,7 +4,7 @@
 //! - sphere: the 20,480-triangle geodesic sphere of 5 cm radius of the `formfactors` benchmark,
 //!   64 points on a plane 1 m below it, facing up (most triangles smaller than a pixel);
 //! - ceiling: a 4 m × 4 m ceiling grid of 20,000 triangles 1 m above 64 points facing up;
-//! - room: a closed 4 m × 4 m × 3 m room cut into 0.125 m cells (9,216 triangles, facing inward),
+//! - room: a closed 4 m × 4 m × 3 m room cut into 0.125 m cells (10,240 triangles, facing inward),
 //!   hemicubes at 64 cell centres on the floor and on a wall.
 //!
 //! CPU time from /proc/thread-self/schedstat (steadier than wall time on a shared machine).

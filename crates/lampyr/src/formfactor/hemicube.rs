@@ -43,8 +43,11 @@ pub enum Weighting {
     /// | coaxial disk (512-gon) r/h = 0.25 | 0.058 82 | 0.016 42 | 0.279 |
     /// | coaxial disk r/h = 1 | 0.499 99 | 0.261 78 | 0.524 |
     /// | coaxial disk r/h = 4 | 0.941 18 | 0.808 84 | 0.859 |
-    /// | unit square at height 1, under a corner | 0.138 53 | 0.083 33 | 0.602 |
-    /// | walls x, y = ±1, 0 ≤ z ≤ 1 (to the horizon) | 0.445 87 | 0.666 67 | 1.495 |
+    /// | unit square at height 1, under a corner | 0.138 53 | 0.079 73 | 0.576 |
+    /// | walls x, y = ±1, 0 ≤ z ≤ 1 (to the horizon) | 0.445 87 | 0.681 09 | 1.528 |
+    ///
+    /// (Walls turned as the cube is, its side faces exactly, are over-counted by 1.495: 2/3
+    /// against 0.445 87.)
     ///
     /// For a coaxial disk with r ≤ h the projection lies on the top face: pixel count gives
     /// π r²/(12 h²) against the exact r²/(h² + r²), a ratio (π/12)(1 + r²/h²) → 0.262 for small disks.

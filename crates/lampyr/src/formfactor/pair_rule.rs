@@ -105,9 +105,9 @@ pub struct PatchRules {
     radius: Vec<f64>,
     /// Edges of each patch's outline.
     edges: Vec<u32>,
-    /// Each patch's plane (unit normal, and its dot with the outline's first corner) and its
-    /// outline's corners from `corner_starts[p]`, for the grazing factors.
-    planes: Vec<(DVec3, f64)>,
+    /// Each patch's plane (unit normal, and the outline's first corner) and its outline's corners
+    /// from `corner_starts[p]`, for the grazing factors.
+    planes: Vec<(DVec3, DVec3)>,
     corners: Vec<DVec3>,
     corner_starts: Vec<u32>,
 }
@@ -160,7 +160,7 @@ impl PatchRules {
         }
         starts.push(points.w.len() as u32);
         let edges = patches.iter().map(|p| p.polygons[0].len() as u32).collect();
-        let planes = patches.iter().map(|p| (p.normal, p.normal.dot(p.polygons[0][0]))).collect();
+        let planes = patches.iter().map(|p| (p.normal, p.polygons[0][0])).collect();
         let mut corners = Vec::new();
         let mut corner_starts = vec![0];
         for p in patches {
@@ -240,13 +240,13 @@ impl PatchRules {
     /// [`grazing`] of patch `i`'s outline against patch `j`'s plane.
     #[inline]
     fn grazing(&self, i: usize, j: usize) -> f64 {
-        let (normal, offset) = self.planes[j];
+        let (normal, origin) = self.planes[j];
         let outline = &self.corners[self.corner_starts[i] as usize..self.corner_starts[i + 1] as usize];
         // Plain comparisons (the heights are finite): cheaper than f64::min and max, which
         // this runs for every pair.
         let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
         for v in outline {
-            let h = normal.dot(*v) - offset;
+            let h = normal.dot(*v - origin);
             let h = if h > 0.0 { h } else { 0.0 };
             lo = if h < lo { h } else { lo };
             hi = if h > hi { h } else { hi };
@@ -306,7 +306,7 @@ pub fn bounding_sphere(outline: &[DVec3]) -> (DVec3, f64) {
 /// planar patch (normal n_i) and y of another (n_j), coordinates and weights apart. On the planes,
 /// n_i · r = n_i · (y − x_0) depends on y alone and −n_j · r = n_j · (x − y_0) on x alone.
 fn kernel_sum(xs: [&[f64]; 4], ni: DVec3, ys: [&[f64]; 4], nj: DVec3) -> f64 {
-    // The common sizes (both patches quadrilaterals or both triangles, at orders 1 to 4) with
+    // The common sizes (both patches quadrilaterals at orders 1 to 4, or both triangles at 1 to 3) with
     // their sizes known, so that the loops unroll and run several points at once.
     macro_rules! fixed {
         ($($n:literal)*) => {
@@ -622,6 +622,10 @@ mod tests {
                 assert_eq!(out.len(), js.len());
                 for (&j, got) in js.iter().zip(&out) {
                     assert_eq!(*got, rules.choose_for(i, j as usize, tolerance), "pair ({i}, {j}) at {tolerance}");
+                    // The grazing factors from the kept planes and corners are the outlines' own.
+                    let (a, b) = (&patches[i], &patches[j as usize]);
+                    assert_eq!(rules.grazing(i, j as usize), grazing(&a.polygons[0], b.polygons[0][0], b.normal));
+                    assert_eq!(rules.grazing(j as usize, i), grazing(&b.polygons[0], a.polygons[0][0], a.normal));
                 }
             }
         }

@@ -17,7 +17,9 @@
 //! between the two triangles of a shared edge because their edge functions are exact negatives
 //! (the cross products of the same vertices in opposite order) and are evaluated in the same order
 //! (E = a s_i + (b t_j + c), the row term hoisted; an accumulated increment would break this).
-//! Depth is the plane's 1/w = ((B−A)×(C−A))·d / det, affine in (s, t); nearer is larger.
+//! Depth is the plane's 1/w = ((B−A)×(C−A))·d / det, affine in (s, t); nearer is larger, and of
+//! equal depths (coincident surfaces) the lower triangle index wins, so that the buffers do not
+//! depend on the order in which triangles are drawn.
 
 use super::point::FactorAccumulator;
 use crate::geometry::{orthonormal_basis, Aabb, DVec3};
@@ -288,9 +290,7 @@ impl ItemBuffer {
             if local.iter().all(|l| l.z <= tolerance) {
                 continue;
             }
-            // From the corners (as the scene's normal is made, less its scaling): the normals in the
-            // scene's order would be a cache miss a triangle in the hierarchy's.
-            let front = crate::geometry::triangle_cross(tri[0], tri[1], tri[2]).dot(point - tri[0]) > 0.0;
+            let front = scene.normals[id].dot(point - tri[0]) > 0.0;
             let tag = id as u32 | if front { 0 } else { BACK };
             let near = 1e-9 * extent;
             // The frustums do not overlap: a triangle wholly inside one touches no other.
@@ -523,7 +523,9 @@ impl ItemBuffer {
                 if covered {
                     let z = inv_depth.x * s + depth_row;
                     let p = base + i;
-                    if z > depth[p] {
+                    // Equal depths (coincident surfaces) go to the lower triangle index,
+                    // whatever the order of drawing.
+                    if z > depth[p] || (z == depth[p] && z > 0.0 && tag & !BACK < items[p] & !BACK) {
                         depth[p] = z;
                         items[p] = tag;
                     }
@@ -712,7 +714,7 @@ mod tests {
 
     #[test]
     fn culling_by_the_hierarchy_changes_nothing() {
-        // Triangles of every size about the point, and a small dense sphere far off whose
+        // Triangles of every size about the point (some twice), and a small dense sphere far off whose
         // triangles mostly fall between pixel centres: the buffers drawn with and without the
         // hierarchy's culling agree pixel for pixel, for both solids, from points inside the
         // clutter, beside it and far from it.
@@ -725,6 +727,15 @@ mod tests {
                 polygons.push((0..3).map(|_| c + DVec3::new(r(size), r(size), r(size))).collect());
             }
         }
+        // Coincident surfaces: copies of some of them, half turned over, whose equal depths must
+        // go to the same triangle whatever the order of drawing.
+        let copies: Vec<Vec<DVec3>> = polygons
+            .iter()
+            .step_by(7)
+            .enumerate()
+            .map(|(k, p)| if k % 2 == 0 { p.clone() } else { p.iter().rev().copied().collect() })
+            .collect();
+        polygons.extend(copies);
         let mut sphere = crate::primitives::geodesic_sphere(0.05, 4).unwrap();
         sphere.vertices.iter_mut().for_each(|v| *v += DVec3::new(0.3, -0.2, 1.5));
         let s = scene(&[&mesh_of(&polygons), &sphere]);

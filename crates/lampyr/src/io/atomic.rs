@@ -1,6 +1,9 @@
 //! Atomic file writes: every file the engine writes goes first to a temporary name beside it and is
 //! renamed over its name once complete, so that a run stopped part-way (an error, Ctrl-C, a kill)
-//! never leaves a half-written file under a real name.
+//! never leaves a half-written file under a real name. The files are not synced to disk
+//! ([`write_atomically_with`]): what a power cut or a crash of the system leaves, and write errors
+//! that a file system reports only when the data reaches its disk (some network file systems do),
+//! are the file system's.
 //!
 //! A temporary name is `.NAME.PID-N.partial` (hidden, the writer's process id and a count of its
 //! writes): a failed write removes its temporary file; one cut short by a signal leaves it, and
