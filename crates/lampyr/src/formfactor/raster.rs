@@ -127,8 +127,9 @@ impl Partition {
 }
 
 /// Least share of a scene's triangles that the hierarchy's culling must remove to be kept on:
-/// its tests and traversal cost about a tenth of drawing every triangle (measured on a ceiling
-/// grid and a room whose triangles all cover pixels).
+/// its tests, traversal and drawing in the hierarchy's order cost about a tenth of drawing every
+/// triangle where nothing is culled (a ceiling grid, a room), and removing 40 % of a sphere's
+/// triangles (20,480 of them, N = 256) did not pay (measured).
 const CULLING_PAYS: f64 = 0.6;
 
 /// Renders that draw every triangle after one whose culling did not pay.
