@@ -498,14 +498,12 @@ pub(super) fn visit_leaves(
         let node = &nodes[stack[depth] as usize];
         // Slots in reverse so that the first is taken first.
         for slot in (0..WIDTH).rev().filter(|&i| node.is_used(i)) {
-            let kind = match node.slot(slot) {
-                Slot::Leaf { count, .. } => count,
-                _ => 0,
-            };
-            if !test(&node.slot_aabb(slot), kind) {
+            let child = node.slot(slot);
+            let leaf = if let Slot::Leaf { count, .. } = child { count } else { 0 };
+            if !test(&node.slot_aabb(slot), leaf) {
                 continue;
             }
-            match node.slot(slot) {
+            match child {
                 Slot::Leaf { first, count } => visit(first..first + count),
                 Slot::Node(child) => {
                     stack[depth] = child as u32;

@@ -154,9 +154,10 @@ impl PointFormFactor for Hemicube {
 
 /// Tangent of the hemicube's turn about the normal, from the local frame's tangent: 1/φ, φ the
 /// golden ratio (a turn of 31.7°), the slope worst approximated by fractions of small whole
-/// numbers. An edge along the frame's tangent or bitangent (the grid lines of a wall the point
-/// lies on, through the eye) then runs along no line of pixel centres: a line through the top
-/// face's centre meets a pixel centre only where its slope is a ratio of odd numbers.
+/// numbers. A line through the top face's centre meets pixel centres only where its slope is a
+/// ratio of odd numbers, as the diagonals' 1 is: an edge through the eye along the frame's
+/// diagonals then runs along none, and edges along the tangent or bitangent away from the eye
+/// cross the rows of pixel centres instead of running along one.
 const TURN_TANGENT: f64 = 0.618_033_988_749_894_9;
 
 /// The hemicube's x and y axes in the local frame (tangent, bitangent, normal): the tangent and
@@ -338,7 +339,7 @@ mod tests {
         let n = 128;
         let mut cube = Hemicube::new(n, Weighting::PixelCount);
         let pixel = 1.0 / (3 * n * n) as f64;
-        let (mut lost, mut points, mut losing) = (0.0f64, 0, 0);
+        let mut lost = 0.0f64;
         for patch in crate::patch::patches(&room).iter().step_by(3) {
             let corner = patch.polygons[0][0];
             for p in [patch.centroid, corner, (patch.centroid + corner) * 0.5] {
@@ -347,13 +348,9 @@ mod tests {
                     continue; // on an edge of the room, which then sees only part of it
                 }
                 let total: f64 = factors_per_mesh(&mut cube, &s, p, patch.normal).iter().sum();
-                let l = (1.0 - total) / pixel;
-                lost = lost.max(l);
-                losing += usize::from(l > 0.5);
-                points += 1;
+                lost = lost.max((1.0 - total) / pixel);
             }
         }
-        eprintln!("{points} hemicubes, {losing} losing pixels, most lost by one: {lost}");
         assert!(lost < 0.5, "a hemicube lost {lost} pixels");
     }
 

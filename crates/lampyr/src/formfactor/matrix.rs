@@ -451,6 +451,13 @@ fn analytic_blocks(
             stats.rules += 1;
         }
     };
+    // A pair in full view on its own, counted, by the rule chosen for it: (A_i F_ij, its error).
+    let in_view = |stats: &mut MatrixStats, i: usize, j: usize, choice: (Rule, f64)| {
+        stats.pairs_unshaded += 1;
+        let (v, e, contour) = unshaded_by(i, j, choice);
+        count(stats, contour);
+        (v, e)
+    };
     // Evaluates and records pair (i, j) by its slot: facing away, shaded or clipped (beam
     // clipping), in full view on its own, or shared (the value of `shared(slot)`).
     let pair =
@@ -474,12 +481,7 @@ fn analytic_blocks(
                         tolerance * threshold * areas[i].min(areas[j]),
                     )
                 }
-                UNSHADED_SLOT => {
-                    block.stats.pairs_unshaded += 1;
-                    let (v, e, contour) = unshaded(i, j);
-                    count(&mut block.stats, contour);
-                    (v, e)
-                }
+                UNSHADED_SLOT => in_view(&mut block.stats, i, j, rules.choose_for(i, j, tolerance)),
                 local => {
                     block.stats.pairs_unshaded += 1;
                     shared(local)
@@ -506,30 +508,29 @@ fn analytic_blocks(
             .enumerate()
             .map(|(b, part)| -> crate::Result<Block> {
                 let mut block = new_block(b);
-                let (mut slots, mut in_view, mut choices) = (Vec::new(), Vec::new(), Vec::new());
+                let (mut slots, mut visible, mut choices) = (Vec::new(), Vec::new(), Vec::new());
                 for i in bounds_rows[b]..bounds_rows[b + 1] {
                     go_on(progress)?;
                     // The row's pairs sorted first, the rules of those in full view chosen
                     // together.
                     slots.clear();
-                    in_view.clear();
+                    visible.clear();
                     for j in i + 1..n {
                         slots.push(match classify(i, j) {
                             PairWork::Zero => ZERO_SLOT,
                             PairWork::Unshaded(_) => {
-                                in_view.push(j as u32);
+                                visible.push(j as u32);
                                 UNSHADED_SLOT
                             }
                             PairWork::Direct => DIRECT_SLOT,
                         });
                     }
-                    rules.choose_row(i, &in_view, tolerance, &mut choices);
+                    rules.choose_row(i, &visible, tolerance, &mut choices);
                     let mut choice = choices.iter();
                     for (j, &slot) in (i + 1..n).zip(&slots) {
                         if slot == UNSHADED_SLOT {
-                            block.stats.pairs_unshaded += 1;
-                            let (v, e, contour) = unshaded_by(i, j, *choice.next().expect("a rule a pair in view"));
-                            count(&mut block.stats, contour);
+                            let (v, e) =
+                                in_view(&mut block.stats, i, j, *choice.next().expect("a rule a pair in view"));
                             record(&mut block, part, i, j, v, e);
                         } else {
                             pair(&mut block, part, i, j, slot, &|_| unreachable!("no shared pairs when streaming"));

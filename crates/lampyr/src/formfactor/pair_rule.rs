@@ -55,10 +55,15 @@ fn estimate_at(rho_power: f64, t: f64, m: usize, grazing_i: f64, grazing_j: f64)
 /// falls across it: (h_max − h_min) / (h_max + h_min) of its corners' heights over the plane,
 /// from 0 (parallel to it) to 1 (touching it).
 pub fn grazing(outline: &[DVec3], origin: DVec3, normal: DVec3) -> f64 {
-    let (lo, hi) = outline.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-        let h = normal.dot(*v - origin).max(0.0);
-        (lo.min(h), hi.max(h))
-    });
+    // Plain comparisons (the heights are finite): cheaper than f64::min and max, and this runs
+    // for every pair of a matrix.
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for v in outline {
+        let h = normal.dot(*v - origin);
+        let h = if h > 0.0 { h } else { 0.0 };
+        lo = if h < lo { h } else { lo };
+        hi = if h > hi { h } else { hi };
+    }
     if hi <= 0.0 {
         1.0
     } else {
@@ -105,9 +110,9 @@ pub struct PatchRules {
     radius: Vec<f64>,
     /// Edges of each patch's outline.
     edges: Vec<u32>,
-    /// Each patch's plane (unit normal, and the outline's first corner) and its outline's corners
-    /// from `corner_starts[p]`, for the grazing factors.
-    planes: Vec<(DVec3, DVec3)>,
+    /// Each patch's unit normal and its outline's corners from `corner_starts[p]`, for the grazing
+    /// factors.
+    normals: Vec<DVec3>,
     corners: Vec<DVec3>,
     corner_starts: Vec<u32>,
 }
@@ -160,7 +165,7 @@ impl PatchRules {
         }
         starts.push(points.w.len() as u32);
         let edges = patches.iter().map(|p| p.polygons[0].len() as u32).collect();
-        let planes = patches.iter().map(|p| (p.normal, p.polygons[0][0])).collect();
+        let normals = patches.iter().map(|p| p.normal).collect();
         let mut corners = Vec::new();
         let mut corner_starts = vec![0];
         for p in patches {
@@ -176,7 +181,7 @@ impl PatchRules {
             centre,
             radius,
             edges,
-            planes,
+            normals,
             corners,
             corner_starts,
         }
@@ -201,61 +206,40 @@ impl PatchRules {
 
     /// [`choose`] for patches `i` and `j`, each wholly in front of the other.
     pub fn choose_for(&self, i: usize, j: usize, tolerance: f64) -> (Rule, f64) {
-        if !self.has_points(i) || !self.has_points(j) {
-            return (Rule::Contour, contour_error(self.separation(i, j)));
-        }
-        let points = self.range(i, 1).len() * self.range(j, 1).len();
-        let edges = (self.edges[i] * self.edges[j]) as usize;
-        let (gi, gj) = (self.grazing(i, j), self.grazing(j, i));
-        choose(self.separation(i, j), tolerance, points, edges, gi, gj)
+        self.choose_with(i, j, self.geometry(i, j), tolerance)
     }
 
     /// [`PatchRules::choose_for`] for patch `i` and each of the patches `js` (each wholly in
     /// front of `i`, and `i` in front of it), into `out`. The separations and grazing factors are
     /// found first for all of them, a loop whose square roots and divisions run side by side.
     pub fn choose_row(&self, i: usize, js: &[u32], tolerance: f64, out: &mut Vec<(Rule, f64)>) {
+        let geometry: Vec<[f64; 3]> = js.iter().map(|&j| self.geometry(i, j as usize)).collect();
         out.clear();
-        if !self.has_points(i) {
-            out.extend(js.iter().map(|&j| (Rule::Contour, contour_error(self.separation(i, j as usize)))));
-            return;
+        out.extend(js.iter().zip(geometry).map(|(&j, g)| self.choose_with(i, j as usize, g, tolerance)));
+    }
+
+    /// The separation of patches `i` and `j` and the grazing factors of each against the other.
+    #[inline]
+    fn geometry(&self, i: usize, j: usize) -> [f64; 3] {
+        [self.separation(i, j), self.grazing(i, j), self.grazing(j, i)]
+    }
+
+    /// [`choose`] for patches `i` and `j` with their [`PatchRules::geometry`].
+    #[inline]
+    fn choose_with(&self, i: usize, j: usize, [t, gi, gj]: [f64; 3], tolerance: f64) -> (Rule, f64) {
+        if !self.has_points(i) || !self.has_points(j) {
+            return (Rule::Contour, contour_error(t));
         }
-        let geometry: Vec<[f64; 3]> = js
-            .iter()
-            .map(|&j| {
-                let j = j as usize;
-                [self.separation(i, j), self.grazing(i, j), self.grazing(j, i)]
-            })
-            .collect();
-        let points_i = self.range(i, 1).len();
-        out.extend(js.iter().zip(&geometry).map(|(&j, &[t, gi, gj])| {
-            let j = j as usize;
-            if !self.has_points(j) {
-                return (Rule::Contour, contour_error(t));
-            }
-            let edges = (self.edges[i] * self.edges[j]) as usize;
-            choose(t, tolerance, points_i * self.range(j, 1).len(), edges, gi, gj)
-        }));
+        let points = self.range(i, 1).len() * self.range(j, 1).len();
+        let edges = (self.edges[i] * self.edges[j]) as usize;
+        choose(t, tolerance, points, edges, gi, gj)
     }
 
     /// [`grazing`] of patch `i`'s outline against patch `j`'s plane.
     #[inline]
     fn grazing(&self, i: usize, j: usize) -> f64 {
-        let (normal, origin) = self.planes[j];
-        let outline = &self.corners[self.corner_starts[i] as usize..self.corner_starts[i + 1] as usize];
-        // Plain comparisons (the heights are finite): cheaper than f64::min and max, which
-        // this runs for every pair.
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-        for v in outline {
-            let h = normal.dot(*v - origin);
-            let h = if h > 0.0 { h } else { 0.0 };
-            lo = if h < lo { h } else { lo };
-            hi = if h > hi { h } else { hi };
-        }
-        if hi <= 0.0 {
-            1.0
-        } else {
-            (hi - lo) / (hi + lo)
-        }
+        let outline = |p: usize| &self.corners[self.corner_starts[p] as usize..self.corner_starts[p + 1] as usize];
+        grazing(outline(i), outline(j)[0], self.normals[j])
     }
 
     /// A_i F_ij, m², by the m-point product rule over patches `i` (normal `ni`) and `j` (normal

@@ -127,9 +127,9 @@ impl Partition {
 }
 
 /// Least share of a scene's triangles that the hierarchy's culling must remove to be kept on:
-/// its tests, traversal and drawing in the hierarchy's order cost about a tenth of drawing every
-/// triangle where nothing is culled (a ceiling grid, a room), and removing 40 % of a sphere's
-/// triangles (20,480 of them, N = 256) did not pay (measured).
+/// its tests, traversal and drawing in the hierarchy's order cost a tenth to a fifth of drawing
+/// every triangle where nothing is culled (a ceiling grid, a room), and removing 40 % of a
+/// sphere's triangles (20,480 of them, N = 256) did not pay (measured).
 const CULLING_PAYS: f64 = 0.6;
 
 /// Renders that draw every triangle after one whose culling did not pay.
@@ -162,7 +162,7 @@ pub(crate) struct ItemBuffer {
     unculled: u32,
     /// [`TESTED_BOX`] times the largest pixel edge of the faces (face units at distance 1): a box
     /// whose bounding sphere is larger than that for its distance is entered untested.
-    largest_pixel: f64,
+    tested_radius: f64,
 }
 
 impl ItemBuffer {
@@ -204,7 +204,7 @@ impl ItemBuffer {
                 slot
             })
             .collect();
-        let largest_pixel = TESTED_BOX * slots.iter().map(|s| s.face.pixel).fold(0.0, f64::max);
+        let tested_radius = TESTED_BOX * slots.iter().map(|s| s.face.pixel).fold(0.0, f64::max);
         ItemBuffer {
             slots,
             partition,
@@ -212,7 +212,7 @@ impl ItemBuffer {
             items: vec![EMPTY; offset],
             seen: Vec::new(),
             unculled: 0,
-            largest_pixel,
+            tested_radius,
         }
     }
 
@@ -325,7 +325,7 @@ impl ItemBuffer {
         if d.z + r <= 0.0 {
             return false; // on or below the tangent plane: its triangles are culled one by one anyway
         }
-        if r >= self.largest_pixel * distance {
+        if r >= self.tested_radius * distance {
             return true; // larger than a pixel: its children are tested instead
         }
         // The face the centre's direction falls on decides alone where the sphere lies wholly
