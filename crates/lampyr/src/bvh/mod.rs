@@ -278,15 +278,19 @@ impl Bvh {
         traverse::visit_overlapping(self, test, visit)
     }
 
-    /// [`Bvh::visit_overlapping`] with the test told what each box holds, `test(box, leaf)` with
-    /// `leaf` the number of triangles of a leaf's box and 0 for a node's, and `visit` called with
-    /// the leaf order's range of each leaf entered (the order of [`Bvh::leaf_triangle`]).
-    pub(crate) fn visit_leaves(
+    /// [`Bvh::visit_overlapping`] with the test told what each box holds and what its parent's
+    /// test found: `test(box, leaf, found)`, `leaf` the number of triangles of a leaf's box and 0
+    /// for a node's, `found` what the parent's test returned (`root` for the root's children),
+    /// returning what this box's children are to be told, or `None` where the box is not entered;
+    /// `visit` is called with the leaf order's range of each leaf entered (the order of
+    /// [`Bvh::leaf_triangle`]).
+    pub(crate) fn visit_leaves<C: Copy>(
         &self,
-        test: impl FnMut(&Aabb, usize) -> bool,
+        root: C,
+        test: impl FnMut(&Aabb, usize, &C) -> Option<C>,
         visit: impl FnMut(std::ops::Range<usize>),
     ) {
-        traverse::visit_leaves(self, test, visit)
+        traverse::visit_leaves(self, root, test, visit)
     }
 
     /// The triangle at `slot` of the leaf order: its index in the input, and its corners, m.

@@ -477,36 +477,40 @@ pub(super) fn any_hit_stream(bvh: &Bvh, rays: &[Ray], t_max: f64, out: &mut [boo
 }
 
 pub(super) fn visit_overlapping(bvh: &Bvh, mut test: impl FnMut(&Aabb) -> bool, mut visit: impl FnMut(u32)) {
-    visit_leaves(bvh, |b, _| test(b), |leaf| bvh.indices[leaf].iter().for_each(|&i| visit(i)))
+    visit_leaves(bvh, (), |b, _, _| test(b).then_some(()), |leaf| bvh.indices[leaf].iter().for_each(|&i| visit(i)))
 }
 
-/// [`visit_overlapping`] with the leaf's triangle count (0 for a node) given to `test`, and the
-/// leaf order's range of each leaf entered given to `visit`.
-pub(super) fn visit_leaves(
+/// [`visit_overlapping`] with the leaf's triangle count (0 for a node) and what the parent's test
+/// found (`root` for the root's children) given to `test`, which returns what its children are to
+/// be told (`None`: the box is not entered), and the leaf order's range of each leaf entered given
+/// to `visit`.
+pub(super) fn visit_leaves<C: Copy>(
     bvh: &Bvh,
-    mut test: impl FnMut(&Aabb, usize) -> bool,
+    root: C,
+    mut test: impl FnMut(&Aabb, usize, &C) -> Option<C>,
     mut visit: impl FnMut(std::ops::Range<usize>),
 ) {
     let nodes = &bvh.nodes[..];
     if nodes.is_empty() {
         return;
     }
-    let mut stack = [0u32; STACK_SIZE];
+    let mut stack = [(0u32, root); STACK_SIZE];
     let mut depth = 1;
     while depth > 0 {
         depth -= 1;
-        let node = &nodes[stack[depth] as usize];
+        let (index, found) = stack[depth];
+        let node = &nodes[index as usize];
         // Slots in reverse so that the first is taken first.
         for slot in (0..WIDTH).rev().filter(|&i| node.is_used(i)) {
             let child = node.slot(slot);
             let leaf = if let Slot::Leaf { count, .. } = child { count } else { 0 };
-            if !test(&node.slot_aabb(slot), leaf) {
+            let Some(told) = test(&node.slot_aabb(slot), leaf, &found) else {
                 continue;
-            }
+            };
             match child {
                 Slot::Leaf { first, count } => visit(first..first + count),
                 Slot::Node(child) => {
-                    stack[depth] = child as u32;
+                    stack[depth] = (child as u32, told);
                     depth += 1;
                 }
                 Slot::Empty => {}

@@ -25,10 +25,15 @@ use super::point::FactorAccumulator;
 use crate::geometry::{orthonormal_basis, Aabb, DVec3};
 use crate::Scene;
 
-/// Item-buffer entry of a pixel no triangle covers (has [`BACK`] set, so it is never gathered).
-const EMPTY: u32 = u32::MAX;
+/// Item-buffer entry of a pixel no triangle covers (zero, so that fresh buffers need not be
+/// written: the pages of a new buffer are only touched where drawn).
+const EMPTY: u32 = 0;
+/// Set in an item-buffer entry when the pixel's ray meets the triangle's front side.
+const FRONT: u32 = 1 << 31;
 /// Set in an item-buffer entry when the pixel's ray meets the triangle's back side.
-const BACK: u32 = 1 << 31;
+const BACK: u32 = 1 << 30;
+/// The triangle's index in an item-buffer entry that is not [`EMPTY`].
+const ID: u32 = BACK - 1;
 
 /// A planar face of a projection solid: a grid of `columns` × `rows` square pixels of edge `pixel`
 /// on the plane w = 1 of the face frame, its lower-left corner at (u_min, v_min).
@@ -138,10 +143,11 @@ const UNCULLED_RENDERS: u32 = 31;
 /// Fewest triangles of a leaf of the scene's hierarchy whose box is tested before they are drawn.
 const TESTED_LEAF: usize = 4;
 
-/// Largest bounding radius over distance of a box of the hierarchy that is tested, in pixel edges:
-/// a larger box is entered untested (one as large as a pixel mostly covers a centre, and a test
-/// costs about as much as drawing a triangle).
-const TESTED_BOX: f64 = 0.5;
+/// Most pixel centres of one face whose rays a box of the hierarchy is tested against: a box whose
+/// projection may hold more is entered untested (its children are tested instead; a box as large
+/// as a few pixels mostly holds a centre).
+const TESTED_CENTRES: usize = 16;
+const _: () = assert!(TESTED_CENTRES <= u32::BITS as usize, "the centres met are kept as bits of a u32");
 
 /// Bit of the near plane in an outcode.
 const NEAR_BIT: u32 = 1 << 5;
@@ -153,16 +159,19 @@ pub(crate) struct ItemBuffer {
     partition: Partition,
     /// 1/w of the nearest surface per pixel (0: nothing), face units.
     depth: Vec<f64>,
-    /// Nearest triangle per pixel, with [`BACK`] when seen from behind, or [`EMPTY`].
+    /// Nearest triangle per pixel, with [`FRONT`] or [`BACK`] by the side seen, or [`EMPTY`].
     items: Vec<u32>,
     /// The triangles of the scene's hierarchy that may cover a pixel centre (leaf order), kept
     /// between calls.
     seen: Vec<u32>,
     /// Renders left that draw every triangle without culling ([`ItemBuffer::render`]).
     unculled: u32,
-    /// [`TESTED_BOX`] times the largest pixel edge of the faces (face units at distance 1): a box
-    /// whose bounding sphere is larger than that for its distance is entered untested.
-    tested_radius: f64,
+    /// Per face, the pixels drawn since the buffers were last cleared (every pixel outside holds
+    /// depth 0 and [`EMPTY`]): what the next render clears and what is gathered.
+    drawn: Vec<Drawn>,
+    /// Per face, the world directions of its axes u, v, w in the render under way: the ray through
+    /// pixel centre (u, v) runs along u·axes[0] + v·axes[1] + axes[2].
+    world_axes: Vec<[DVec3; 3]>,
 }
 
 impl ItemBuffer {
@@ -204,7 +213,7 @@ impl ItemBuffer {
                 slot
             })
             .collect();
-        let tested_radius = TESTED_BOX * slots.iter().map(|s| s.face.pixel).fold(0.0, f64::max);
+        let faces = slots.len();
         ItemBuffer {
             slots,
             partition,
@@ -212,7 +221,8 @@ impl ItemBuffer {
             items: vec![EMPTY; offset],
             seen: Vec::new(),
             unculled: 0,
-            tested_radius,
+            drawn: vec![Drawn::NONE; faces],
+            world_axes: Vec::new(),
         }
     }
 
@@ -248,9 +258,18 @@ impl ItemBuffer {
         }
         let mut seen = std::mem::take(&mut self.seen);
         seen.clear();
-        // A leaf of a few triangles is drawn untested: its test would cost more than their culls.
-        let test = |b: &Aabb, leaf: usize| leaf != 0 && leaf < TESTED_LEAF || self.box_may_cover(b, point, &frame);
-        scene.bvh.visit_leaves(test, |leaf| seen.extend(leaf.start as u32..leaf.end as u32));
+        let to_world = |l: DVec3| l.x * frame[0] + l.y * frame[1] + l.z * frame[2];
+        self.world_axes.clear();
+        self.world_axes.extend(self.slots.iter().map(|slot| slot.face.to_face.map(to_world)));
+        // A box inside one whose meeting pixel centres are known is tested against those alone;
+        // else a leaf of a few triangles is drawn untested (its test would cost more than their
+        // culls), and any other box is tested in full.
+        let test = |b: &Aabb, leaf: usize, found: &Option<Centres>| match found {
+            Some(centres) => self.centres_meeting(centres, b, point).map(Some),
+            None if leaf != 0 && leaf < TESTED_LEAF => Some(None),
+            None => self.box_may_cover(b, point, &frame),
+        };
+        scene.bvh.visit_leaves(None, test, |leaf| seen.extend(leaf.start as u32..leaf.end as u32));
         // In the hierarchy's own copy of the corners, whose leaf order the traversal follows.
         self.draw(scene, seen.iter().map(|&slot| scene.bvh.leaf_triangle(slot as usize)), point, frame);
         if ((scene.len() - seen.len()) as f64) < CULLING_PAYS * scene.len() as f64 {
@@ -272,9 +291,13 @@ impl ItemBuffer {
         point: DVec3,
         frame: [DVec3; 3],
     ) {
-        self.depth.fill(0.0);
-        self.items.fill(EMPTY);
-        debug_assert!(scene.len() < BACK as usize, "triangle ids share their top bit with the facing flag");
+        for (k, slot) in self.slots.iter().enumerate() {
+            for range in std::mem::replace(&mut self.drawn[k], Drawn::NONE).rows(slot) {
+                self.depth[range.clone()].fill(0.0);
+                self.items[range].fill(EMPTY);
+            }
+        }
+        debug_assert!(scene.len() <= ID as usize, "triangle ids share their top bits with the facing flags");
         let point_scale = point.abs().max_element();
         for (id, tri) in triangles {
             let id = id as usize;
@@ -292,7 +315,7 @@ impl ItemBuffer {
                 continue;
             }
             let front = scene.normals[id].dot(point - tri[0]) > 0.0;
-            let tag = id as u32 | if front { 0 } else { BACK };
+            let tag = id as u32 | if front { FRONT } else { BACK };
             let near = 1e-9 * extent;
             // The frustums do not overlap: a triangle wholly inside one touches no other.
             let home = self.partition.face_of(local[0], near);
@@ -312,41 +335,49 @@ impl ItemBuffer {
     }
 
     /// Whether a triangle inside box `b` (world) may cover a pixel centre, seen from `point` with
-    /// local frame `frame`: false only where no point of the box is above the tangent plane, or
-    /// where on every face the box's bounding sphere lies outside the face's frustum or projects
-    /// into bounds that hold no pixel centre. (A triangle covers a pixel when its ray meets the
-    /// triangle, at a point inside the box, whose projection then lies inside those bounds.)
-    fn box_may_cover(&self, b: &Aabb, point: DVec3, frame: &[DVec3; 3]) -> bool {
-        let rel = (b.min + b.max) * 0.5 - point;
+    /// local frame `frame`: `None` only where no point of the box is above the tangent plane, or
+    /// where on every face the ray through no pixel centre meets the box (widened for rounding).
+    /// (A triangle covers a pixel when the pixel's ray meets it, at a point inside the box.) The
+    /// candidate centres of a face are those within the projection of the box's bounding sphere;
+    /// where they are few and on one face, the ones whose rays meet the box come back.
+    fn box_may_cover(&self, b: &Aabb, point: DVec3, frame: &[DVec3; 3]) -> Option<Option<Centres>> {
+        let half = (b.max - b.min) * 0.5;
+        let rel = b.min + half - point;
         let d = DVec3::new(frame[0].dot(rel), frame[1].dot(rel), frame[2].dot(rel));
-        let distance = d.length();
-        // The sphere about the box, widened for the rounding of the transform.
-        let r = (b.max - b.min).length() * 0.5 * (1.0 + 1e-9) + 1e-12 * distance;
+        let distance = d.abs().element_sum(); // at least the length: the margins below only grow
+                                              // The sphere about the box, widened for the rounding of the transform.
+        let r = half.length() * (1.0 + 1e-9) + 1e-12 * distance;
         if d.z + r <= 0.0 {
-            return false; // on or below the tangent plane: its triangles are culled one by one anyway
+            return None; // on or below the tangent plane: its triangles are culled one by one anyway
         }
-        if r >= self.tested_radius * distance {
-            return true; // larger than a pixel: its children are tested instead
-        }
+        // The box widened for the rounding of the triangles' corners taken to the point and of
+        // the rays' directions (a few ulps of the coordinates and of the distance); enough for
+        // any box inside it too (nearer the point than its distance and radius added up).
+        let scale = point.abs().max_element() + b.min.abs().max(b.max.abs()).max_element();
+        let pad = 1e-9 * (2.0 * r + distance) + 1e-14 * scale;
+        let half = half + DVec3::splat(pad);
         // The face the centre's direction falls on decides alone where the sphere lies wholly
         // inside its frustum (the frustums do not overlap); else every face is asked.
         let home = self.partition.face_of(d, 0.0);
         if let Some(k) = home {
-            let (covers, inside) = self.sphere_on_face(k, d, r);
-            if covers {
-                return true;
-            }
-            if inside {
-                return false;
+            match self.box_on_face(k, rel, half, pad, d, r) {
+                (Meets::Centres(centres), true) => return Some(Some(centres)),
+                (Meets::Centres(_) | Meets::Maybe, _) => return Some(None),
+                (Meets::No, true) => return None,
+                (Meets::No, false) => {}
             }
         }
-        (0..self.slots.len()).filter(|&k| Some(k) != home).any(|k| self.sphere_on_face(k, d, r).0)
+        let elsewhere = |k: usize| !matches!(self.box_on_face(k, rel, half, pad, d, r).0, Meets::No);
+        (0..self.slots.len()).filter(|&k| Some(k) != home).any(elsewhere).then_some(None)
     }
 
-    /// Whether a sphere of radius `r` about local point `d` may cover a pixel centre of face `k`,
-    /// and whether it lies wholly inside the face's frustum (by the four sides).
+    /// Whether the box of half extents `half` (world, widened by `pad`) about `rel` from the
+    /// point, inside the sphere of radius `r` about its local position `d`, may meet the ray
+    /// through a pixel centre of face `k`, and whether the sphere lies wholly inside the face's
+    /// frustum (by the four sides). Past [`TESTED_CENTRES`] candidate centres, or where the sphere
+    /// reaches the face's eye plane, the box may.
     #[inline]
-    fn sphere_on_face(&self, k: usize, d: DVec3, r: f64) -> (bool, bool) {
+    fn box_on_face(&self, k: usize, rel: DVec3, half: DVec3, pad: f64, d: DVec3, r: f64) -> (Meets, bool) {
         let slot = &self.slots[k];
         let face = &slot.face;
         let m = &face.to_face;
@@ -355,48 +386,103 @@ impl ItemBuffer {
         for (p, n) in slot.planes[..4].iter().zip(&slot.side_norms) {
             let distance = p.dot(f);
             if distance < -r * n {
-                return (false, false); // wholly outside this face's frustum
+                return (Meets::No, false); // wholly outside this face's frustum
             }
             inside &= distance >= r * n;
         }
         let (near, far) = (f.z - r, f.z + r);
         if near <= 0.0 {
-            return (true, inside);
+            return (Meets::Maybe, inside);
         }
         // The projection of the cube about the sphere: each bound from the nearer or farther
         // depth by the sign of its numerator.
+        let (to_near, to_far) = (1.0 / near, 1.0 / far);
         let bounds = |x: f64| {
             let (lo, hi) = (x - r, x + r);
-            (lo / if lo < 0.0 { near } else { far }, hi / if hi > 0.0 { near } else { far })
+            (lo * if lo < 0.0 { to_near } else { to_far }, hi * if hi > 0.0 { to_near } else { to_far })
         };
         let ((s_lo, s_hi), (t_lo, t_hi)) = (bounds(f.x), bounds(f.y));
-        let (pad, inv_pixel) = (1e-7, 1.0 / face.pixel);
+        let (margin, inv_pixel) = (1e-7, 1.0 / face.pixel);
         let range = |lo: f64, hi: f64, start: f64, count: usize| {
-            integer_range((lo - start) * inv_pixel - 0.5 - pad, (hi - start) * inv_pixel - 0.5 + pad, count)
+            integer_range((lo - start) * inv_pixel - 0.5 - margin, (hi - start) * inv_pixel - 0.5 + margin, count)
         };
-        let covers =
-            range(s_lo, s_hi, face.u_min, face.columns).is_some() && range(t_lo, t_hi, face.v_min, face.rows).is_some();
-        (covers, inside)
+        let (Some((i_first, i_last)), Some((j_first, j_last))) =
+            (range(s_lo, s_hi, face.u_min, face.columns), range(t_lo, t_hi, face.v_min, face.rows))
+        else {
+            return (Meets::No, inside);
+        };
+        let columns = i_last - i_first + 1;
+        if columns * (j_last - j_first + 1) > TESTED_CENTRES {
+            return (Meets::Maybe, inside);
+        }
+        // The whole box lies beyond the face's eye plane (near > 0), so a line through the eye
+        // that meets it meets it ahead.
+        let axes = &self.world_axes[k];
+        let mut mask = 0;
+        for (row, &v) in slot.v_centres[j_first..=j_last].iter().enumerate() {
+            let up = v * axes[1] + axes[2];
+            for (column, &u) in slot.u_centres[i_first..=i_last].iter().enumerate() {
+                if line_meets_box(rel, half, u * axes[0] + up) {
+                    mask |= 1 << (row * columns + column);
+                }
+            }
+        }
+        if mask == 0 {
+            return (Meets::No, inside);
+        }
+        (Meets::Centres(Centres { face: k, i_first, j_first, columns, mask, pad }), inside)
+    }
+
+    /// Of the pixel centres `centres` whose rays meet a box about box `b`, those whose rays meet
+    /// `b` (widened by the same margin), from `point`; `None` where none does.
+    #[inline]
+    fn centres_meeting(&self, centres: &Centres, b: &Aabb, point: DVec3) -> Option<Centres> {
+        let half = (b.max - b.min) * 0.5;
+        let rel = b.min + half - point;
+        let half = half + DVec3::splat(centres.pad);
+        let (slot, axes) = (&self.slots[centres.face], &self.world_axes[centres.face]);
+        let mut mask = 0;
+        let mut bits = centres.mask;
+        while bits != 0 {
+            let bit = bits.trailing_zeros();
+            bits &= bits - 1;
+            let (i, j) = (bit as usize % centres.columns, bit as usize / centres.columns);
+            let (u, v) = (slot.u_centres[centres.i_first + i], slot.v_centres[centres.j_first + j]);
+            if line_meets_box(rel, half, u * axes[0] + v * axes[1] + axes[2]) {
+                mask |= 1 << bit;
+            }
+        }
+        (mask != 0).then_some(Centres { mask, ..*centres })
     }
 
     /// Adds each pixel's weight to the triangle whose front side it sees. `weights` has one entry per
     /// pixel in buffer order; pixels of weight 0 are skipped.
     pub fn gather(&self, weights: &[f64], acc: &mut FactorAccumulator) {
-        for (&item, &w) in self.items.iter().zip(weights) {
-            if item & BACK == 0 && w > 0.0 {
-                acc.add(item, w);
+        for range in self.drawn_rows() {
+            for (&item, &w) in self.items[range.clone()].iter().zip(&weights[range]) {
+                if item & FRONT != 0 && w > 0.0 {
+                    acc.add(item & ID, w);
+                }
             }
         }
+    }
+
+    /// The buffer ranges of the drawn pixels' rows, in buffer order (outside them every pixel is
+    /// empty).
+    fn drawn_rows(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.slots.iter().zip(&self.drawn).flat_map(|(slot, drawn)| drawn.rows(slot))
     }
 
     /// Adds each pixel's weight to the side of the triangle it sees: triangle `id`'s front as `id`,
     /// its back as `id + triangles` (`triangles`: the scene's count). Empty pixels are skipped.
     pub fn gather_sided(&self, weights: &[f64], triangles: usize, acc: &mut FactorAccumulator) {
         let back_offset = triangles as u32;
-        for (&item, &w) in self.items.iter().zip(weights) {
-            if item != EMPTY && w > 0.0 {
-                let id = item & !BACK;
-                acc.add(if item & BACK == 0 { id } else { id + back_offset }, w);
+        for range in self.drawn_rows() {
+            for (&item, &w) in self.items[range.clone()].iter().zip(&weights[range]) {
+                if item != EMPTY && w > 0.0 {
+                    let id = item & ID;
+                    acc.add(if item & FRONT != 0 { id } else { id + back_offset }, w);
+                }
             }
         }
     }
@@ -405,7 +491,7 @@ impl ItemBuffer {
     #[cfg(test)]
     pub fn item(&self, pixel: usize) -> Option<(u32, bool)> {
         let item = self.items[pixel];
-        (item != EMPTY).then_some((item & !BACK, item & BACK == 0))
+        (item != EMPTY).then_some((item & ID, item & FRONT != 0))
     }
 
     /// Scan-converts one triangle (local-frame corners) into face `k`. Returns whether the triangle
@@ -471,6 +557,7 @@ impl ItemBuffer {
         };
         let Some((i_first, i_last)) = index_range(s_lo, s_hi, face.u_min, face.columns) else { return inside };
         let Some((j_first, j_last)) = index_range(t_lo, t_hi, face.v_min, face.rows) else { return inside };
+        self.drawn[k].include(i_first, i_last, j_first, j_last);
 
         // Edge functions, oriented positive inside, and the depth plane.
         let det = x[0].dot(x[1].cross(x[2]));
@@ -526,7 +613,7 @@ impl ItemBuffer {
                     let p = base + i;
                     // Equal depths (coincident surfaces) go to the lower triangle index,
                     // whatever the order of drawing.
-                    if z > depth[p] || (z == depth[p] && z > 0.0 && tag & !BACK < items[p] & !BACK) {
+                    if z > depth[p] || (z == depth[p] && z > 0.0 && tag & ID < items[p] & ID) {
                         depth[p] = z;
                         items[p] = tag;
                     }
@@ -535,6 +622,71 @@ impl ItemBuffer {
         }
         inside
     }
+}
+
+/// What a box of the hierarchy may meet on one face.
+enum Meets {
+    /// The ray through no pixel centre.
+    No,
+    /// The rays through these pixel centres, and no other of the face.
+    Centres(Centres),
+    /// Not known: too many candidate centres, or the box reaches the face's eye plane.
+    Maybe,
+}
+
+/// Pixel centres of one face whose rays meet a box of the hierarchy, which are all a box inside it
+/// can meet there: bit `j · columns + i` of `mask` for the centre of column `i_first + i` and row
+/// `j_first + j`. `pad` is the margin by which the boxes are widened for rounding.
+#[derive(Clone, Copy, Debug)]
+struct Centres {
+    face: usize,
+    i_first: usize,
+    j_first: usize,
+    columns: usize,
+    mask: u32,
+    pad: f64,
+}
+
+/// The pixels of a face that may have been drawn: columns `i_first..=i_last` of rows
+/// `j_first..=j_last` (none where first > last).
+#[derive(Clone, Copy, Debug)]
+struct Drawn {
+    i_first: usize,
+    i_last: usize,
+    j_first: usize,
+    j_last: usize,
+}
+
+impl Drawn {
+    const NONE: Drawn = Drawn { i_first: usize::MAX, i_last: 0, j_first: usize::MAX, j_last: 0 };
+
+    /// Widens the rectangle to hold columns `i_first..=i_last` of rows `j_first..=j_last`.
+    #[inline]
+    fn include(&mut self, i_first: usize, i_last: usize, j_first: usize, j_last: usize) {
+        self.i_first = self.i_first.min(i_first);
+        self.i_last = self.i_last.max(i_last);
+        self.j_first = self.j_first.min(j_first);
+        self.j_last = self.j_last.max(j_last);
+    }
+
+    /// The buffer ranges of the rectangle's rows on the face of `slot`, in buffer order.
+    fn rows(self, slot: &FaceSlot) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        let columns = slot.face.columns;
+        let rows = if self.i_first <= self.i_last { self.j_first..self.j_last + 1 } else { 0..0 };
+        rows.map(move |j| slot.offset + j * columns + self.i_first..slot.offset + j * columns + self.i_last + 1)
+    }
+}
+
+/// Whether the line through the origin along `dir` meets the box of half extents `half` about
+/// `centre` (closed): the separating axes of a line and a box are the line's direction crossed
+/// with the box's three axes, and along each the box's centre must lie within its half width.
+#[inline]
+fn line_meets_box(centre: DVec3, half: DVec3, dir: DVec3) -> bool {
+    let m = centre.cross(dir);
+    let a = dir.abs();
+    m.x.abs() <= half.y * a.z + half.z * a.y
+        && m.y.abs() <= half.x * a.z + half.z * a.x
+        && m.z.abs() <= half.x * a.y + half.y * a.x
 }
 
 /// The indices k in [0, count) with `first` ≤ k ≤ `last` (real bounds, NaN giving none), without
@@ -767,6 +919,51 @@ mod tests {
         }
         // The culling is real: far from the clutter most of the sphere is skipped.
         assert!(culled_away > s.len(), "{culled_away} triangles culled in all");
+    }
+
+    #[test]
+    fn culling_by_pixel_centres_changes_nothing_on_a_fine_sphere() {
+        // A sphere of 20,480 triangles mostly smaller than a pixel, seen from points all round it
+        // (its image on one face, across the edge of two, on a side face), near the origin, a few
+        // hundred metres off and in projected coordinates far from it: the culling by the boxes
+        // that the pixel centres' rays meet leaves the buffers as drawing every triangle does, and
+        // skips most triangles. (Far off the hierarchy's f32 boxes are coarser than the sphere,
+        // so nothing is culled there; the buffers must still agree.)
+        let fine = crate::primitives::geodesic_sphere(0.05, 32).unwrap();
+        let solids = [
+            (super::super::hemicube::hemicube_faces(128), Partition::Hemicube(super::super::hemicube::hemicube_axes())),
+            (
+                super::super::tetrahedron::tetrahedron_faces(96),
+                Partition::CubeCorner(super::super::tetrahedron::cube_axes()),
+            ),
+        ];
+        for (origin, culls) in
+            [(DVec3::ZERO, true), (DVec3::new(350.0, -220.0, 40.0), true), (DVec3::new(4.5e5, 5.2e6, 120.0), false)]
+        {
+            let mut sphere = fine.clone();
+            sphere.vertices.iter_mut().for_each(|v| *v += origin);
+            let s = scene(&[&sphere]);
+            for (faces, partition) in solids.clone() {
+                let mut culled = ItemBuffer::new(faces.clone(), partition);
+                let mut every = ItemBuffer::new(faces, partition);
+                let (mut drawn, mut renders) = (0, 0);
+                for radius in [0.0, 0.4, 1.0, 2.5] {
+                    for k in 0..6 {
+                        let azimuth = k as f64 * std::f64::consts::PI / 3.0 + 0.1;
+                        let point = origin + DVec3::new(radius * azimuth.cos(), radius * azimuth.sin(), -1.0);
+                        let (t, b) = orthonormal_basis(DVec3::Z);
+                        culled.unculled = 0; // culled whether it pays or not
+                        culled.render(&s, point, [t, b, DVec3::Z]);
+                        every.render_every_triangle(&s, point, [t, b, DVec3::Z]);
+                        assert_eq!(covered(&culled), covered(&every), "from {point}");
+                        drawn += culled.seen.len();
+                        renders += 1;
+                    }
+                }
+                assert!(covered(&every).iter().any(|i| i.is_some()));
+                assert!(!culls || drawn < renders * s.len() / 20, "{drawn} triangles drawn in {renders} renders");
+            }
+        }
     }
 
     #[test]
