@@ -599,24 +599,29 @@ impl ItemBuffer {
                 };
                 (i_lo, i_hi) = (lo.max(i_first), hi.min(i_last));
             }
-            let depth_row = inv_depth.y * t + inv_depth.z;
-            let base = offset + j * columns;
-            for (i, &s) in u_centres.iter().enumerate().take(i_hi + 1).skip(i_lo) {
+            // Each edge's test is monotone along the row (the rounded a·s + c is, for any sign
+            // of a), so the covered centres of a row run without a gap: found from both ends, the
+            // run's inside needs no edge test.
+            let covered = |s: f64| {
                 let e0 = edges[0].x * s + row[0];
                 let e1 = edges[1].x * s + row[1];
                 let e2 = edges[2].x * s + row[2];
-                let covered = (e0 > 0.0 || (e0 == 0.0 && top_left[0]))
+                (e0 > 0.0 || (e0 == 0.0 && top_left[0]))
                     && (e1 > 0.0 || (e1 == 0.0 && top_left[1]))
-                    && (e2 > 0.0 || (e2 == 0.0 && top_left[2]));
-                if covered {
-                    let z = inv_depth.x * s + depth_row;
-                    let p = base + i;
-                    // Equal depths (coincident surfaces) go to the lower triangle index,
-                    // whatever the order of drawing.
-                    if z > depth[p] || (z == depth[p] && z > 0.0 && tag & ID < items[p] & ID) {
-                        depth[p] = z;
-                        items[p] = tag;
-                    }
+                    && (e2 > 0.0 || (e2 == 0.0 && top_left[2]))
+            };
+            let Some(first) = (i_lo..=i_hi).find(|&i| covered(u_centres[i])) else { continue };
+            let last = (first..=i_hi).rev().find(|&i| covered(u_centres[i])).unwrap_or(first);
+            let depth_row = inv_depth.y * t + inv_depth.z;
+            let base = offset + j * columns;
+            for (i, &s) in u_centres.iter().enumerate().take(last + 1).skip(first) {
+                let z = inv_depth.x * s + depth_row;
+                let p = base + i;
+                // Equal depths (coincident surfaces) go to the lower triangle index, whatever
+                // the order of drawing.
+                if z > depth[p] || (z == depth[p] && z > 0.0 && tag & ID < items[p] & ID) {
+                    depth[p] = z;
+                    items[p] = tag;
                 }
             }
         }
