@@ -149,6 +149,10 @@ const TESTED_LEAF: usize = 4;
 const TESTED_CENTRES: usize = 16;
 const _: () = assert!(TESTED_CENTRES <= u32::BITS as usize, "the centres met are kept as bits of a u32");
 
+/// Pixels by which the rows and columns scanned for a triangle reach past the bounds of its
+/// projection (the edge tests decide within them).
+const SCAN_MARGIN: f64 = 1e-7;
+
 /// Bit of the near plane in an outcode.
 const NEAR_BIT: u32 = 1 << 5;
 
@@ -172,6 +176,8 @@ pub(crate) struct ItemBuffer {
     /// Per face, the world directions of its axes u, v, w in the render under way: the ray through
     /// pixel centre (u, v) runs along u·axes[0] + v·axes[1] + axes[2].
     world_axes: Vec<[DVec3; 3]>,
+    /// The largest pixel edge of the faces (face units).
+    largest_pixel: f64,
 }
 
 impl ItemBuffer {
@@ -214,6 +220,7 @@ impl ItemBuffer {
             })
             .collect();
         let faces = slots.len();
+        let largest_pixel = slots.iter().map(|s| s.face.pixel).fold(0.0, f64::max);
         ItemBuffer {
             slots,
             partition,
@@ -223,6 +230,7 @@ impl ItemBuffer {
             unculled: 0,
             drawn: vec![Drawn::NONE; faces],
             world_axes: Vec::new(),
+            largest_pixel,
         }
     }
 
@@ -297,7 +305,7 @@ impl ItemBuffer {
                 self.items[range].fill(EMPTY);
             }
         }
-        debug_assert!(scene.len() <= ID as usize, "triangle ids share their top bits with the facing flags");
+        debug_assert!(scene.len() <= ID as usize + 1, "triangle ids share their top bits with the facing flags");
         let point_scale = point.abs().max_element();
         for (id, tri) in triangles {
             let id = id as usize;
@@ -344,17 +352,23 @@ impl ItemBuffer {
         let half = (b.max - b.min) * 0.5;
         let rel = b.min + half - point;
         let d = DVec3::new(frame[0].dot(rel), frame[1].dot(rel), frame[2].dot(rel));
-        let distance = d.abs().element_sum(); // at least the length: the margins below only grow
-                                              // The sphere about the box, widened for the rounding of the transform.
+        // At least the length: the margins below only grow.
+        let distance = d.abs().element_sum();
+        // The sphere about the box, widened for the rounding of the transform.
         let r = half.length() * (1.0 + 1e-9) + 1e-12 * distance;
         if d.z + r <= 0.0 {
             return None; // on or below the tangent plane: its triangles are culled one by one anyway
         }
-        // The box widened for the rounding of the triangles' corners taken to the point and of
-        // the rays' directions (a few ulps of the coordinates and of the distance); enough for
-        // any box inside it too (nearer the point than its distance and radius added up).
+        // The box widened by what a drawn triangle's computed coverage may reach beyond it: the
+        // rows and columns scanned reach SCAN_MARGIN pixels past the triangle's projection (at
+        // most twice that many pixel edges times the depth in the world); the edge tests of a
+        // triangle seen under an angle θ err by about ε/θ, at most √ε ≈ 1.5e-8 of the distance
+        // (where θ ≈ √ε; a smaller triangle's coverage stays within the scanned rows and
+        // columns); and the corners taken to the point and the rays' directions round by a few
+        // ulps of the coordinates. Enough for any box inside it too (nearer the point than its
+        // distance and radius added up).
         let scale = point.abs().max_element() + b.min.abs().max(b.max.abs()).max_element();
-        let pad = 1e-9 * (2.0 * r + distance) + 1e-14 * scale;
+        let pad = 1e-7 * (2.0 * r + distance) + 2.0 * SCAN_MARGIN * self.largest_pixel * (distance + r) + 1e-14 * scale;
         let half = half + DVec3::splat(pad);
         // The face the centre's direction falls on decides alone where the sphere lies wholly
         // inside its frustum (the frustums do not overlap); else every face is asked.
@@ -402,9 +416,14 @@ impl ItemBuffer {
             (lo * if lo < 0.0 { to_near } else { to_far }, hi * if hi > 0.0 { to_near } else { to_far })
         };
         let ((s_lo, s_hi), (t_lo, t_hi)) = (bounds(f.x), bounds(f.y));
-        let (margin, inv_pixel) = (1e-7, 1.0 / face.pixel);
+        // The rows and columns the rasteriser would scan for a triangle inside.
+        let inv_pixel = 1.0 / face.pixel;
         let range = |lo: f64, hi: f64, start: f64, count: usize| {
-            integer_range((lo - start) * inv_pixel - 0.5 - margin, (hi - start) * inv_pixel - 0.5 + margin, count)
+            integer_range(
+                (lo - start) * inv_pixel - 0.5 - SCAN_MARGIN,
+                (hi - start) * inv_pixel - 0.5 + SCAN_MARGIN,
+                count,
+            )
         };
         let (Some((i_first, i_last)), Some((j_first, j_last))) =
             (range(s_lo, s_hi, face.u_min, face.columns), range(t_lo, t_hi, face.v_min, face.rows))
@@ -448,7 +467,8 @@ impl ItemBuffer {
             bits &= bits - 1;
             let (i, j) = (bit as usize % centres.columns, bit as usize / centres.columns);
             let (u, v) = (slot.u_centres[centres.i_first + i], slot.v_centres[centres.j_first + j]);
-            if line_meets_box(rel, half, u * axes[0] + v * axes[1] + axes[2]) {
+            let up = v * axes[1] + axes[2];
+            if line_meets_box(rel, half, u * axes[0] + up) {
                 mask |= 1 << bit;
             }
         }
@@ -550,10 +570,13 @@ impl ItemBuffer {
         }
 
         // Rows and columns whose centres may be covered (padded by a hair: the edge tests decide).
-        let pad = 1e-7;
         let inv_pixel = 1.0 / face.pixel;
         let index_range = |lo: f64, hi: f64, start: f64, count: usize| {
-            integer_range((lo - start) * inv_pixel - 0.5 - pad, (hi - start) * inv_pixel - 0.5 + pad, count)
+            integer_range(
+                (lo - start) * inv_pixel - 0.5 - SCAN_MARGIN,
+                (hi - start) * inv_pixel - 0.5 + SCAN_MARGIN,
+                count,
+            )
         };
         let Some((i_first, i_last)) = index_range(s_lo, s_hi, face.u_min, face.columns) else { return inside };
         let Some((j_first, j_last)) = index_range(t_lo, t_hi, face.v_min, face.rows) else { return inside };
