@@ -76,6 +76,29 @@ struct FaceSlot {
     local_planes: [DVec3; 6],
     /// Lengths of the four side planes' normals of `planes`.
     side_norms: [f64; 4],
+    /// 1 / the pixel edge.
+    inv_pixel: f64,
+}
+
+impl FaceSlot {
+    /// The columns whose centres a triangle projecting onto u in [lo, hi] may cover: those the
+    /// rasteriser scans, SCAN_MARGIN pixels past the bounds.
+    #[inline]
+    fn columns_scanned(&self, lo: f64, hi: f64) -> Option<(usize, usize)> {
+        self.scanned(lo, hi, self.face.u_min, self.face.columns)
+    }
+
+    /// [`FaceSlot::columns_scanned`] for the rows and v in [lo, hi].
+    #[inline]
+    fn rows_scanned(&self, lo: f64, hi: f64) -> Option<(usize, usize)> {
+        self.scanned(lo, hi, self.face.v_min, self.face.rows)
+    }
+
+    #[inline]
+    fn scanned(&self, lo: f64, hi: f64, start: f64, count: usize) -> Option<(usize, usize)> {
+        let inv_pixel = self.inv_pixel;
+        integer_range((lo - start) * inv_pixel - 0.5 - SCAN_MARGIN, (hi - start) * inv_pixel - 0.5 + SCAN_MARGIN, count)
+    }
 }
 
 /// How the faces share the directions above the tangent plane, when the solid is known: lets a
@@ -209,6 +232,7 @@ impl ItemBuffer {
                 let slot = FaceSlot {
                     local_planes,
                     side_norms: [0, 1, 2, 3].map(|k| planes[k].length()),
+                    inv_pixel: 1.0 / face.pixel,
                     u_centres: (0..face.columns).map(|i| face.u_centre(i)).collect(),
                     v_centres: (0..face.rows).map(|j| face.v_centre(j)).collect(),
                     planes,
@@ -417,16 +441,8 @@ impl ItemBuffer {
         };
         let ((s_lo, s_hi), (t_lo, t_hi)) = (bounds(f.x), bounds(f.y));
         // The rows and columns the rasteriser would scan for a triangle inside.
-        let inv_pixel = 1.0 / face.pixel;
-        let range = |lo: f64, hi: f64, start: f64, count: usize| {
-            integer_range(
-                (lo - start) * inv_pixel - 0.5 - SCAN_MARGIN,
-                (hi - start) * inv_pixel - 0.5 + SCAN_MARGIN,
-                count,
-            )
-        };
         let (Some((i_first, i_last)), Some((j_first, j_last))) =
-            (range(s_lo, s_hi, face.u_min, face.columns), range(t_lo, t_hi, face.v_min, face.rows))
+            (slot.columns_scanned(s_lo, s_hi), slot.rows_scanned(t_lo, t_hi))
         else {
             return (Meets::No, inside);
         };
@@ -570,16 +586,8 @@ impl ItemBuffer {
         }
 
         // Rows and columns whose centres may be covered (padded by a hair: the edge tests decide).
-        let inv_pixel = 1.0 / face.pixel;
-        let index_range = |lo: f64, hi: f64, start: f64, count: usize| {
-            integer_range(
-                (lo - start) * inv_pixel - 0.5 - SCAN_MARGIN,
-                (hi - start) * inv_pixel - 0.5 + SCAN_MARGIN,
-                count,
-            )
-        };
-        let Some((i_first, i_last)) = index_range(s_lo, s_hi, face.u_min, face.columns) else { return inside };
-        let Some((j_first, j_last)) = index_range(t_lo, t_hi, face.v_min, face.rows) else { return inside };
+        let Some((i_first, i_last)) = slot.columns_scanned(s_lo, s_hi) else { return inside };
+        let Some((j_first, j_last)) = slot.rows_scanned(t_lo, t_hi) else { return inside };
         self.drawn[k].include(i_first, i_last, j_first, j_last);
 
         // Edge functions, oriented positive inside, and the depth plane.
@@ -617,7 +625,7 @@ impl ItemBuffer {
                     }
                 }
                 // One pixel of slack on each side (the bounds are rounded); the exact tests decide.
-                let Some((lo, hi)) = index_range(lo - face.pixel, hi + face.pixel, face.u_min, face.columns) else {
+                let Some((lo, hi)) = slot.columns_scanned(lo - face.pixel, hi + face.pixel) else {
                     continue;
                 };
                 (i_lo, i_hi) = (lo.max(i_first), hi.min(i_last));
