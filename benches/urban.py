@@ -2,6 +2,7 @@
 
     python3 benches/urban.py [--buildings 6] [--cell 2.0] [--tolerance 1e-4] [--threshold 1e-6]
                              [--out benches/urban-out] [--lampyr target/release/lampyr] [--dome]
+                             [--offset EAST NORTH]
 
 The block: `--buildings` × `--buildings` box buildings with 20 m × 20 m footprints, streets 12 m
 wide between them and round the block, heights drawn from 9 m to 45 m in whole storeys of 3 m
@@ -9,7 +10,8 @@ wide between them and round the block, heights drawn from 9 m to 45 m in whole s
 divide 20 m and 12 m; the top row of a wall is shorter where the height is not whole cells),
 facing outward (walls and roofs) and up (the ground between the buildings; none under them).
 The defaults give 28,324 patches. Written as OBJ quadrilaterals (one patch a face), objects
-`ground` and `building_K`.
+`ground` and `building_K`. `--offset EAST NORTH` moves the block by that many metres along x and y,
+as a city model in projected coordinates gives it (e.g. `--offset 450000 5200000`, UTM).
 
 The open block's sky view factor of a patch is 1 − Σ_j F_ij, so rows alone cannot check the sum.
 With `--dome`, a closed check: a hemisphere of quadrilaterals facing inward over the block, twice
@@ -80,11 +82,11 @@ class Obj:
     def faces(self) -> int:
         return sum(len(f) for _, f in self.objects)
 
-    def write(self, path: Path):
+    def write(self, path: Path, offset=(0.0, 0.0)):
         with open(path, "w") as f:
             f.write("# lampyr urban block (benches/urban.py)\n")
-            for p in self.vertices:
-                f.write("v %.9g %.9g %.9g\n" % p)
+            for x, y, z in self.vertices:
+                f.write("v %.15g %.15g %.15g\n" % (x + offset[0], y + offset[1], z))
             for name, faces in self.objects:
                 f.write(f"o {name}\n")
                 for q in faces:
@@ -182,12 +184,14 @@ def main():
     parser.add_argument("--out", type=Path, default=root / "benches/urban-out")
     parser.add_argument("--lampyr", type=Path, default=root / "target/release/lampyr")
     parser.add_argument("--dome", action="store_true")
+    parser.add_argument("--offset", type=float, nargs=2, default=(0.0, 0.0), metavar=("EAST", "NORTH"),
+                        help="move the block by this many metres along x and y (projected coordinates)")
     parser.add_argument("--write-only", action="store_true", help="write the OBJ and stop")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     obj, side = urban_block(args.buildings, args.cell, args.dome)
     mesh = args.out / ("urban-dome.obj" if args.dome else "urban.obj")
-    obj.write(mesh)
+    obj.write(mesh, args.offset)
     counts = {name: len(f) for name, f in obj.objects}
     scene_patches = sum(n for name, n in counts.items() if name not in ("sky", "outer_ground"))
     print(f"{mesh}: {obj.faces()} faces ({scene_patches} of the block), block {side:g} m", file=sys.stderr)

@@ -45,8 +45,9 @@ struct Context<'a> {
     options: BuildOptions,
 }
 
-/// Builds the flattened nodes and the leaf order (for each slot, the input triangle index).
-pub(super) fn build(triangles: &[[DVec3; 3]], options: BuildOptions) -> (Vec<Node>, Vec<u32>) {
+/// Builds the flattened nodes, their boxes measured from `anchor` (see [`anchor`]), and the leaf
+/// order (for each slot, the input triangle index).
+pub(super) fn build(triangles: &[[DVec3; 3]], anchor: DVec3, options: BuildOptions) -> (Vec<Node>, Vec<u32>) {
     let options = BuildOptions { max_leaf_size: options.max_leaf_size.clamp(1, MAX_LEAF_SIZE), ..options };
     assert!(
         triangles.len() <= MAX_TRIANGLES,
@@ -70,7 +71,7 @@ pub(super) fn build(triangles: &[[DVec3; 3]], options: BuildOptions) -> (Vec<Nod
     let tree = build_range(&context, &mut indices, 0, 0);
 
     let mut nodes = Vec::new();
-    collapse(&tree, &mut nodes);
+    collapse(&tree, anchor, &mut nodes);
     // The traversal names a child by node index × WIDTH + slot in 32 bits.
     assert!(nodes.len() <= (u32::MAX as usize + 1) / super::WIDTH, "BVH of {} nodes is too large", nodes.len());
     (nodes, indices)
@@ -267,7 +268,7 @@ impl Tree {
 /// returns its index. The node's children are found by opening, while fewer than [`WIDTH`], the
 /// interior child of largest surface area into its two children, up to [`WIDTH`] (a leaf becomes a node of one
 /// leaf child: only for the root).
-fn collapse(tree: &Tree, nodes: &mut Vec<Node>) -> u32 {
+fn collapse(tree: &Tree, anchor: DVec3, nodes: &mut Vec<Node>) -> u32 {
     let index = nodes.len();
     nodes.push(Node::EMPTY);
     let mut children: Vec<&Tree> = match tree {
@@ -287,15 +288,58 @@ fn collapse(tree: &Tree, nodes: &mut Vec<Node>) -> u32 {
     }
     for (slot, child) in children.into_iter().enumerate() {
         let bounds = child.bounds();
-        let (min, max) = (bounds.min.to_array(), bounds.max.to_array());
+        let (min, max, from) = (bounds.min.to_array(), bounds.max.to_array(), anchor.to_array());
         for axis in 0..3 {
-            nodes[index].bounds[axis][slot] = f32_round_down(min[axis]);
-            nodes[index].bounds[axis + 3][slot] = f32_round_up(max[axis]);
+            let (low, high) = relative_bounds(min[axis], max[axis], from[axis]);
+            nodes[index].bounds[axis][slot] = low;
+            nodes[index].bounds[axis + 3][slot] = high;
         }
         nodes[index].child[slot] = match child {
             Tree::Leaf { first, count, .. } => leaf_ref(*first as usize, *count as usize),
-            Tree::Interior { .. } => collapse(child, nodes),
+            Tree::Interior { .. } => collapse(child, anchor, nodes),
         };
     }
     index as u32
+}
+
+/// A scene is measured from its centre along an axis (see [`anchor`]) where that centre lies
+/// farther from the origin than this many times the scene's extent along it.
+const ANCHOR_RATIO: f64 = 16.0;
+
+/// The point the node boxes are measured from: along each axis the centre of the triangles'
+/// bounds where that lies more than [`ANCHOR_RATIO`] extents from the origin, else 0. Boxes are
+/// kept in `f32`, whose steps are 6e-8 of the coordinate: measured from the origin, a block of
+/// buildings in projected coordinates (5.2e6 m north) would get boxes no finer than half a metre;
+/// measured from its centre, a few micrometres. Scenes around the origin keep boxes in absolute
+/// coordinates, exactly as rounded from them.
+pub(super) fn anchor(triangles: &[[DVec3; 3]]) -> DVec3 {
+    if triangles.is_empty() {
+        return DVec3::ZERO;
+    }
+    let bounds = Aabb::from_points(triangles.iter().flatten().copied());
+    // Halves first: no overflow for finite corners.
+    let centre = bounds.min * 0.5 + bounds.max * 0.5;
+    let extent = bounds.max - bounds.min;
+    DVec3::select(centre.abs().cmpgt(extent * ANCHOR_RATIO), centre, DVec3::ZERO)
+}
+
+/// The `f32` interval stored for the bounds [min, max] along an axis measured from `anchor`: it
+/// contains [min − anchor, max − anchor] exactly. The differences are rounded once in `f64`;
+/// stepping them one `f64` step outward before rounding outward to `f32` covers that (the exact
+/// difference is within half a step of the rounded one). With no anchor they are exact.
+pub(super) fn relative_bounds(min: f64, max: f64, anchor: f64) -> (f32, f32) {
+    if anchor == 0.0 {
+        return (f32_round_down(min), f32_round_up(max));
+    }
+    (f32_round_down((min - anchor).next_down()), f32_round_up((max - anchor).next_up()))
+}
+
+/// The `f64` interval that contains the stored `f32` interval [low, high] measured from `anchor`
+/// ([`relative_bounds`] undone, outward).
+#[inline]
+pub(crate) fn absolute_bounds(low: f32, high: f32, anchor: f64) -> (f64, f64) {
+    if anchor == 0.0 {
+        return (low as f64, high as f64);
+    }
+    ((low as f64 + anchor).next_down(), (high as f64 + anchor).next_up())
 }

@@ -9,7 +9,8 @@
 //! - [`validation`]: the hierarchy's invariants.
 //!
 //! The binary tree is collapsed into a wide one (up to four children a node, 32 bytes per
-//! child, boxes in `f32` rounded outward so that each contains the `f64` geometry it bounds).
+//! child, boxes in `f32` rounded outward so that each contains the `f64` geometry it bounds,
+//! measured from an anchor at the scene's centre where the scene lies far from the origin).
 //! Triangles are kept in `f64`, in leaf order, and intersected in `f64`; where every coordinate is
 //! exactly an `f32`, an `f32` copy is read instead (the same numbers in half the memory).
 
@@ -146,18 +147,20 @@ impl Node {
     pub(crate) fn slot(&self, i: usize) -> Slot {
         decode_ref(self.child[i])
     }
-    /// The box of slot `i` widened (exactly) to `f64`, m.
+    /// The box of slot `i` in absolute coordinates, m, for boxes measured from `anchor` (the
+    /// hierarchy's [`Bvh::anchor`]): the stored box exactly where the anchor is zero, else the
+    /// smallest `f64` box around it.
     #[inline]
-    pub(crate) fn slot_aabb(&self, i: usize) -> Aabb {
+    pub(crate) fn slot_aabb(&self, i: usize, anchor: DVec3) -> Aabb {
         let b = &self.bounds;
-        Aabb {
-            min: DVec3::new(b[0][i] as f64, b[1][i] as f64, b[2][i] as f64),
-            max: DVec3::new(b[3][i] as f64, b[4][i] as f64, b[5][i] as f64),
-        }
+        let a = anchor.to_array();
+        let axis = |k: usize| build::absolute_bounds(b[k][i], b[k + 3][i], a[k]);
+        let (x, y, z) = (axis(0), axis(1), axis(2));
+        Aabb { min: DVec3::new(x.0, y.0, z.0), max: DVec3::new(x.1, y.1, z.1) }
     }
-    /// The union of the used slots' boxes, m.
-    pub(crate) fn aabb(&self) -> Aabb {
-        (0..WIDTH).filter(|&i| self.is_used(i)).fold(Aabb::EMPTY, |b, i| b.union(self.slot_aabb(i)))
+    /// The union of the used slots' boxes, m, for boxes measured from `anchor`.
+    pub(crate) fn aabb(&self, anchor: DVec3) -> Aabb {
+        (0..WIDTH).filter(|&i| self.is_used(i)).fold(Aabb::EMPTY, |b, i| b.union(self.slot_aabb(i, anchor)))
     }
 }
 
@@ -179,6 +182,8 @@ pub struct Bvh {
     pub(crate) compact: Vec<[f32; 9]>,
     /// Entries the traversal stack needs (from the depth of the wide tree).
     stack_size: usize,
+    /// The point the node boxes are measured from, m (see [`Bvh::anchor`]).
+    anchor: DVec3,
 }
 
 impl Bvh {
@@ -194,7 +199,8 @@ impl Bvh {
     /// With more than [`MAX_TRIANGLES`] (2²⁸, about 268 million) triangles, whose corners alone
     /// would take 18 GiB.
     pub fn build_with(triangles: &[[DVec3; 3]], options: BuildOptions) -> Bvh {
-        let (nodes, indices) = build::build(triangles, options);
+        let anchor = build::anchor(triangles);
+        let (nodes, indices) = build::build(triangles, anchor, options);
         let ordered: Vec<[DVec3; 3]> = indices.iter().map(|&i| triangles[i as usize]).collect();
         let stack_size = traverse::stack_size(node_depth(&nodes));
         let exact = |x: f64| x as f32 as f64 == x;
@@ -204,7 +210,7 @@ impl Bvh {
             } else {
                 Vec::new()
             };
-        Bvh { nodes, triangles: ordered, indices, compact, stack_size }
+        Bvh { nodes, triangles: ordered, indices, compact, stack_size, anchor }
     }
 
     /// Number of triangles.
@@ -231,10 +237,23 @@ impl Bvh {
     pub fn node_count(&self) -> usize {
         self.nodes.len()
     }
-    /// Bounds of all triangles, m (the root box: rounded outward to `f32`, so it may exceed the
-    /// corners by one `f32` step); [`Aabb::EMPTY`] when there are none.
+    /// Bounds of all triangles, m (the root box: rounded outward to `f32` from the
+    /// [`Bvh::anchor`], so it may exceed the corners by one `f32` step of a coordinate measured
+    /// from there); [`Aabb::EMPTY`] when there are none.
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, Node::aabb)
+        self.nodes.first().map_or(Aabb::EMPTY, |root| root.aabb(self.anchor))
+    }
+    /// The point the node boxes are measured from, m: along each axis the centre of the scene
+    /// where the scene lies far from the origin compared with its size (projected coordinates),
+    /// else 0. The boxes are kept in `f32` relative to it, so that they stay tight wherever the
+    /// scene lies; triangles and hits stay in absolute `f64` coordinates.
+    pub fn anchor(&self) -> DVec3 {
+        self.anchor
+    }
+    /// The box of slot `i` of `node`, m.
+    #[inline]
+    pub(crate) fn slot_aabb(&self, node: &Node, i: usize) -> Aabb {
+        node.slot_aabb(i, self.anchor)
     }
     /// The closest hit with t in (0, t_max]; `None` when nothing is hit. Rays that meet a shared
     /// edge or vertex of a closed mesh hit exactly one of its triangles there.

@@ -460,3 +460,63 @@ fn compact_single_precision_copy_gives_the_same_answers() {
         assert_eq!(compact.any_hit(&ray, t_max), wide.any_hit(&ray, t_max));
     }
 }
+
+#[test]
+fn far_from_the_origin_boxes_stay_tight_and_hits_stay_exact() {
+    // A fine sphere and a gridded box in projected coordinates (UTM-like: 450 km east, 5,200 km
+    // north): the boxes are measured from the scene's centre, so that a leaf's box exceeds its
+    // triangles by micrometres, not by the half metre of an f32 step at 5.2e6 m; every query
+    // agrees with brute force, and a small query box prunes as it does near the origin.
+    let offset = DVec3::new(4.5e5, 5.2e6, 120.0);
+    let mut rng = Rng::new(12);
+    for mut mesh in
+        [geodesic_sphere(1.0, 16).unwrap(), box_mesh(DVec3::new(3.0, 2.0, 1.0), [12, 8, 4], Facing::Inward).unwrap()]
+    {
+        let near_origin = Bvh::build(&mesh.triangle_corners());
+        assert_eq!(near_origin.anchor(), DVec3::ZERO);
+        mesh.vertices.iter_mut().for_each(|v| *v += offset);
+        let tris = mesh.triangle_corners();
+        let bvh = Bvh::build(&tris);
+        bvh.validate().unwrap();
+        let bounds = mesh.bounds();
+        assert!((bvh.anchor() - bounds.center()).abs().max_element() < 1e-9, "{}", bvh.anchor());
+        assert!(bvh.bounds().min.cmple(bounds.min).all() && bounds.max.cmple(bvh.bounds().max).all());
+        assert!((bvh.bounds().extent() - bounds.extent()).abs().max_element() < 1e-5, "{:?}", bvh.bounds());
+
+        // Each leaf's box against its triangles' own bounds.
+        let last = std::cell::Cell::new(Aabb::EMPTY);
+        let mut worst: f64 = 0.0;
+        bvh.visit_leaves(
+            (),
+            |b, _, _| {
+                last.set(*b);
+                Some(())
+            },
+            |range| {
+                let own = Aabb::from_points(range.flat_map(|slot| *bvh.leaf_triangle(slot).1));
+                let b = last.get();
+                assert!(b.min.cmple(own.min).all() && own.max.cmple(b.max).all(), "{b:?} {own:?}");
+                worst = worst.max((b.min - own.min).abs().max((b.max - own.max).abs()).max_element());
+            },
+        );
+        assert!(worst < 1e-5, "{}: a leaf box exceeds its triangles by {worst} m", mesh.name);
+
+        let mut rays = random_rays(&mut rng, &bounds, 1500);
+        // Rays aimed at the surface from inside and outside: many hits.
+        for _ in 0..500 {
+            let origin = rng.in_box(&bounds);
+            let target = tris[rng.next_u64() as usize % tris.len()][0];
+            rays.push((Ray { origin, dir: target - origin }, f64::INFINITY));
+        }
+        assert!(agree_with_brute_force(&tris, &rays) > 400, "{}", mesh.name);
+
+        let corner = bounds.min;
+        let query = Aabb { min: corner, max: corner + bounds.extent() * 0.05 };
+        let mut count = 0;
+        bvh.visit_overlapping(|b| b.overlaps(&query), |_| count += 1);
+        let mut near = 0;
+        let query0 = Aabb { min: query.min - offset, max: query.max - offset };
+        near_origin.visit_overlapping(|b| b.overlaps(&query0), |_| near += 1);
+        assert!(count <= near + near / 4 && count < tris.len() / 10, "{}: {count} against {near}", mesh.name);
+    }
+}

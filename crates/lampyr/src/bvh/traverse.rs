@@ -40,8 +40,11 @@ pub(crate) struct SlabRay {
 }
 
 impl SlabRay {
-    pub(crate) fn new(ray: &Ray) -> SlabRay {
-        let o = ray.origin.to_array();
+    /// The ray prepared for the boxes of a hierarchy measured from `anchor` ([`Bvh::anchor`]):
+    /// its origin is measured from there too, rounded once in `f64`, which the `f32` brackets
+    /// (at least half an `f32` step beyond) cover.
+    pub(crate) fn new(ray: &Ray, anchor: DVec3) -> SlabRay {
+        let o = (ray.origin - anchor).to_array();
         let d32 = ray.dir.to_array().map(|x| x as f32);
         SlabRay {
             above: o.map(|x| Vec4::splat(f32_above(x))),
@@ -306,7 +309,7 @@ struct Traversal<Q, S> {
 impl<Q: LeafQuery, S: Stack> Traversal<Q, S> {
     fn new(bvh: &Bvh, ray: &Ray, t_max: f64, query: Q, stack: S) -> Self {
         let done = bvh.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0;
-        let slab = SlabRay::new(ray);
+        let slab = SlabRay::new(ray, bvh.anchor);
         Traversal { query, slab, limit: t_max, limit32: f32_limit(t_max), stack, depth: 0, current: 0, done }
     }
 
@@ -382,7 +385,7 @@ impl<Q: LeafQuery, S: Stack> Traversal<Q, S> {
     /// Starts over with another ray and query, keeping the stack's storage.
     fn restart(&mut self, bvh: &Bvh, ray: &Ray, t_max: f64, query: Q) {
         self.query = query;
-        self.slab = SlabRay::new(ray);
+        self.slab = SlabRay::new(ray, bvh.anchor);
         self.limit = t_max;
         self.limit32 = f32_limit(t_max);
         self.depth = 0;
@@ -504,7 +507,7 @@ pub(super) fn visit_leaves<C: Copy>(
         for slot in (0..WIDTH).rev().filter(|&i| node.is_used(i)) {
             let child = node.slot(slot);
             let leaf = if let Slot::Leaf { count, .. } = child { count } else { 0 };
-            let Some(told) = test(&node.slot_aabb(slot), leaf, &found) else {
+            let Some(told) = test(&bvh.slot_aabb(node, slot), leaf, &found) else {
                 continue;
             };
             match child {
@@ -522,8 +525,8 @@ pub(super) fn visit_leaves<C: Copy>(
 /// An upper bound of `dir · x` over the box of slot `i` of `node` that the computed `dir · v`
 /// of any corner v inside cannot exceed, rounding included.
 #[inline]
-fn box_max_dot(node: &Node, i: usize, dir: DVec3) -> f64 {
-    let b = node.slot_aabb(i);
+fn box_max_dot(bvh: &Bvh, node: &Node, i: usize, dir: DVec3) -> f64 {
+    let b = bvh.slot_aabb(node, i);
     let d = dir.to_array();
     let (lo, hi) = (b.min.to_array(), b.max.to_array());
     let mut bound = 0.0;
@@ -566,7 +569,7 @@ pub(super) fn max_dot(bvh: &Bvh, dir: DVec3) -> f64 {
         let mut slots = [(0.0, 0usize); WIDTH];
         let mut used = 0;
         for i in (0..WIDTH).filter(|&i| node.is_used(i)) {
-            slots[used] = (box_max_dot(node, i, dir), i);
+            slots[used] = (box_max_dot(bvh, node, i, dir), i);
             used += 1;
         }
         slots[..used].sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -655,20 +658,20 @@ mod tests {
         // Rays lying in a face plane, parallel to it: the face belongs to the box.
         for origin in [DVec3::new(-1.0, 1.0, 0.5), DVec3::new(-1.0, 0.0, 0.5), DVec3::new(-1.0, 1.0, 1.0)] {
             for dir in [DVec3::X, DVec3::new(1.0, -0.0, 0.0)] {
-                let t = SlabRay::new(&Ray { origin, dir }).entry_one(&unit, f32::MAX);
+                let t = SlabRay::new(&Ray { origin, dir }, DVec3::ZERO).entry_one(&unit, f32::MAX);
                 assert!((0.99..=1.0).contains(&t), "{origin} {dir}: {t}");
             }
         }
         // Parallel rays outside the slab miss.
         let above = Ray { origin: DVec3::new(-1.0, 1.5, 0.5), dir: DVec3::X };
-        assert_eq!(SlabRay::new(&above).entry_one(&unit, f32::MAX), f32::INFINITY);
+        assert_eq!(SlabRay::new(&above, DVec3::ZERO).entry_one(&unit, f32::MAX), f32::INFINITY);
         // A box behind the origin, or beyond t_max, is missed; one around the origin is entered at 0.
-        let r = SlabRay::new(&Ray { origin: DVec3::new(2.0, 0.5, 0.5), dir: DVec3::X });
+        let r = SlabRay::new(&Ray { origin: DVec3::new(2.0, 0.5, 0.5), dir: DVec3::X }, DVec3::ZERO);
         assert_eq!(r.entry_one(&unit, f32::MAX), f32::INFINITY);
-        let r = SlabRay::new(&Ray { origin: DVec3::new(-3.0, 0.5, 0.5), dir: DVec3::X });
+        let r = SlabRay::new(&Ray { origin: DVec3::new(-3.0, 0.5, 0.5), dir: DVec3::X }, DVec3::ZERO);
         assert_eq!(r.entry_one(&unit, 2.5), f32::INFINITY);
         assert!(r.entry_one(&unit, 3.0) <= 3.0);
-        let r = SlabRay::new(&Ray { origin: DVec3::splat(0.5), dir: -DVec3::Y });
+        let r = SlabRay::new(&Ray { origin: DVec3::splat(0.5), dir: -DVec3::Y }, DVec3::ZERO);
         assert_eq!(r.entry_one(&unit, 1e-3), 0.0);
     }
 
@@ -686,7 +689,7 @@ mod tests {
                     for origin in [DVec3::splat(0.5), DVec3::splat(-2.0), DVec3::new(0.5, 0.5, 3.0)] {
                         for limit in [f32_limit(f64::INFINITY), f32_limit(10.0)] {
                             // entry_one asserts that no unused slot is met.
-                            let t = SlabRay::new(&Ray { origin, dir }).entry_one(&unit, limit);
+                            let t = SlabRay::new(&Ray { origin, dir }, DVec3::ZERO).entry_one(&unit, limit);
                             if origin == DVec3::splat(0.5) {
                                 assert_eq!(t, 0.0, "{dir}");
                             }
@@ -704,7 +707,7 @@ mod tests {
         let origin = DVec3::new(-1e6, 0.999_999, 5.0 - 1e-9);
         let target = DVec3::new(1.0, 0.999_999, 5.0);
         let dir = target - origin;
-        let t = SlabRay::new(&Ray { origin, dir }).entry_one(&flat, f32::MAX);
+        let t = SlabRay::new(&Ray { origin, dir }, DVec3::ZERO).entry_one(&flat, f32::MAX);
         assert!(t <= 1.0, "{t}");
     }
 }

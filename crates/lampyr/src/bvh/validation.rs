@@ -70,7 +70,7 @@ fn check_slot(
     covered: &mut [bool],
     descend: &mut impl FnMut(usize, Aabb),
 ) -> Result<(), String> {
-    let b = node.slot_aabb(slot);
+    let b = bvh.slot_aabb(node, slot);
     let kind = node.slot(slot);
     if kind == Slot::Empty {
         if (0..6).any(|row| node.bounds[row][slot] != f32::INFINITY) {

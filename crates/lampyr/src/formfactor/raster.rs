@@ -963,8 +963,8 @@ mod tests {
         // (its image on one face, across the edge of two, on a side face), near the origin, a few
         // hundred metres off and in projected coordinates far from it: the culling by the boxes
         // that the pixel centres' rays meet leaves the buffers as drawing every triangle does, and
-        // skips most triangles. (Far off the hierarchy's f32 boxes are coarser than the sphere,
-        // so nothing is culled there; the buffers must still agree.)
+        // skips most triangles (far off too: the hierarchy's boxes are measured from the scene's
+        // centre, so they stay finer than the sphere's triangles).
         let fine = crate::primitives::geodesic_sphere(0.05, 32).unwrap();
         let solids = [
             (super::super::hemicube::hemicube_faces(128), Partition::Hemicube(super::super::hemicube::hemicube_axes())),
@@ -973,9 +973,7 @@ mod tests {
                 Partition::CubeCorner(super::super::tetrahedron::cube_axes()),
             ),
         ];
-        for (origin, culls) in
-            [(DVec3::ZERO, true), (DVec3::new(350.0, -220.0, 40.0), true), (DVec3::new(4.5e5, 5.2e6, 120.0), false)]
-        {
+        for origin in [DVec3::ZERO, DVec3::new(350.0, -220.0, 40.0), DVec3::new(4.5e5, 5.2e6, 120.0)] {
             let mut sphere = fine.clone();
             sphere.vertices.iter_mut().for_each(|v| *v += origin);
             let s = scene(&[&sphere]);
@@ -997,7 +995,7 @@ mod tests {
                     }
                 }
                 assert!(covered(&every).iter().any(|i| i.is_some()));
-                assert!(!culls || drawn < renders * s.len() / 20, "{drawn} triangles drawn in {renders} renders");
+                assert!(drawn < renders * s.len() / 20, "from {origin}: {drawn} triangles drawn in {renders} renders");
             }
         }
     }
