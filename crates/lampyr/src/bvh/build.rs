@@ -331,7 +331,7 @@ pub(super) fn relative_bounds(min: f64, max: f64, anchor: f64) -> (f32, f32) {
     if anchor == 0.0 {
         return (f32_round_down(min), f32_round_up(max));
     }
-    (f32_round_down((min - anchor).next_down()), f32_round_up((max - anchor).next_up()))
+    (f32_round_down(f64_next_down(min - anchor)), f32_round_up(f64_next_up(max - anchor)))
 }
 
 /// The `f64` interval that contains the stored `f32` interval [low, high] measured from `anchor`
@@ -341,5 +341,78 @@ pub(crate) fn absolute_bounds(low: f32, high: f32, anchor: f64) -> (f64, f64) {
     if anchor == 0.0 {
         return (low as f64, high as f64);
     }
-    ((low as f64 + anchor).next_down(), (high as f64 + anchor).next_up())
+    (f64_next_down(low as f64 + anchor), f64_next_up(high as f64 + anchor))
+}
+
+/// The next `f64` above `x` (+∞ and NaN stay; both zeros step to the smallest positive number).
+fn f64_next_up(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
+        return x;
+    }
+    let g = x + 0.0;
+    let bits = g.to_bits();
+    f64::from_bits(if g >= 0.0 { bits + 1 } else { bits - 1 })
+}
+
+/// The next `f64` below `x`.
+fn f64_next_down(x: f64) -> f64 {
+    -f64_next_up(-x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_measured_from_an_anchor_contain_the_exact_differences() {
+        assert_eq!(f64_next_up(1.0), 1.0 + f64::EPSILON);
+        assert_eq!(f64_next_up(-0.0), f64::from_bits(1));
+        assert_eq!(f64_next_down(0.0), -f64::from_bits(1));
+        assert_eq!(f64_next_up(f64::MAX), f64::INFINITY);
+        assert_eq!(f64_next_up(f64::NEG_INFINITY), -f64::MAX);
+        assert_eq!(f64_next_down(-1.0), -1.0 - f64::EPSILON);
+        // Corners and anchors of every magnitude up to 1e7 m (their differences mostly inexact
+        // in f64), corners an f32 away from an anchor (by rounding), and corners straddling the power of two 2²³ m from an anchor just below it
+        // (stored offsets that come back across a binade): the exact difference x − a is checked
+        // as a two-term sum (x − a = d + e exactly, Knuth's two-sum), so that "low ≤ x − a"
+        // reads low − d ≤ e.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let binade = 8_388_608.0;
+        for k in 0..60_000 {
+            let magnitude = |u: f64| 1e7 * u.powi(6);
+            let (x, a) = if k % 3 == 0 {
+                (magnitude(next()) * (next() - 0.5).signum(), magnitude(next()) * (next() - 0.5).signum())
+            } else if k % 3 == 1 {
+                // x − a rounds to an f32 exactly while the exact difference lies off it.
+                let a = magnitude(next()) * (next() - 0.5).signum();
+                (a + (100.0 * (next() - 0.5)) as f32 as f64, a)
+            } else {
+                let a = binade - 1e-3 * next();
+                (binade + 4e-3 * (next() - 0.25), a)
+            };
+            let (d, e) = two_sum(x, -a);
+            let (low, high) = relative_bounds(x, x, a);
+            assert!((low as f64 - d) <= e && e <= (high as f64 - d), "{x} {a}: {low} {high}");
+            let (back_low, back_high) = absolute_bounds(low, high, a);
+            let (s, t) = two_sum(low as f64, a);
+            assert!(back_low - s <= t && back_low <= x, "{low} + {a}: {back_low}");
+            let (s, t) = two_sum(high as f64, a);
+            assert!(t <= back_high - s && x <= back_high, "{high} + {a}: {back_high}");
+        }
+        assert_eq!(relative_bounds(0.1, 0.3, 0.0), (f32_round_down(0.1), f32_round_up(0.3)));
+        assert_eq!(absolute_bounds(0.1, 0.3, 0.0), (0.1f32 as f64, 0.3f32 as f64));
+    }
+
+    /// s + t = a + b exactly, s the rounded sum.
+    fn two_sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        let bb = s - a;
+        (s, (a - (s - bb)) + (b - bb))
+    }
 }
