@@ -5,7 +5,9 @@
 //!   64 points on a plane 1 m below it, facing up (most triangles smaller than a pixel);
 //! - ceiling: a 4 m × 4 m ceiling grid of 20,000 triangles 1 m above 64 points facing up;
 //! - room: a closed 4 m × 4 m × 3 m room cut into 0.125 m cells (10,240 triangles, facing inward),
-//!   hemicubes at 64 cell centres on the floor and on a wall.
+//!   hemicubes at 64 cell centres on the floor and on a wall;
+//! - sphere far: the sphere and its points in projected coordinates (450 km east, 5,200 km
+//!   north, 120 m up).
 //!
 //! CPU time from /proc/thread-self/schedstat (steadier than wall time on a shared machine).
 
@@ -57,8 +59,16 @@ fn main() {
             }
         })
         .collect();
-    let cases: [(&str, &Mesh, &Points); 3] =
-        [("sphere", &sphere, &below), ("ceiling", &grid, &under), ("room", &room, &in_room)];
+    let far = DVec3::new(4.5e5, 5.2e6, 120.0);
+    let mut far_sphere = sphere.clone();
+    far_sphere.vertices.iter_mut().for_each(|v| *v += far);
+    let far_below: Vec<(DVec3, DVec3)> = below.iter().map(|&(p, n)| (p + far, n)).collect();
+    let cases: [(&str, &Mesh, &Points); 4] = [
+        ("sphere", &sphere, &below),
+        ("ceiling", &grid, &under),
+        ("room", &room, &in_room),
+        ("sphere far", &far_sphere, &far_below),
+    ];
     println!("| scene | triangles | N | CPU µs per hemicube | sum of factors |");
     println!("|---|---:|---:|---:|---:|");
     for (name, mesh, points) in cases {
