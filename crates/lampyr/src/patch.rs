@@ -27,6 +27,22 @@ pub struct Patch {
     pub planar: bool,
 }
 
+impl Patch {
+    /// The patch moved by `offset`, m (area and normal kept: a translation changes neither).
+    pub fn moved(&self, offset: DVec3) -> Patch {
+        Patch {
+            polygons: self.polygons.iter().map(|l| l.iter().map(|&p| p + offset).collect()).collect(),
+            triangles: self.triangles.iter().map(|t| t.map(|p| p + offset)).collect(),
+            triangle_indices: self.triangle_indices.clone(),
+            area: self.area,
+            normal: self.normal,
+            centroid: self.centroid + offset,
+            surface: self.surface,
+            planar: self.planar,
+        }
+    }
+}
+
 /// Subdivides every face of `mesh` so that no patch edge is longer than `max_edge` (m): planar
 /// quads become grids of quads, other faces uniform grids of triangles (k² sub-triangles of a
 /// triangle with k = ⌈longest edge / max_edge⌉), all well shaped. Faces of the result are patches.

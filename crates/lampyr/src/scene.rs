@@ -48,4 +48,19 @@ impl Scene {
     pub fn mesh_triangles(&self, m: usize) -> std::ops::Range<usize> {
         self.mesh_start[m] as usize..self.mesh_start[m + 1] as usize
     }
+
+    /// The scene moved by `offset`, m, with its BVH built again; normals and areas are kept
+    /// (a translation changes neither).
+    pub fn moved(&self, offset: DVec3) -> Scene {
+        let triangles: Vec<[DVec3; 3]> = self.triangles.iter().map(|t| t.map(|p| p + offset)).collect();
+        let bvh = Bvh::build(&triangles);
+        Scene {
+            triangles,
+            normals: self.normals.clone(),
+            areas: self.areas.clone(),
+            triangle_mesh: self.triangle_mesh.clone(),
+            mesh_start: self.mesh_start.clone(),
+            bvh,
+        }
+    }
 }
