@@ -772,6 +772,32 @@ mod tests {
         }
     }
 
+    /// The same spiral in projected coordinates (450 km east, 5,200 km north), every boundary
+    /// triangle clipped: the visible pieces are taken back about the receiver, not to the world's
+    /// coordinates (where a millimetre piece keeps few digits), so the values are those near the
+    /// origin.
+    #[test]
+    fn a_self_shadowing_spiral_far_from_the_origin_gives_what_it_gives_near_it() {
+        let mut lamp = SpiralCfl::preset("23W").unwrap();
+        lamp.resolution = Resolution::around(8);
+        let offset = DVec3::new(4.5e5, 5.2e6, 0.0);
+        let mut far = lamp.mesh().unwrap();
+        far.vertices.iter_mut().for_each(|v| *v += offset);
+        let tube = far.objects.iter().position(|o| o.name == crate::lamp::TUBE_OBJECT).unwrap() as u32;
+        let e: Vec<f64> = far.triangle_object.iter().map(|&o| if o == tube { 1.0 } else { 0.0 }).collect();
+        let far = LightScene::new(&[SurfaceSource { mesh: &far, exitance: &e }], &[], vec![]).unwrap();
+        let near = spiral();
+        let resolution = IlluminanceParams::default().resolution;
+        for (x, n) in POINTS {
+            let (a, _) = FocusedView::with_tolerance(resolution, 1e-9).illuminance_and_error(&near, x, n);
+            let (b, _) = FocusedView::with_tolerance(resolution, 1e-9).illuminance_and_error(&far, x + offset, n);
+            // 2e-6 apart down the coil (the pixels fall a little differently, and what they decide
+            // of an occluder thinner than a pixel stays), 5e-9 or less elsewhere; 3.4 % apart down
+            // the coil with the pieces taken back to world coordinates.
+            assert!((b / a - 1.0).abs() < 1e-5, "at {x}: {b} far off against {a} near the origin");
+        }
+    }
+
     /// The estimated error against the true one (exact beam clipping) on the self-shadowing spiral
     /// at coarse pixels, where the pixels alone are off by up to 2 %: at every tolerance down to
     /// 1e-3 the estimate is at least half the true error and the true error is within twice the

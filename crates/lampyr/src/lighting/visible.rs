@@ -240,18 +240,21 @@ impl Refine<'_> {
                 }
             }
         }
+        // Back onto the target's plane, in world axes about the receiver (world − x): Lambert's
+        // formula and the pieces' winding then work on coordinates of the lamp's size, whatever
+        // its distance from the origin (in projected coordinates, x + a millimetre piece would
+        // keep a few digits of it).
         let to_world = |p: [f64; 2]| {
             let d = DVec3::new(p[0], p[1], 1.0);
             let q = d * (plane_normal.dot(tri[0]) / plane_normal.dot(d));
-            x + frame[0] * q.x + frame[1] * q.y + frame[2] * q.z
+            frame[0] * q.x + frame[1] * q.y + frame[2] * q.z
         };
         if self.clipper.overflowed() {
             return None;
         }
-        // Back onto the target's plane, in the world, for Lambert's formula above the tangent plane.
-        let corners = g.triangles[t].map(|v| g.vertices[v as usize]);
+        let corners = g.triangles[t].map(|v| g.vertices[v as usize] - x);
         let mut scratch = Vec::new();
-        let whole = lambert_above(x, n, &corners, &mut scratch);
+        let whole = lambert_above(DVec3::ZERO, n, &corners, &mut scratch);
         if !positive(whole) {
             return Some(0.0);
         }
@@ -264,7 +267,7 @@ impl Refine<'_> {
             if crate::geometry::newell_normal(&world).dot(g.normals[t]) < 0.0 {
                 world.reverse();
             }
-            seen += lambert_above(x, n, &world, &mut scratch);
+            seen += lambert_above(DVec3::ZERO, n, &world, &mut scratch);
         }
         Some((seen / whole).clamp(0.0, 1.0))
     }
