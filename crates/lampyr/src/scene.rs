@@ -49,8 +49,8 @@ impl Scene {
         self.mesh_start[m] as usize..self.mesh_start[m + 1] as usize
     }
 
-    /// The scene moved by `offset`, m, with its BVH built again; normals and areas are kept
-    /// (a translation changes neither).
+    /// The scene moved by `offset`, m, with its BVH built again (with the default options, as
+    /// [`Scene::new`] builds it); normals and areas are kept (a translation changes neither).
     pub fn moved(&self, offset: DVec3) -> Scene {
         let triangles: Vec<[DVec3; 3]> = self.triangles.iter().map(|t| t.map(|p| p + offset)).collect();
         let bvh = Bvh::build(&triangles);

@@ -68,10 +68,12 @@ fn facets_far_from_the_origin_give_the_matrix_they_give_at_it() {
         let (a, b) = (at(&near), at(&far));
         assert_eq!(a.indices, b.indices);
         let worst = a.values.iter().zip(&b.values).map(|(x, y)| (x - y).abs() / x).fold(0.0, f64::max);
-        // The far copy is computed moved back by its centre, exactly (Sterbenz): the same box up
-        // to the rounding of its patches' centroids, so every entry agrees to the last digits,
-        // whatever the tolerance. (Computed at 4.5e6 m, the Gauss rules' points would carry
-        // 1e-9 m of rounding.)
+        // The box's corners are multiples of 0.5 m, so that adding the offset is exact and the far
+        // mesh is the near one moved. It is computed moved back by its centre, exactly
+        // (Sterbenz): the same box up to the rounding of its patches' centroids, so every entry
+        // agrees to the last digits, whatever the tolerance. (Computed at 4.5e6 m, the Gauss
+        // rules' points would carry 1e-9 m of rounding.) Real projected data, rounded to
+        // centimetres, is a slightly different mesh from any copy at the origin.
         assert!(worst < 1e-13, "at {tolerance}: {worst:.2e}");
         for s in &b.row_sums {
             assert!((s - 1.0).abs() < 1e-7_f64.max(2.0 * tolerance), "{s}");

@@ -303,7 +303,12 @@ fn collapse(tree: &Tree, anchor: DVec3, nodes: &mut Vec<Node>) -> u32 {
 }
 
 /// A scene is measured from its centre along an axis (see [`anchor`]) where that centre lies
-/// farther from the origin than this many times the scene's extent along it.
+/// farther from the origin than this many times the scene's extent along it. Below it, boxes
+/// measured from the origin are already within 1e-6 of the scene's extent of its geometry (an
+/// `f32` step is 6e-8 of a coordinate), so scenes about the origin, or a few sizes from it, keep
+/// their boxes as they were; above it, every coordinate lies within a thirty-second of the
+/// centre, so that its difference from the centre is an `f64` exactly (Sterbenz's lemma needs a
+/// factor of two), which lets users of the anchor move a scene back to the origin exactly.
 const ANCHOR_RATIO: f64 = 16.0;
 
 /// The point the node boxes are measured from: along each axis the centre of the triangles'
@@ -372,10 +377,10 @@ mod tests {
         assert_eq!(f64_next_up(f64::NEG_INFINITY), -f64::MAX);
         assert_eq!(f64_next_down(-1.0), -1.0 - f64::EPSILON);
         // Corners and anchors of every magnitude up to 1e7 m (their differences mostly inexact
-        // in f64), corners an f32 away from an anchor (by rounding), and corners straddling the power of two 2²³ m from an anchor just below it
-        // (stored offsets that come back across a binade): the exact difference x − a is checked
-        // as a two-term sum (x − a = d + e exactly, Knuth's two-sum), so that "low ≤ x − a"
-        // reads low − d ≤ e.
+        // in f64), corners an f32 away from an anchor (by rounding), and corners straddling the
+        // power of two 2²³ m from an anchor just below it (stored offsets that come back across
+        // a binade): the exact difference x − a is checked as a two-term sum (x − a = d + e
+        // exactly, Knuth's two-sum), so that "low ≤ x − a" reads low − d ≤ e.
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             state ^= state << 13;

@@ -148,10 +148,11 @@ impl Node {
         decode_ref(self.child[i])
     }
     /// The box of slot `i` in absolute coordinates, m, for boxes measured from `anchor` (the
-    /// hierarchy's [`Bvh::anchor`]): the stored box exactly where the anchor is zero, else the
-    /// smallest `f64` box around it.
+    /// hierarchy's [`Bvh::anchor`]; callers outside this module go through [`Bvh::slot_aabb`]):
+    /// the stored box exactly where the anchor is zero, else a box around it (each bound plus
+    /// the anchor, rounded, then one `f64` step outward).
     #[inline]
-    pub(crate) fn slot_aabb(&self, i: usize, anchor: DVec3) -> Aabb {
+    fn slot_aabb(&self, i: usize, anchor: DVec3) -> Aabb {
         let b = &self.bounds;
         let a = anchor.to_array();
         let axis = |k: usize| build::absolute_bounds(b[k][i], b[k + 3][i], a[k]);
@@ -159,7 +160,7 @@ impl Node {
         Aabb { min: DVec3::new(x.0, y.0, z.0), max: DVec3::new(x.1, y.1, z.1) }
     }
     /// The union of the used slots' boxes, m, for boxes measured from `anchor`.
-    pub(crate) fn aabb(&self, anchor: DVec3) -> Aabb {
+    fn aabb(&self, anchor: DVec3) -> Aabb {
         (0..WIDTH).filter(|&i| self.is_used(i)).fold(Aabb::EMPTY, |b, i| b.union(self.slot_aabb(i, anchor)))
     }
 }
@@ -239,7 +240,8 @@ impl Bvh {
     }
     /// Bounds of all triangles, m (the root box: rounded outward to `f32` from the
     /// [`Bvh::anchor`], so it may exceed the corners by one `f32` step of a coordinate measured
-    /// from there); [`Aabb::EMPTY`] when there are none.
+    /// from there, and, where the anchor is not zero, by two `f64` steps more); [`Aabb::EMPTY`]
+    /// when there are none.
     pub fn bounds(&self) -> Aabb {
         self.nodes.first().map_or(Aabb::EMPTY, |root| root.aabb(self.anchor))
     }

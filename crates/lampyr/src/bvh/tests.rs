@@ -510,13 +510,34 @@ fn far_from_the_origin_boxes_stay_tight_and_hits_stay_exact() {
         }
         assert!(agree_with_brute_force(&tris, &rays) > 400, "{}", mesh.name);
 
-        let corner = bounds.min;
-        let query = Aabb { min: corner, max: corner + bounds.extent() * 0.05 };
-        let mut count = 0;
-        bvh.visit_overlapping(|b| b.overlaps(&query), |_| count += 1);
+        // A small query box finds every triangle whose box meets it, once, and prunes about as
+        // much as the same query near the origin.
+        let corner = tris[tris.len() / 3][0];
+        let half = bounds.extent() * 0.025;
+        let query = Aabb { min: corner - half, max: corner + half };
+        let mut visited = vec![0u32; tris.len()];
+        bvh.visit_overlapping(|b| b.overlaps(&query), |t| visited[t as usize] += 1);
+        assert!(visited.iter().all(|&v| v <= 1));
+        for (t, tri) in tris.iter().enumerate() {
+            if Aabb::from_points(tri.iter().copied()).overlaps(&query) {
+                assert_eq!(visited[t], 1, "{}: triangle {t} overlaps but was not visited", mesh.name);
+            }
+        }
+        let count = visited.iter().filter(|&&v| v == 1).count();
         let mut near = 0;
         let query0 = Aabb { min: query.min - offset, max: query.max - offset };
         near_origin.visit_overlapping(|b| b.overlaps(&query0), |_| near += 1);
-        assert!(count <= near + near / 4 && count < tris.len() / 10, "{}: {count} against {near}", mesh.name);
+        assert!(
+            count > 0 && count <= near + near / 4 && count < tris.len() / 10,
+            "{}: {count} against {near}",
+            mesh.name
+        );
+
+        // The support function, which prunes by the boxes, is the brute-force maximum.
+        for _ in 0..200 {
+            let dir = rng.direction() * rng.range(0.1, 5.0);
+            let want = tris.iter().flatten().map(|v| dir.dot(*v)).fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(bvh.max_dot(dir), want, "{}: {dir}", mesh.name);
+        }
     }
 }

@@ -67,12 +67,10 @@ pub fn view_factor_matrix_dense(
     progress: &dyn Progress,
 ) -> crate::Result<ViewFactorMatrix> {
     options.check()?;
-    let centred = centred(scene, patches);
-    let (scene, patches) = centred.as_ref().map_or((scene, patches), |(s, p)| (s, &p[..]));
-    match params.method {
+    on_centred(scene, patches, |scene, patches| match params.method {
         Method::Analytic => Ok(analytic_blocks(scene, patches, params, options, true, progress)?.dense()),
         _ => sampled_dense(scene, patches, params, progress),
-    }
+    })
 }
 
 /// The matrix as [`SparseViewFactors`], never dense with the analytic method: each pair in full
@@ -88,27 +86,27 @@ pub fn view_factor_matrix_sparse(
     progress: &dyn Progress,
 ) -> crate::Result<SparseViewFactors> {
     options.check()?;
-    let centred = centred(scene, patches);
-    let (scene, patches) = centred.as_ref().map_or((scene, patches), |(s, p)| (s, &p[..]));
-    match params.method {
+    on_centred(scene, patches, |scene, patches| match params.method {
         Method::Analytic => analytic_sparse(scene, patches, params, options, progress),
         _ => Ok(SparseViewFactors::from_dense(&sampled_dense(scene, patches, params, progress)?, *options)),
-    }
+    })
 }
 
-/// The scene and its patches moved so that the scene's centre lies at the origin, where the scene
-/// lies far from it compared with its size (facets in projected coordinates: the BVH's anchor,
-/// [`crate::bvh::Bvh::anchor`], is not zero); `None` where it does not. View factors do not
-/// change under a translation, and this one is exact: along each axis it moves, every coordinate
-/// lies within a sixteenth of the scene's centre, so that its difference from the centre is an
-/// `f64` exactly (Sterbenz). Clipping and integrating then work on coordinates of the scene's
-/// own size, with the digits that the offset would have taken.
-fn centred(scene: &Scene, patches: &[Patch]) -> Option<(Scene, Vec<Patch>)> {
+/// `work` on the scene and its patches moved so that the scene's centre lies at the origin,
+/// where the scene lies far from it compared with its size (facets in projected coordinates: the
+/// BVH's anchor, [`crate::bvh::Bvh::anchor`], is not zero), else on them as they are. View
+/// factors do not change under a translation, and this one is exact: along each axis it moves,
+/// every coordinate lies within a thirty-second of the scene's centre, so that its difference
+/// from the centre is an `f64` exactly (Sterbenz). Clipping and integrating then work on
+/// coordinates of the scene's own size, with the digits that the offset would have taken. The
+/// moved copies (the triangles with their BVH, the patches' outlines) are held while `work` runs.
+fn on_centred<T>(scene: &Scene, patches: &[Patch], work: impl FnOnce(&Scene, &[Patch]) -> T) -> T {
     let anchor = scene.bvh.anchor();
     if anchor == DVec3::ZERO {
-        return None;
+        return work(scene, patches);
     }
-    Some((scene.moved(-anchor), patches.iter().map(|p| p.moved(-anchor)).collect()))
+    let moved: Vec<Patch> = patches.iter().map(|p| p.moved(-anchor)).collect();
+    work(&scene.moved(-anchor), &moved)
 }
 
 /// About how many bytes [`view_factor_matrix_sparse`] needs at its peak for `patches` with the
