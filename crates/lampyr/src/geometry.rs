@@ -76,11 +76,15 @@ pub fn triangle_normal(a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
 }
 
 /// Newell's normal of a polygon: a vector of length 2 × (projected area), pointing to the CCW front side.
+/// The corners are taken relative to the first (the sum does not change under a translation), so
+/// that a small polygon far from the origin (projected coordinates) keeps its digits: its corners'
+/// differences are exact there, where products of the coordinates themselves would cancel.
 pub fn newell_normal(points: &[DVec3]) -> DVec3 {
+    let Some(&origin) = points.first() else { return DVec3::ZERO };
     let mut n = DVec3::ZERO;
     for (i, &p) in points.iter().enumerate() {
         let q = points[(i + 1) % points.len()];
-        n += p.cross(q);
+        n += (p - origin).cross(q - origin);
     }
     n
 }
@@ -120,6 +124,12 @@ mod tests {
     fn newell_normal_of_unit_square_is_twice_its_area() {
         let sq = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
         assert_eq!(newell_normal(&sq), DVec3::new(0.0, 0.0, 2.0));
+        // A 16 mm sloped square 5,200 km north (dyadic corners: the far copy is exactly the near
+        // one moved): the same normal, where products of the coordinates would cancel to noise.
+        let (a, b, c) = (0.015_625, 0.011_718_75, 0.007_812_5);
+        let tilted = [DVec3::ZERO, DVec3::new(a, 0.0, 0.0), DVec3::new(a, b, c), DVec3::new(0.0, b, c)];
+        let far: Vec<DVec3> = tilted.iter().map(|&p| p + DVec3::new(4.5e5, 5.2e6, 120.0)).collect();
+        assert_eq!(newell_normal(&tilted), newell_normal(&far));
         assert_eq!(triangle_area(sq[0], sq[1], sq[2]), 0.5);
     }
 }

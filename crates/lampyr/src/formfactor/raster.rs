@@ -341,8 +341,10 @@ impl ItemBuffer {
             let local = [to_local(tri[0]), to_local(tri[1]), to_local(tri[2])];
             let extent =
                 local[0].abs().max_element().max(local[1].abs().max_element()).max(local[2].abs().max_element());
-            // Coplanar with the point up to rounding of the point and of the frame.
-            let tolerance = 1e-9 * (extent + point_scale);
+            // Coplanar with the point up to rounding of the frame (relative to the triangle's
+            // distance) and of the point (a few of its own ulps: 5e-9 m at 5.2e6 m, not the
+            // 5 mm that a share of its distance from the origin would be).
+            let tolerance = 1e-9 * extent + 1e-15 * point_scale;
             if local.iter().all(|l| l.z <= tolerance) {
                 continue;
             }
@@ -998,6 +1000,31 @@ mod tests {
                 assert!(drawn < renders * s.len() / 20, "from {origin}: {drawn} triangles drawn in {renders} renders");
             }
         }
+    }
+
+    #[test]
+    fn a_low_wall_near_the_tangent_plane_is_drawn_far_from_the_origin_too() {
+        // A square 4 mm high standing 5 cm from the point, below a few millimetres of the tangent
+        // plane: drawn from the point near the origin and in projected coordinates alike (a
+        // coplanar-cull tolerance of a share of the point's distance from the origin would be
+        // 5 mm there and would drop it).
+        let wall = |origin: DVec3| {
+            let p = |y: f64, z: f64| origin + DVec3::new(0.05, y, z);
+            vec![p(-0.02, 0.0005), p(0.02, 0.0005), p(0.02, 0.0045), p(-0.02, 0.0045)]
+        };
+        let mut seen = Vec::new();
+        for origin in [DVec3::ZERO, DVec3::new(4.5e5, 5.2e6, 120.0)] {
+            let s = scene(&[&mesh_of(&[wall(origin)])]);
+            let mut buffer = ItemBuffer::new(
+                super::super::hemicube::hemicube_faces(128),
+                Partition::Hemicube(super::super::hemicube::hemicube_axes()),
+            );
+            let (t, b) = orthonormal_basis(DVec3::Z);
+            buffer.render(&s, origin, [t, b, DVec3::Z]);
+            seen.push(covered(&buffer));
+        }
+        assert!(seen[0].iter().filter(|i| i.is_some()).count() > 10);
+        assert_eq!(seen[0], seen[1]);
     }
 
     #[test]

@@ -26,7 +26,7 @@ use std::f64::consts::PI;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::geometry::DVec3;
+use crate::geometry::{Aabb, DVec3};
 use crate::photometry::{angles, IntensityDistribution, Symmetry};
 use crate::{Error, Result};
 
@@ -189,6 +189,31 @@ pub struct LuminousRays<'a> {
     pub flux: &'a [f64],
 }
 
+/// Refuses start points that single precision (as TM-25 stores them, in mm) cannot tell apart: a
+/// lamp far from the origin compared with its size, such as one placed in projected coordinates,
+/// whose rays would all start from a few grid points. Ray files describe a source in its own
+/// frame; the lamp belongs near the origin.
+fn single_precision_keeps(origins: &[DVec3]) -> Result<()> {
+    let bounds = Aabb::from_points(origins.iter().copied().filter(|p| p.is_finite()));
+    if bounds.is_empty() {
+        return Ok(());
+    }
+    let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
+    let size = (bounds.max - bounds.min).max_element();
+    // One f32 step at the farthest start point, against a thousandth of the source's size (of
+    // 1 cm at least: a point source 80 m off still passes).
+    let step = reach * f64::from(f32::EPSILON);
+    if step > 1e-3 * size.max(0.01) {
+        return Err(Error::InvalidParameter(format!(
+            "ray file: the rays start up to {reach:.6} m from the origin, where the file's single-precision \
+             millimetres are {:.3} mm apart, against a source {:.3} mm across; write the lamp about the origin",
+            step * 1000.0,
+            size * 1000.0
+        )));
+    }
+    Ok(())
+}
+
 impl RaySet {
     /// A simulated, photometric ray file (luminous flux per ray, no spectrum) of `rays`, with the
     /// description `description` (see [`DESCRIPTION_FIELDS`]) and the creation time `created`.
@@ -201,6 +226,7 @@ impl RaySet {
                 rays.flux.len()
             )));
         }
+        single_precision_keeps(rays.origins)?;
         let mut data = Vec::with_capacity(7 * n);
         let mut total = 0.0;
         for i in 0..n {
@@ -839,6 +865,22 @@ mod tests {
         assert!((back.direction(3).length() - 1.0).abs() < 1e-12);
         assert!((back.origin(4) - DVec3::new(0.004, -0.002, 0.002)).length() < 1e-9);
         assert_eq!(back.flux_column(), (6, true));
+    }
+
+    #[test]
+    fn a_lamp_far_from_the_origin_is_refused_with_the_reason() {
+        // The sample rays moved 5,200 km north: single precision would keep half a metre.
+        let n = 5;
+        let origins: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64 * 1e-3, 5.2e6 - i as f64 * 5e-4, 0.002)).collect();
+        let directions = vec![DVec3::Z; n];
+        let flux = vec![1.0; n];
+        let rays = LuminousRays { origins: &origins, directions: &directions, flux: &flux };
+        let message = RaySet::luminous(rays, Default::default(), String::new()).err().unwrap().to_string();
+        assert!(message.contains("5200000") && message.contains("about the origin"), "{message}");
+        // A lamp 3 m up in a room is kept.
+        let origins: Vec<DVec3> = origins.iter().map(|p| DVec3::new(p.x + 2.0, p.y - 5.2e6 + 1.5, 3.0)).collect();
+        let rays = LuminousRays { origins: &origins, directions: &directions, flux: &flux };
+        assert!(RaySet::luminous(rays, Default::default(), String::new()).is_ok());
     }
 
     /// A header with the fields set by hand, as an independent writer would lay them out.
