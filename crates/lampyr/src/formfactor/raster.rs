@@ -1004,8 +1004,8 @@ mod tests {
 
     #[test]
     fn a_low_wall_near_the_tangent_plane_is_drawn_far_from_the_origin_too() {
-        // A square 4 mm high standing 5 cm from the point, below a few millimetres of the tangent
-        // plane: drawn from the point near the origin and in projected coordinates alike (a
+        // A square 4 mm high standing 5 cm from the point, within a few millimetres above the
+        // tangent plane: drawn from the point near the origin and in projected coordinates alike (a
         // coplanar-cull tolerance of a share of the point's distance from the origin would be
         // 5 mm there and would drop it).
         let wall = |origin: DVec3| {
