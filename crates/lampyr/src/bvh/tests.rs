@@ -295,6 +295,20 @@ fn rays_through_shared_edges_and_vertices_never_fall_through() {
     }
 }
 
+/// Visits `bvh` with the box `query` and checks that every triangle of `tris` whose box meets it
+/// is visited, each at most once; returns how many were visited.
+fn visits_every_overlap(bvh: &Bvh, tris: &[[DVec3; 3]], query: &Aabb) -> usize {
+    let mut visited = vec![0u32; tris.len()];
+    bvh.visit_overlapping(|b| b.overlaps(query), |t| visited[t as usize] += 1);
+    assert!(visited.iter().all(|&v| v <= 1));
+    for (t, tri) in tris.iter().enumerate() {
+        if Aabb::from_points(tri.iter().copied()).overlaps(query) {
+            assert_eq!(visited[t], 1, "triangle {t} overlaps {query:?} but was not visited");
+        }
+    }
+    visited.iter().filter(|&&v| v == 1).count()
+}
+
 #[test]
 fn visit_overlapping_finds_every_overlapping_triangle_once() {
     let mut rng = Rng::new(6);
@@ -304,15 +318,7 @@ fn visit_overlapping_finds_every_overlapping_triangle_once() {
     for _ in 0..200 {
         let c = rng.in_box(&space);
         let h = DVec3::splat(rng.range(0.01, 0.5));
-        let query = Aabb { min: c - h, max: c + h };
-        let mut visited = vec![0u32; tris.len()];
-        bvh.visit_overlapping(|b| b.overlaps(&query), |t| visited[t as usize] += 1);
-        assert!(visited.iter().all(|&v| v <= 1));
-        for (t, tri) in tris.iter().enumerate() {
-            if Aabb::from_points(tri.iter().copied()).overlaps(&query) {
-                assert_eq!(visited[t], 1, "triangle {t} overlaps but was not visited");
-            }
-        }
+        visits_every_overlap(&bvh, &tris, &Aabb { min: c - h, max: c + h });
     }
     let mut all = vec![0u32; tris.len()];
     bvh.visit_overlapping(|_| true, |t| all[t as usize] += 1);
@@ -515,15 +521,7 @@ fn far_from_the_origin_boxes_stay_tight_and_hits_stay_exact() {
         let corner = tris[tris.len() / 3][0];
         let half = bounds.extent() * 0.025;
         let query = Aabb { min: corner - half, max: corner + half };
-        let mut visited = vec![0u32; tris.len()];
-        bvh.visit_overlapping(|b| b.overlaps(&query), |t| visited[t as usize] += 1);
-        assert!(visited.iter().all(|&v| v <= 1));
-        for (t, tri) in tris.iter().enumerate() {
-            if Aabb::from_points(tri.iter().copied()).overlaps(&query) {
-                assert_eq!(visited[t], 1, "{}: triangle {t} overlaps but was not visited", mesh.name);
-            }
-        }
-        let count = visited.iter().filter(|&&v| v == 1).count();
+        let count = visits_every_overlap(&bvh, &tris, &query);
         let mut near = 0;
         let query0 = Aabb { min: query.min - offset, max: query.max - offset };
         near_origin.visit_overlapping(|b| b.overlaps(&query0), |_| near += 1);
