@@ -45,9 +45,9 @@ struct Context<'a> {
     options: BuildOptions,
 }
 
-/// Builds the flattened nodes, their boxes measured from `anchor` (see [`anchor`]), and the leaf
-/// order (for each slot, the input triangle index).
-pub(super) fn build(triangles: &[[DVec3; 3]], anchor: DVec3, options: BuildOptions) -> (Vec<Node>, Vec<u32>) {
+/// Builds the flattened nodes, their boxes measured from the anchor (see [`anchor`], from the
+/// root's bounds), the leaf order (for each slot, the input triangle index) and the anchor.
+pub(super) fn build(triangles: &[[DVec3; 3]], options: BuildOptions) -> (Vec<Node>, Vec<u32>, DVec3) {
     let options = BuildOptions { max_leaf_size: options.max_leaf_size.clamp(1, MAX_LEAF_SIZE), ..options };
     assert!(
         triangles.len() <= MAX_TRIANGLES,
@@ -55,7 +55,7 @@ pub(super) fn build(triangles: &[[DVec3; 3]], anchor: DVec3, options: BuildOptio
         triangles.len()
     );
     if triangles.is_empty() {
-        return (Vec::new(), Vec::new());
+        return (Vec::new(), Vec::new(), DVec3::ZERO);
     }
     let primitive = |tri: &[DVec3; 3]| {
         let bounds = Aabb::from_points(tri.iter().copied());
@@ -70,11 +70,12 @@ pub(super) fn build(triangles: &[[DVec3; 3]], anchor: DVec3, options: BuildOptio
     let context = Context { primitives: &primitives, options };
     let tree = build_range(&context, &mut indices, 0, 0);
 
+    let anchor = anchor(tree.bounds());
     let mut nodes = Vec::new();
     collapse(&tree, anchor, &mut nodes);
     // The traversal names a child by node index × WIDTH + slot in 32 bits.
     assert!(nodes.len() <= (u32::MAX as usize + 1) / super::WIDTH, "BVH of {} nodes is too large", nodes.len());
-    (nodes, indices)
+    (nodes, indices, anchor)
 }
 
 /// Box of the triangles and box of their centroids over `indices`.
@@ -312,16 +313,12 @@ fn collapse(tree: &Tree, anchor: DVec3, nodes: &mut Vec<Node>) -> u32 {
 const ANCHOR_RATIO: f64 = 16.0;
 
 /// The point the node boxes are measured from: along each axis the centre of the triangles'
-/// bounds where that lies more than [`ANCHOR_RATIO`] extents from the origin, else 0. Boxes are
+/// `bounds` where that lies more than [`ANCHOR_RATIO`] extents from the origin, else 0. Boxes are
 /// kept in `f32`, whose steps are 6e-8 of the coordinate: measured from the origin, a block of
 /// buildings in projected coordinates (5.2e6 m north) would get boxes no finer than half a metre;
 /// measured from its centre, a few micrometres. Scenes around the origin keep boxes in absolute
 /// coordinates, exactly as rounded from them.
-pub(super) fn anchor(triangles: &[[DVec3; 3]]) -> DVec3 {
-    if triangles.is_empty() {
-        return DVec3::ZERO;
-    }
-    let bounds = Aabb::from_points(triangles.iter().flatten().copied());
+fn anchor(bounds: &Aabb) -> DVec3 {
     // Halves first: no overflow for finite corners.
     let centre = bounds.min * 0.5 + bounds.max * 0.5;
     let extent = bounds.max - bounds.min;
@@ -332,7 +329,7 @@ pub(super) fn anchor(triangles: &[[DVec3; 3]]) -> DVec3 {
 /// contains [min − anchor, max − anchor] exactly. The differences are rounded once in `f64`;
 /// stepping them one `f64` step outward before rounding outward to `f32` covers that (the exact
 /// difference is within half a step of the rounded one). With no anchor they are exact.
-pub(super) fn relative_bounds(min: f64, max: f64, anchor: f64) -> (f32, f32) {
+fn relative_bounds(min: f64, max: f64, anchor: f64) -> (f32, f32) {
     if anchor == 0.0 {
         return (f32_round_down(min), f32_round_up(max));
     }
@@ -342,7 +339,7 @@ pub(super) fn relative_bounds(min: f64, max: f64, anchor: f64) -> (f32, f32) {
 /// The `f64` interval that contains the stored `f32` interval [low, high] measured from `anchor`
 /// ([`relative_bounds`] undone, outward).
 #[inline]
-pub(crate) fn absolute_bounds(low: f32, high: f32, anchor: f64) -> (f64, f64) {
+pub(super) fn absolute_bounds(low: f32, high: f32, anchor: f64) -> (f64, f64) {
     if anchor == 0.0 {
         return (low as f64, high as f64);
     }

@@ -200,8 +200,7 @@ impl Bvh {
     /// With more than [`MAX_TRIANGLES`] (2²⁸, about 268 million) triangles, whose corners alone
     /// would take 18 GiB.
     pub fn build_with(triangles: &[[DVec3; 3]], options: BuildOptions) -> Bvh {
-        let anchor = build::anchor(triangles);
-        let (nodes, indices) = build::build(triangles, anchor, options);
+        let (nodes, indices, anchor) = build::build(triangles, options);
         let ordered: Vec<[DVec3; 3]> = indices.iter().map(|&i| triangles[i as usize]).collect();
         let stack_size = traverse::stack_size(node_depth(&nodes));
         let exact = |x: f64| x as f32 as f64 == x;
